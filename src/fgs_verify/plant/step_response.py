@@ -1,0 +1,98 @@
+"""Step-response figures of the FSM: settling time, overshoot, rise time, -3 dB bandwidth.
+
+Computed from the exact discrete step response on a fine grid (not from rule-of-thumb
+formulas); python-control's ``step_info`` / ``bandwidth`` are the test oracles.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.optimize
+
+from .fsm import FsmModel
+
+
+@dataclass(frozen=True)
+class StepFigures:
+    """Step response of one channel (input j -> angle j), normalised to its final value."""
+
+    settling_time_2pct_s: float
+    settling_time_5pct_s: float
+    overshoot_pct: float
+    rise_time_s: float
+    peak_time_s: float
+    bandwidth_hz: float
+
+
+def _angle_outputs() -> np.ndarray:
+    return np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])
+
+
+def step_response(model: FsmModel, channel: int, duration_s: float,
+                  dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Angle response (rad) of axis ``channel`` to a unit step on input ``channel``.
+
+    Returns ``(t_s (N,), y (N,))`` with the exact ZOH-discretised model (exact for a step).
+    """
+    d = model.discretize(dt_s)
+    n = int(round(duration_s / dt_s)) + 1
+    out = _angle_outputs()[channel]
+    u = np.zeros(2)
+    u[channel] = 1.0
+    bu = d.bd @ u
+    x = np.zeros(4)
+    y = np.empty(n)
+    for k in range(n):
+        y[k] = out @ x
+        x = d.ad @ x + bu
+    return np.arange(n) * dt_s, y
+
+
+def _settling_time(t: np.ndarray, y: np.ndarray, final: float, band: float) -> float:
+    outside = np.flatnonzero(np.abs(y - final) > band * abs(final))
+    return float(t[outside[-1] + 1]) if outside.size else 0.0
+
+
+def dc_gain(model: FsmModel) -> np.ndarray:
+    """DC gain from commands to angles (2x2), -C_angle A^-1 B."""
+    return -_angle_outputs() @ np.linalg.solve(model.a, model.b)
+
+
+def bandwidth_hz(model: FsmModel, channel: int) -> float:
+    """-3 dB bandwidth (Hz) of input ``channel`` -> angle ``channel``, other input at zero."""
+    out = _angle_outputs()[channel]
+    b = model.b[:, channel]
+    g0 = abs(float(out @ np.linalg.solve(-model.a, b)))
+
+    def mag_db_drop(w: float) -> float:
+        g = out @ np.linalg.solve(1j * w * np.eye(4) - model.a, b)
+        return 20.0 * np.log10(abs(g) / g0) + 3.0103  # -3 dB point (python-control: dbdrop=-3)
+
+    w_hi = 10.0 * max(model.omega_rad_s)
+    while mag_db_drop(w_hi) > 0:
+        w_hi *= 10.0
+    # the magnitude may peak above DC first; the first crossing from above is the bandwidth
+    ws = np.geomspace(1e-3 * w_hi, w_hi, 2000)
+    vals = np.array([mag_db_drop(w) for w in ws])
+    i = int(np.flatnonzero(vals < 0)[0])
+    w_bw = scipy.optimize.brentq(mag_db_drop, ws[i - 1], ws[i], xtol=1e-10)
+    return float(w_bw / (2.0 * np.pi))
+
+
+def step_figures(model: FsmModel, channel: int = 0, dt_s: float = 1e-6) -> StepFigures:
+    """Step figures of one channel (0: tip/theta, 1: tilt/phi) on a ``dt_s`` grid."""
+    wn = min(model.omega_rad_s)
+    duration = 40.0 / wn  # ~ 8 time constants of the slowest mode at zeta=0.7
+    t, y = step_response(model, channel, duration, dt_s)
+    final = float(dc_gain(model)[channel, channel])
+    peak = int(np.argmax(y))
+    overshoot = max(0.0, (y[peak] - final) / final * 100.0)
+    t10 = t[np.flatnonzero(y >= 0.1 * final)[0]]
+    t90 = t[np.flatnonzero(y >= 0.9 * final)[0]]
+    return StepFigures(
+        settling_time_2pct_s=_settling_time(t, y, final, 0.02),
+        settling_time_5pct_s=_settling_time(t, y, final, 0.05),
+        overshoot_pct=float(overshoot), rise_time_s=float(t90 - t10),
+        peak_time_s=float(t[peak]), bandwidth_hz=bandwidth_hz(model, channel))

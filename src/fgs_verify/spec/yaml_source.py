@@ -1,0 +1,114 @@
+"""Safe YAML loading that remembers where every value came from.
+
+``load_yaml(path)`` returns a :class:`YamlDocument`: the plain Python data (as
+``yaml.safe_load`` would give, so no ``!!python/...`` tags) and a map from each value's
+path (a tuple of keys and indices) to its ``(line, col)``, 1-based. Schema errors found
+later by pydantic are located with :meth:`YamlDocument.locate`.
+
+Syntax errors, unsafe tags and duplicate keys raise :class:`~fgs_verify.errors.SpecError`
+with the file, line and column.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ..errors import Issue, SpecError
+
+Location = tuple[int, int]
+KeyPath = tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class YamlDocument:
+    """Parsed YAML data plus the source location of every node."""
+
+    path: str
+    data: Any
+    locations: dict[KeyPath, Location] = field(default_factory=dict)
+    text: str = ""
+
+    def locate(self, key_path: KeyPath) -> Location:
+        """Location of ``key_path``, or of its nearest existing ancestor (missing fields)."""
+        kp = tuple(key_path)
+        while kp:
+            if kp in self.locations:
+                return self.locations[kp]
+            kp = kp[:-1]
+        return self.locations.get((), (1, 1))
+
+    def issue(self, key_path: KeyPath, message: str, severity: str = "error") -> Issue:
+        """An :class:`Issue` located at ``key_path``."""
+        line, col = self.locate(key_path)
+        return Issue(self.path, line, col, message, severity)
+
+
+def _mark(node_or_mark) -> Location:
+    mark = getattr(node_or_mark, "start_mark", node_or_mark)
+    return (mark.line + 1, mark.column + 1)
+
+
+def _walk(node: yaml.Node, kp: KeyPath, locs: dict[KeyPath, Location], path: str,
+          issues: list[Issue]) -> None:
+    locs.setdefault(kp, _mark(node))
+    if isinstance(node, yaml.MappingNode):
+        seen: dict[Any, Location] = {}
+        for key_node, value_node in node.value:
+            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else str(key_node.value)
+            if key in seen:
+                line, col = _mark(key_node)
+                issues.append(Issue(path, line, col,
+                                    f"duplicate key {key!r} (first defined at line {seen[key][0]})"))
+                continue
+            seen[key] = _mark(key_node)
+            locs[kp + (key,)] = _mark(value_node)
+            _walk(value_node, kp + (key,), locs, path, issues)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            _walk(item, kp + (i,), locs, path, issues)
+
+
+def _yaml_error_issue(path: str, exc: yaml.YAMLError) -> Issue:
+    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+    line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+    problem = getattr(exc, "problem", None) or str(exc)
+    if isinstance(exc, yaml.constructor.ConstructorError):
+        tag = problem.split("tag", 1)[-1].strip() if "tag" in problem else problem
+        msg = (f"unsafe or unknown YAML tag {tag}; only plain YAML (mappings, lists, strings, "
+               "numbers, booleans) is accepted")
+    else:
+        context = getattr(exc, "context", None)
+        msg = f"YAML syntax error: {problem}" + (f" ({context})" if context else "")
+    return Issue(path, line, col, msg)
+
+
+def parse_yaml_text(text: str, path: str) -> YamlDocument:
+    """Parse YAML ``text`` (reported as coming from ``path``) safely, with locations."""
+    issues: list[Issue] = []
+    try:
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+        data = yaml.load(text, Loader=yaml.SafeLoader)  # noqa: S506 - SafeLoader is safe
+    except yaml.YAMLError as exc:
+        raise SpecError(_yaml_error_issue(path, exc)) from None
+    locs: dict[KeyPath, Location] = {}
+    if node is not None:
+        _walk(node, (), locs, path, issues)
+    if issues:
+        raise SpecError(issues)
+    return YamlDocument(path=path, data=data, locations=locs, text=text)
+
+
+def load_yaml(path: str | Path) -> YamlDocument:
+    """Read and parse a YAML file; unreadable files become a located :class:`SpecError`."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SpecError(Issue(str(p), 1, 1, "file not found")) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(Issue(str(p), 1, 1, f"cannot read file: {exc}")) from None
+    return parse_yaml_text(text, str(p))
