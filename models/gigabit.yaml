@@ -50,3 +50,11 @@ los:
     focal_length_m: 5.5
   jacobian_step_rad: 1.0e-7
   nonlinearity_grid_points: 21
+
+# @@section:disturbance@@ (balloon jitter; owned by the jitter/sensors work)
+
+# @@section:sensors@@ (FSC and gyro; owned by the jitter/sensors work)
+
+# @@section:control@@ (estimator, controllers, simulation rates; owned by the simulator work)
+
+# @@section:telescope@@ (optical design for GB-OTA; owned by the optics work)

@@ -11,8 +11,12 @@ from typing import Literal
 from pydantic import Field
 
 from .base import StrictModel
+from .control import ControlSpec
+from .disturbance import DisturbanceSpec
 from .los import LosSpec
 from .plant import FsmSpec
+from .sensors import SensorsSpec
+from .telescope import TelescopeSpec
 
 
 class ModelSpec(StrictModel):
@@ -23,3 +27,7 @@ class ModelSpec(StrictModel):
     description: str = ""
     fsm: FsmSpec
     los: LosSpec
+    disturbance: DisturbanceSpec | None = None   # issue 3
+    sensors: SensorsSpec | None = None           # issue 3
+    control: ControlSpec | None = None           # issue 4 (estimator, controllers, rates)
+    telescope: TelescopeSpec | None = None       # issue 6 (optical design)
