@@ -46,7 +46,9 @@ def validation_issues(doc: YamlDocument, exc: ValidationError,
     issues = []
     for err in exc.errors(include_url=False):
         loc = prefix + tuple(p for p in err["loc"] if not _is_union_tag(p))
-        issues.append(doc.issue(loc, _describe({**err, "loc": loc})))
+        # unknown keys point at the key itself; missing ones at the parent's key
+        at_key = err.get("type") == "extra_forbidden"
+        issues.append(doc.issue(loc, _describe({**err, "loc": loc}), at_key=at_key))
     return issues
 
 

@@ -30,20 +30,26 @@ class YamlDocument:
     path: str
     data: Any
     locations: dict[KeyPath, Location] = field(default_factory=dict)
+    key_locations: dict[KeyPath, Location] = field(default_factory=dict)
     text: str = ""
 
-    def locate(self, key_path: KeyPath) -> Location:
-        """Location of ``key_path``, or of its nearest existing ancestor (missing fields)."""
+    def locate(self, key_path: KeyPath, at_key: bool = False) -> Location:
+        """Location of the value at ``key_path`` (or of its key when ``at_key``), falling back
+        to the nearest existing ancestor's key (for a missing field: where its parent is)."""
         kp = tuple(key_path)
+        table = self.key_locations if at_key else self.locations
+        if kp in table:
+            return table[kp]
         while kp:
-            if kp in self.locations:
-                return self.locations[kp]
             kp = kp[:-1]
+            if kp in self.key_locations:
+                return self.key_locations[kp]
         return self.locations.get((), (1, 1))
 
-    def issue(self, key_path: KeyPath, message: str, severity: str = "error") -> Issue:
+    def issue(self, key_path: KeyPath, message: str, severity: str = "error",
+              at_key: bool = False) -> Issue:
         """An :class:`Issue` located at ``key_path``."""
-        line, col = self.locate(key_path)
+        line, col = self.locate(key_path, at_key)
         return Issue(self.path, line, col, message, severity)
 
 
@@ -52,8 +58,8 @@ def _mark(node_or_mark) -> Location:
     return (mark.line + 1, mark.column + 1)
 
 
-def _walk(node: yaml.Node, kp: KeyPath, locs: dict[KeyPath, Location], path: str,
-          issues: list[Issue]) -> None:
+def _walk(node: yaml.Node, kp: KeyPath, locs: dict[KeyPath, Location],
+          key_locs: dict[KeyPath, Location], path: str, issues: list[Issue]) -> None:
     locs.setdefault(kp, _mark(node))
     if isinstance(node, yaml.MappingNode):
         seen: dict[Any, Location] = {}
@@ -66,10 +72,12 @@ def _walk(node: yaml.Node, kp: KeyPath, locs: dict[KeyPath, Location], path: str
                 continue
             seen[key] = _mark(key_node)
             locs[kp + (key,)] = _mark(value_node)
-            _walk(value_node, kp + (key,), locs, path, issues)
+            key_locs[kp + (key,)] = _mark(key_node)
+            _walk(value_node, kp + (key,), locs, key_locs, path, issues)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
-            _walk(item, kp + (i,), locs, path, issues)
+            key_locs[kp + (i,)] = _mark(item)
+            _walk(item, kp + (i,), locs, key_locs, path, issues)
 
 
 def _yaml_error_issue(path: str, exc: yaml.YAMLError) -> Issue:
@@ -95,11 +103,12 @@ def parse_yaml_text(text: str, path: str) -> YamlDocument:
     except yaml.YAMLError as exc:
         raise SpecError(_yaml_error_issue(path, exc)) from None
     locs: dict[KeyPath, Location] = {}
+    key_locs: dict[KeyPath, Location] = {}
     if node is not None:
-        _walk(node, (), locs, path, issues)
+        _walk(node, (), locs, key_locs, path, issues)
     if issues:
         raise SpecError(issues)
-    return YamlDocument(path=path, data=data, locations=locs, text=text)
+    return YamlDocument(path=path, data=data, locations=locs, key_locations=key_locs, text=text)
 
 
 def load_yaml(path: str | Path) -> YamlDocument:
