@@ -9,7 +9,8 @@ import pytest
 
 from fgs_verify.cli import main
 
-LOC = re.compile(r"^(?P<path>[^\n]+?):(?P<line>\d+):(?P<col>\d+): error: (?P<msg>.+)$", re.M)
+LOC = re.compile(r"^(?P<path>[^\n]+?):(?P<line>\d+):(?P<col>\d+): error: (?P<msg>.+)$",
+                 re.MULTILINE)
 
 
 def _write_variant(tmp_path: Path, superbit_path: Path, old: str, new: str) -> Path:
@@ -49,8 +50,8 @@ CASES = [
     ("range_mrad: 2.0", "range_mrad: '2.0'", "valid number", "range_mrad"),
     ("range_reading: plus_minus", "range_reading: sideways", "fsm.range_reading",
      "range_reading: sideways"),
-    ("  range_mrad: 2.0\n", "  range_mrad: 2.0\n  rnage_mrad: 3.0\n", "unknown field 'fsm.rnage_mrad'",
-     "rnage_mrad"),
+    ("  range_mrad: 2.0\n", "  range_mrad: 2.0\n  rnage_mrad: 3.0\n",
+     "unknown field 'fsm.rnage_mrad'", "rnage_mrad"),
     ("name: superbit", "name: !!python/object/apply:os.system ['echo pwned']",
      "unsafe or unknown YAML tag", "name: !!python"),
     ("damping_ratio: {x: 0.7, y: 0.7}", "damping_ratio: {x: 0.7, y: 0.7",
@@ -86,7 +87,7 @@ def test_every_problem_reported_in_one_pass(tmp_path, capsys, superbit_path):
     text = text.replace("range_reading: plus_minus", "range_reading: sideways")
     path = tmp_path / "two.yaml"
     path.write_text(text)
-    code, err, matches = _run(capsys, path)
+    code, _, matches = _run(capsys, path)
     assert code == 2 and len(matches) == 2
 
 

@@ -27,7 +27,7 @@ EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 class _Parser(argparse.ArgumentParser):
     """argparse that exits with status 2 and a one-line hint (its default is also 2)."""
 
-    def error(self, message: str):  # noqa: D401 - argparse API
+    def error(self, message: str):
         self.print_usage(sys.stderr)
         self.exit(EXIT_INVALID, f"{self.prog}: error: {message}\n"
                                 f"Try '{self.prog} --help' for more information.\n")
@@ -84,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("fgs-verify: interrupted", file=sys.stderr)
         return 130
-    except Exception as exc:  # noqa: BLE001 - the CLI never shows a bare traceback
+    except Exception as exc:  # the CLI never shows a bare traceback
         if args.debug:
             traceback.print_exc()
         print(f"fgs-verify: internal error: {type(exc).__name__}: {exc} "

@@ -26,7 +26,8 @@ class RandomStreams:
         try:
             return self.generators[name]
         except KeyError:
-            raise KeyError(f"unknown random stream {name!r}; known: {', '.join(STREAM_NAMES)}")
+            known = ", ".join(STREAM_NAMES)
+            raise KeyError(f"unknown random stream {name!r}; known: {known}") from None
 
 
 def random_streams(seed: int) -> RandomStreams:
@@ -35,4 +36,4 @@ def random_streams(seed: int) -> RandomStreams:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     children = np.random.SeedSequence(int(seed)).spawn(len(STREAM_NAMES))
     return RandomStreams(int(seed), {n: np.random.default_rng(c)
-                                     for n, c in zip(STREAM_NAMES, children)})
+                                     for n, c in zip(STREAM_NAMES, children, strict=True)})

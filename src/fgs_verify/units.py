@@ -80,7 +80,7 @@ def _astropy_units():
     return u
 
 
-def parse_quantity(text: str | float | int):
+def parse_quantity(text: str | float):
     """Parse ``"30 mas"``, ``"0.18 deg2"``, ``"310 s"`` into an ``astropy.units.Quantity``.
 
     A bare number becomes a dimensionless quantity. Raises ``ValueError`` with a readable

@@ -69,7 +69,7 @@ class LosModel:
         """J in sky arcsec per rad of FSM angle: J_m_per_rad × plate scale, (2, 2)."""
         return self.jacobian_m_per_rad() * self.plate_scale_arcsec_per_m
 
-    def nonlinearity(self, range_rad: float) -> "Nonlinearity":
+    def nonlinearity(self, range_rad: float) -> Nonlinearity:
         """Largest deviation of c(theta, phi) from J·q on a square grid over ±range_rad."""
         jac = self.jacobian_m_per_rad()
         grid = np.linspace(-range_rad, range_rad, self.spec.nonlinearity_grid_points)

@@ -29,7 +29,7 @@ class FsmModel:
         """Natural frequencies (x, y), rad/s, read back from A."""
         return (float(np.sqrt(-self.a[1, 0])), float(np.sqrt(-self.a[3, 2])))
 
-    def discretize(self, dt_s: float) -> "DiscreteFsm":
+    def discretize(self, dt_s: float) -> DiscreteFsm:
         """Exact zero-order-hold discretisation at step ``dt_s`` (block matrix exponential)."""
         if not dt_s > 0.0:
             raise ValueError(f"dt_s must be > 0, got {dt_s}")
@@ -55,7 +55,8 @@ class DiscreteFsm:
 
 def state_space_matrices(zeta: tuple[float, float], omega_rad_s: tuple[float, float],
                          coupling: tuple[float, float],
-                         jacobian: tuple[float, float]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                         jacobian: tuple[float, float],
+                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A, B, C exactly as printed in the paper, for per-axis (x, y) parameters."""
     zx, zy = zeta
     wx, wy = omega_rad_s

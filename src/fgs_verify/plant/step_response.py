@@ -37,7 +37,7 @@ def step_response(model: FsmModel, channel: int, duration_s: float,
     Returns ``(t_s (N,), y (N,))`` with the exact ZOH-discretised model (exact for a step).
     """
     d = model.discretize(dt_s)
-    n = int(round(duration_s / dt_s)) + 1
+    n = round(duration_s / dt_s) + 1
     out = _angle_outputs()[channel]
     u = np.zeros(2)
     u[channel] = 1.0

@@ -58,7 +58,7 @@ class LosSpec(StrictModel):
     nonlinearity_grid_points: int = Field(21, ge=3, le=401)
 
     @model_validator(mode="after")
-    def _check_order(self) -> "LosSpec":
+    def _check_order(self) -> LosSpec:
         kinds = [s.kind for s in self.surfaces]
         if kinds[-1] != "detector" or kinds.count("detector") != 1:
             raise ValueError("the last surface must be the (only) detector")

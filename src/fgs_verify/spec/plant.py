@@ -61,4 +61,4 @@ class FsmSpec(StrictModel):
         return (self.natural_frequency_rad_s.x * f, self.natural_frequency_rad_s.y * f)
 
 
-__all__ = ["FsmSpec", "FrequencyScale", "DampingRatio", "CrossCoupling", "FiniteFloat"]
+__all__ = ["CrossCoupling", "DampingRatio", "FiniteFloat", "FrequencyScale", "FsmSpec"]

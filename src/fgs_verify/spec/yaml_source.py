@@ -64,11 +64,13 @@ def _walk(node: yaml.Node, kp: KeyPath, locs: dict[KeyPath, Location],
     if isinstance(node, yaml.MappingNode):
         seen: dict[Any, Location] = {}
         for key_node, value_node in node.value:
-            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else str(key_node.value)
+            key = (key_node.value if isinstance(key_node, yaml.ScalarNode)
+                   else str(key_node.value))
             if key in seen:
                 line, col = _mark(key_node)
+                first = seen[key][0]
                 issues.append(Issue(path, line, col,
-                                    f"duplicate key {key!r} (first defined at line {seen[key][0]})"))
+                                    f"duplicate key {key!r} (first defined at line {first})"))
                 continue
             seen[key] = _mark(key_node)
             locs[kp + (key,)] = _mark(value_node)
@@ -99,7 +101,7 @@ def parse_yaml_text(text: str, path: str) -> YamlDocument:
     issues: list[Issue] = []
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
-        data = yaml.load(text, Loader=yaml.SafeLoader)  # noqa: S506 - SafeLoader is safe
+        data = yaml.load(text, Loader=yaml.SafeLoader)
     except yaml.YAMLError as exc:
         raise SpecError(_yaml_error_issue(path, exc)) from None
     locs: dict[KeyPath, Location] = {}
