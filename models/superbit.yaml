@@ -51,10 +51,176 @@ los:
   jacobian_step_rad: 1.0e-7
   nonlinearity_grid_points: 21
 
-# @@section:disturbance@@ (balloon jitter; owned by the jitter/sensors work)
+# --- Balloon jitter (disturbance) -------------------------------------------------------
+# Synthetic residual telescope attitude (FGS off) built from the paper's flight analysis:
+# pendulation line 0.4108 Hz (dominant, larger in y = the yaw-aligned axis), smaller lines
+# near 0.31 and 0.6 Hz in y, a drift and a broadband floor (domain-notes §7.2). No SuperBIT
+# FGS telemetry is public, so the component WEIGHTS below are a modelling assumption; only
+# the total level (0.200"/0.400" RMS, paper "Simulation Results") and the peak frequencies
+# come from the paper. Weights are relative RMS per gondola axis (yaw, pitch, roll); the
+# generator scales pitch by one gain and yaw+roll by another so that the focal-plane std
+# over calibration_window_s at calibration_elevation_deg equals target_rms_arcsec.
+disturbance:
+  # 40 deg: middle of GigaBIT's 20-60 deg range (GB-OTA-010). The 0.2"/0.4" calibration holds
+  # HERE; at 20 deg / 60 deg yaw couples cos(E) into cross-elevation, so y changes physically.
+  default_elevation_deg: 40.0
+  calibration_elevation_deg: 40.0
+  target_rms_arcsec: {x: 0.200, y: 0.400}    # paper: input jitter 200 mas (x), 400 mas (y)
+  calibration_window_s: 300.0                # paper: 300 s exposure
+  # expected: gains give the target in EXPECTATION (each seed scatters, as real flights do;
+  #   honest for Monte Carlo statistics). exact: every realisation is rescaled to hit the
+  #   target exactly at the calibration elevation (the paper's single-case reading).
+  rms_normalisation: expected
+  # Which focal-plane axis is elevation. The paper: y carries the pendulation "due to
+  # alignment with the yaw direction", so y = cross-elevation (yaw), x = elevation (pitch).
+  focal_plane_axes: x_el_y_xel
+  lines:
+    - name: pendulation                      # paper: 0.4108 Hz; Q is an assumption (10-30)
+      frequency_hz: 0.4108
+      quality_factor: 30.0
+      weight: {yaw: 1.0, pitch: 0.9, roll: 0.25}
+    - name: side_low                         # paper: "around 0.31 Hz" in y
+      frequency_hz: 0.31
+      quality_factor: 20.0
+      weight: {yaw: 0.35, pitch: 0.0, roll: 0.1}
+    - name: side_high                        # paper: "around 0.6 Hz" in y
+      frequency_hz: 0.6
+      quality_factor: 20.0
+      weight: {yaw: 0.3, pitch: 0.0, roll: 0.1}
+  drift:                                     # paper: FSC "spectral leakage near 0 Hz ... drift"
+    corner_hz: 0.005
+    weight: {yaw: 0.25, pitch: 0.3, roll: 0.1}
+  broadband:                                 # white floor up to 5 Hz (assumption)
+    bandwidth_hz: 5.0
+    weight: {yaw: 0.08, pitch: 0.1, roll: 0.05}
 
-# @@section:sensors@@ (FSC and gyro; owned by the jitter/sensors work)
+# --- FGS sensors ------------------------------------------------------------------------
+sensors:
+  # Focal-plane star cameras FSC1/FSC2 (paper: 10-20 Hz, FGS-off mean 12 Hz, 0.1703 "/px,
+  # centroids on a 1/10-px grid). The two cameras share ONE frame schedule and the same true
+  # centroid and differ by independent centroid noise ("closely matching curves").
+  fsc:
+    pixel_scale_arcsec_per_px: 0.1703
+    quantum_px: 0.1
+    mean_rate_hz: 12.0                        # FGS-off data: 10080 frames / 840 s
+    min_rate_hz: 10.0
+    max_rate_hz: 20.0
+    period_concentration: 8.0                 # Beta(alpha+beta) of the period: assumption
+    exposure_s: 0.05                          # not in the paper; <= 1/max_rate_hz
+    latency_s: 0.06                           # exposure end -> delivery; assumption (~1 frame
+                                              # from exposure middle, paper "zero-order hold")
+    cameras:
+      - {name: FSC1, centroid_noise_arcsec: 0.017}   # ~0.1 px, domain-notes §2.2 (assumption)
+      - {name: FSC2, centroid_noise_arcsec: 0.017}
+  # Rate gyro projected to the focal-plane axes. Paper: iXBlue gyros at 300 Hz, model not
+  # given; defaults are Astrix-120-class (domain-notes §2.3). Bias drifts 0.01 "/s.
+  gyro:
+    rate_hz: 300.0
+    arw_deg_per_sqrt_h: 0.002                 # -> 0.12 "/sqrt(s)
+    bias_instability_deg_per_h: 0.01          # Gauss-Markov std (~1 "/s = 1 deg/h)
+    bias_correlation_time_s: 300.0
+    rate_random_walk_deg_per_h_per_sqrt_h: 0.0
+    initial_bias_deg_per_h: {x: 0.01, y: -0.01}
 
-# @@section:control@@ (estimator, controllers, simulation rates; owned by the simulator work)
+# --- Estimator, controllers and simulation rates (issue 4) ---------------------------------
+# Gains are loop-normalised: a controller turns the centroid error e (sky arcsec) into an
+# arcsec-equivalent command v; the FSM command is u = v / J (rad), J from the LOS ray trace.
+# The paper gives no gains: these are this model's tuning (assumptions), chosen for phase
+# margin with the FSM at the 1 kHz controller rate.
+control:
+  base_rate_hz: 1000          # plant tick: exact ZOH at 1 ms (domain-notes §4: dt <= 1 ms)
+  controller_rate_hz: 1000    # must divide base_rate_hz
+  settle_s: 10.0              # start-up transient excluded; metrics over [settle_s, duration]
+  default_controller: lqr
+  default_sensors: fsc+gyro
+  # Paper: phi_k = K_fgs e_k on the centroid estimate. The FSC sees the RESIDUAL (it sits
+  # behind the FSM), so read literally (law: direct) the loop keeps 1/(1+K) of the jitter;
+  # law: accumulate reads it as v_k = v_(k-1) - K e_k (an integrator). domain-notes §6.5.
+  p:
+    loop_gain: {x: 0.01, y: 0.01}          # K_fgs*J per update (dimensionless)
+    law: accumulate
+  # Discrete PID per axis (backward Euler), derivative filtered, back-calculation anti-windup.
+  pid:
+    kp: {x: 0.3, y: 0.3}                   # dimensionless
+    ki_per_s: {x: 60.0, y: 60.0}           # 1/s
+    kd_s: {x: 0.0005, y: 0.0005}           # s
+    derivative_filter_s: 0.0005
+    anti_windup_tracking_s: 0.01
+  # LQI: dlqr on the ZOH FSM model (controller rate) + integral of the centroid error z.
+  # Per-step cost q_integral z^2 + q_centroid c^2 + q_rate cdot^2 + r v^2 (image-plane units:
+  # z arcsec*s, c arcsec, cdot arcsec/s, v arcsec). Paper prints K = -R^-1 B^T S with
+  # u = -Kx: a sign typo; the standard K = +R^-1 B^T S is used (reported as a warning).
+  lqr:
+    q_integral_per_arcsec2_s2: {x: 1.0e+6, y: 1.0e+6}
+    q_centroid_per_arcsec2: {x: 0.0, y: 0.0}
+    q_rate_s2_per_arcsec2: {x: 0.0, y: 0.0}
+    r_per_arcsec2: {x: 1.0, y: 1.0}
+    anti_windup_tracking_s: 0.01
+  # Kalman fusion of the 300 Hz gyro with delayed FSC frames (domain-notes §2.4). The paper's
+  # "weighting term that reflects the confidence in the gyroscopes' data" has two readings:
+  #   exact:   pseudo-measurement noise = gyro noise over the delay, with its cross-covariance
+  #            with the propagated state (consistent: NEES inside chi^2 bounds);
+  #   inflate: R~ = sigma_c^2 + N^2 (t_a - t_m), no cross term (literal; conservative).
+  estimator:
+    gyro_weighting: exact
+    delay_handling: pseudo_measurement     # or: ignore (treat frames as current; baseline)
+    arw_scale: 1.0                         # filter's noise figures / the sensor model's
+    bias_walk_scale: 1.0
+    centroid_noise_scale: 1.0
+    initial_centroid_sigma_arcsec: 1.0
+    initial_bias_sigma_arcsec_per_s: 0.05  # covers the 0.01 "/s initial bias
 
-# @@section:telescope@@ (optical design for GB-OTA; owned by the optics work)
+# --- Optical telescope assembly, issue 6 ----------------------------------------------------
+# SuperBIT values from domain-notes §2.1 (collaboration code); the GigaBIT GB-OTA tables are
+# applied for comparison only (SuperBIT has no such requirements). Assumptions are listed.
+telescope:
+  aperture_diameter_m: 0.5
+  central_obscuration: {value: 0.38, reading: linear}  # GalSim convention, collaboration yaml
+  # ASSUMPTION A-SB-01: "near-diffraction-limited" (paper); 40 nm RMS is not a measured value.
+  static_wfe_rms_nm: 40.0
+  wfe_correlation_length_m: 0.05   # ASSUMPTION A-SB-02: D/10, as for GigaBIT
+  gravity_sag: {wfe_rms_nm_per_unit_cos: 0.0, reference_elevation_deg: 40.0}
+  elevation_range_deg: [20.0, 60.0]  # ASSUMPTION A-SB-03: GigaBIT's range reused
+  focal_length_m: 5.5               # collaboration code (f/11)
+  science_camera:                   # 2023 camera: 0.141"/px, 9568 x 6380 px
+    pixel_pitch_um: 3.76
+    format_px: {x: 9568, y: 6380}
+    detector_count: 1
+  design_band_nm: [300.0, 800.0]    # tables below stop at 800 nm (SuperBIT reaches ~1000 nm)
+  coatings:
+    al_mcpeak:   # bare evaporated Al, normal incidence, from McPeak et al. 2015 n,k
+      source: "McPeak+2015 (ACS Photonics 2, 326) via refractiveindex.info; domain-notes §5.5"
+      wavelength_nm: [300, 325, 350, 375, 400, 450, 500, 550, 600, 650, 700, 750, 800]
+      reflectance: [0.926, 0.925, 0.925, 0.925, 0.924, 0.922, 0.919, 0.916, 0.911, 0.904,
+                    0.895, 0.882, 0.860]
+  mirrors:                          # ASSUMPTION A-SB-04: Dall-Kirkham M1, M2 and the FSM, all Al
+    - {name: M1, coating: al_mcpeak}
+    - {name: M2, coating: al_mcpeak}
+    - {name: FSM, coating: al_mcpeak}
+  # ASSUMPTION (Phase A): the science detector is not chosen. QE of the KAI CCD curve used by
+  # the SuperBIT collaboration (data/kai_20952/kai_20952_QE.csv), recovered from
+  # domain-notes §5.5 as (Al^5 x QE) / Al^5. Counted in GB-OTA-070 only when the
+  # verification case sets include_detector_qe (see fgs_verify.optics.throughput).
+  detector_qe:
+    name: kai_ccd
+    source: "superbit-collaboration/py_exposure_calculator kai_20952_QE.csv via domain-notes §5.5"
+    wavelength_nm: [300, 325, 350, 375, 400, 450, 500, 550, 600, 650, 700, 750, 800]
+    qe: [0.009, 0.120, 0.300, 0.334, 0.380, 0.423, 0.442, 0.432, 0.418, 0.373, 0.297, 0.233,
+         0.174]
+  # GB-OTA-050 benchmark table (paper): PSF FWHM <= limit across each band and the FOV.
+  fwhm_benchmarks:
+    - {band_nm: [300, 350], fwhm_max_arcsec: 0.075}
+    - {band_nm: [350, 400], fwhm_max_arcsec: 0.08}
+    - {band_nm: [400, 600], fwhm_max_arcsec: 0.09}
+    - {band_nm: [600, 800], fwhm_max_arcsec: 0.13}
+  strehl_min: 0.85               # GB-OTA-060 (paper); whether jitter counts is not stated
+  psf:
+    wavelength_samples: 9        # wavelengths per band, evenly spaced, edges included
+    spectral_weighting: flat_photon  # unit-energy mono PSFs, equal photons per nm
+  assumptions:
+    - {id: A-SB-01, text: "static WFE 40 nm RMS", source: "Phase-A assumption ('near-diffraction-limited', paper)"}
+    - {id: A-SB-02, text: "WFE correlation length 0.05 m (D/10)", source: "modelling assumption"}
+    - {id: A-SB-03, text: "elevation range 20-60 deg (GigaBIT's)", source: "GB-OTA-010 reused"}
+    - {id: A-SB-04, text: "3 bare-Al mirrors in the science path (M1, M2, FSM)", source: "domain-notes §5.5"}
+    - {id: A-SB-05, text: "detector QE = KAI CCD curve", source: "kai_20952_QE.csv via domain-notes §5.5"}
+    - {id: A-SB-06, text: "GigaBIT GB-OTA-050 bands applied for comparison only", source: "no SuperBIT requirement exists"}

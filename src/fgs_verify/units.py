@@ -115,3 +115,29 @@ def convert(quantity, unit: str) -> float:
         return float(quantity.to_value(target))
     except u.UnitConversionError as exc:
         raise ValueError(f"{quantity} does not convert to {target}: {exc}") from None
+
+
+def rrw_deg_per_h_per_sqrt_h_to_arcsec_per_s_per_sqrt_s(rrw: float) -> float:
+    """Gyro rate random walk: deg/h/sqrt(h) -> arcsec/s/sqrt(s) (1 deg/h = 1 "/s; /60)."""
+    return deg_per_h_to_arcsec_per_s(rrw) / math.sqrt(S_PER_H)
+
+
+#: Square degrees in one steradian ((180/pi)^2 = 3282.806...).
+DEG2_PER_SR: float = (180.0 / math.pi) ** 2
+
+
+def nm_to_m(value_nm: Any) -> Any:
+    """Length in nm -> m (wavelengths, wavefront errors)."""
+    return value_nm * M_PER_NM
+
+
+def um_to_m(value_um: Any) -> Any:
+    """Length in micrometres -> m (pixel pitch)."""
+    return value_um * M_PER_UM
+
+
+def display_angle_mas(values: Any, unit: str) -> tuple[Any, str]:
+    """Angles in ``unit`` ("arcsec" or "mas") as mas for display; other units unchanged."""
+    if unit == "arcsec":
+        return values * MAS_PER_ARCSEC, "mas"
+    return values, unit

@@ -1,0 +1,6 @@
+"""Balloon pointing disturbance: synthetic jitter, projection vs elevation, telemetry, spectra."""
+
+from .jitter import JitterSeries, generate_jitter
+from .projection import project_gondola, projection_matrix
+
+__all__ = ["JitterSeries", "generate_jitter", "project_gondola", "projection_matrix"]

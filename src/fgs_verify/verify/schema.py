@@ -151,7 +151,9 @@ class CaseSpec(StrictModel):
     ``verifies`` lists links ``REQ-ID`` (requirement with one criterion) or
     ``REQ-ID#criterion``; every linked criterion must use ``metric``. The value is the
     ``statistic`` over all runs (seeds x elevations). ``uncertainty`` (same unit family as
-    the threshold) makes a verdict ``inconclusive`` when |margin| is within it.
+    the threshold) makes a verdict ``inconclusive`` when |margin| is within it. ``role``:
+    ``verdict`` cases decide the requirement's status; ``informative`` cases (another reading
+    of an ambiguous requirement, a trade study) are run and reported but not rolled up.
     """
 
     id: Id
@@ -164,6 +166,7 @@ class CaseSpec(StrictModel):
     statistic: Statistic = "value"
     window: Window = Window()
     uncertainty: str | None = None
+    role: Literal["verdict", "informative"] = "verdict"
     assumptions: list[Annotated[str, Field(min_length=1)]] = Field(default_factory=list)
     tags: list[Annotated[str, Field(min_length=1)]] = Field(default_factory=list)
 

@@ -1,0 +1,24 @@
+id: GB-FGS-020
+title: Pointing requirement over 310 s exposures
+statement: Meet pointing requirement for exposures of at least 310 seconds.
+source: Voyer et al. 2024, table "Driving GigaBIT OTA and FGS requirements"
+rationale: Long single exposures (SuperBIT flew 300 s) set the drift the FGS must hold.
+parents: [GB-FGS-010]
+method: analysis
+status: approved
+tags: [fgs, pointing, exposure]
+notes: >-
+  Read as: the evaluation window is at least 310 s long and GB-FGS-010 holds over it (drift
+  terms such as gyro bias count inside the window).
+criteria:
+  - id: window
+    description: the evaluation window (after settling) is at least 310 s
+    metric: exposure_window
+    operator: ">="
+    threshold: 310 s
+  - id: stability
+    description: GB-FGS-010's stability over a window of at least 310 s
+    metric: los_residual_std
+    operator: "<"
+    threshold: 30 mas
+    conditions: {axis: both-max, min_window_s: 310}

@@ -1,0 +1,70 @@
+"""``fgs-verify report RESULTS.json``: re-render the reports without re-running."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+FORMATS = ("html", "pdf", "junit", "json", "csv")
+
+
+def add_format_argument(p) -> None:
+    """``--format`` shared by run and report."""
+    p.add_argument("--format", dest="formats", metavar="FMT", nargs="+", choices=FORMATS,
+                   default=list(FORMATS),
+                   help="outputs to write: html (report.html), pdf (report.pdf), junit "
+                        "(junit.xml), json (results.json), csv (traceability.csv); "
+                        "default: all five")
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "report", help="re-render the reports from a results.json",
+        description="Render report.html, report.pdf, junit.xml, traceability.csv (and a copy "
+                    "of results.json) from a results file of an earlier 'fgs-verify run', "
+                    "without re-running. Input files whose sha256 changed since that run "
+                    "(looked up in --project) are listed as stale in the report.")
+    p.add_argument("results", metavar="RESULTS.json", help="results file of a run")
+    p.add_argument("--out", metavar="DIR",
+                   help="output folder (default: the folder holding RESULTS.json)")
+    add_format_argument(p)
+    p.set_defaults(func=_report)
+
+
+def load_results(path: str | Path) -> dict:
+    """Read a results document; a broken file is a located :class:`SpecError`."""
+    from ..errors import Issue, SpecError
+    from ..verify.results import SCHEMA
+
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise SpecError(Issue(str(p), 1, 1, "file not found")) from None
+    except json.JSONDecodeError as exc:
+        raise SpecError(Issue(str(p), exc.lineno, exc.colno, f"invalid JSON: {exc.msg}")) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(Issue(str(p), 1, 1, f"cannot read file: {exc}")) from None
+    if not isinstance(data, dict) or data.get("schema") != SCHEMA:
+        raise SpecError(Issue(str(p), 1, 1, f"not a fgs-verify results file (expected "
+                                            f"\"schema\": \"{SCHEMA}\")"))
+    missing = [k for k in ("requirements", "cases", "matrix", "summary") if k not in data]
+    if missing:
+        raise SpecError(Issue(str(p), 1, 1, f"results file lacks {', '.join(missing)}"))
+    return data
+
+
+def _report(args: argparse.Namespace) -> int:
+    from ..report import write_reports
+    from ..verify.provenance import stale_files
+
+    results = load_results(args.results)
+    stale = stale_files(args.project, results.get("provenance", {}).get("files", {}))
+    for s in stale:
+        print(f"fgs-verify: warning: stale result, input {s} since the run", file=sys.stderr)
+    out = args.out or str(Path(args.results).parent)
+    written = write_reports(results, out, args.formats, stale)
+    print(f"fgs-verify: wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
+    return 0

@@ -1,0 +1,441 @@
+"""FGS flight telemetry: the ``fgs-verify telemetry v1`` format (CSV and NPZ) and its reader.
+
+The sensors run at different rates (FSCs at 10-20 Hz with jittered frame times, the gyro at
+300 Hz), so the file is in **long format**: one row per sample of one sensor, the ``sensor``
+column says which. Each sensor's rows must have strictly increasing time stamps; sensors may
+be interleaved or in blocks. CSV example::
+
+    # fgs-verify telemetry v1
+    # synthetic: true
+    # pixel_scale_arcsec_per_px: 0.1703
+    # sensor FSC1: kind=fsc, unit=px
+    # sensor FSC2: kind=fsc, unit=px
+    # sensor GYRO: kind=gyro, unit=arcsec/s
+    # meta model: superbit
+    sensor,t_s,x,y
+    FSC1,0.1345,0.3,-1.2
+    GYRO,0.0,0.0123,-0.0456
+
+Header lines (``# key: value``, before the column row):
+
+* ``fgs-verify telemetry v1`` (first line, required);
+* ``synthetic: true|false`` (required; real flight data say ``false``);
+* ``pixel_scale_arcsec_per_px`` (required when an FSC is given in px);
+* ``sensor NAME: kind=fsc|gyro, unit=U``, one per sensor. FSC units: ``px``, ``arcsec``,
+  ``mas`` (centroid on the FSC, focal-plane axes x, y); gyro units: ``arcsec/s``, ``mas/s``,
+  ``deg/s``, ``deg/h``, ``rad/s`` (body rate already projected to the FSC x, y axes);
+* ``meta KEY: VALUE``: free provenance (model, seed, FGS on/off, ...).
+
+Columns: ``sensor`` (a declared name), ``t_s`` (time, s, any origin), ``x``, ``y``. In memory
+(:class:`Telemetry`) FSC values are in px and gyro rates in arcsec/s.
+
+NPZ: ``format`` (the magic string), ``header_json`` (JSON with ``synthetic``,
+``pixel_scale_arcsec_per_px``, ``sensors`` [{name, kind, unit}], ``metadata``), and per sensor
+``NAME.t_s`` (K,) and ``NAME.xy`` (K, 2).
+
+Bad input raises :class:`~fgs_verify.errors.TelemetryError` naming file, line (CSV) or array
+row (NPZ), and column. One documented **repair**: a sample with NaN or an empty cell in x or y
+is dropped, and every drop is listed in ``TelemetryLoad.repairs`` (the CLI prints it). Inf,
+non-numeric cells, NaN time stamps, duplicate or decreasing time stamps are errors.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import TelemetryError
+from ..units import ARCSEC_PER_DEG, ARCSEC_PER_RAD, MAS_PER_ARCSEC, S_PER_H
+
+MAGIC = "fgs-verify telemetry v1"
+COLUMNS = ("sensor", "t_s", "x", "y")
+#: Accepted units -> factor to the canonical unit (FSC: px, needs the pixel scale; gyro: "/s).
+FSC_UNITS = ("px", "arcsec", "mas")
+GYRO_UNITS = {"arcsec/s": 1.0, "mas/s": 1.0 / MAS_PER_ARCSEC, "deg/s": ARCSEC_PER_DEG,
+              "deg/h": ARCSEC_PER_DEG / S_PER_H, "rad/s": ARCSEC_PER_RAD}
+
+
+def _frozen(a) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True)
+class SensorSeries:
+    """One sensor's samples: ``t_s`` (K,) s, strictly increasing; ``xy`` (K, 2) in px (fsc)
+    or arcsec/s (gyro), focal-plane axes (x, y)."""
+
+    name: str
+    kind: str  # "fsc" | "gyro"
+    t_s: np.ndarray
+    xy: np.ndarray
+
+    @property
+    def unit(self) -> str:
+        return "px" if self.kind == "fsc" else "arcsec/s"
+
+    @property
+    def samples(self) -> int:
+        return int(self.t_s.shape[0])
+
+
+@dataclass(frozen=True)
+class Telemetry:
+    """Flight (or synthetic flight-like) telemetry of the FGS sensors, see module docstring."""
+
+    sensors: tuple[SensorSeries, ...]
+    pixel_scale_arcsec_per_px: float | None
+    synthetic: bool
+    metadata: dict[str, str] = field(default_factory=dict)
+
+    def sensor(self, name: str) -> SensorSeries:
+        for s in self.sensors:
+            if s.name == name:
+                return s
+        raise KeyError(f"no sensor {name!r}; have {', '.join(self.names)}")
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(s.name for s in self.sensors)
+
+    @property
+    def fsc(self) -> tuple[SensorSeries, ...]:
+        return tuple(s for s in self.sensors if s.kind == "fsc")
+
+    @property
+    def gyros(self) -> tuple[SensorSeries, ...]:
+        return tuple(s for s in self.sensors if s.kind == "gyro")
+
+    def fsc_arcsec(self, name: str) -> np.ndarray:
+        """(K, 2) centroid of FSC ``name`` in sky arcsec (px * pixel scale)."""
+        s = self.sensor(name)
+        if s.kind != "fsc":
+            raise KeyError(f"sensor {name!r} is a {s.kind}, not an FSC")
+        return s.xy * float(self.pixel_scale_arcsec_per_px)
+
+
+@dataclass(frozen=True)
+class TelemetryLoad:
+    """Result of :func:`read_telemetry`: the data and the list of repairs applied."""
+
+    telemetry: Telemetry
+    repairs: list[str]
+
+
+# ----------------------------------------------------------------------------- writing
+
+def _header_dict(tel: Telemetry) -> dict:
+    return {"synthetic": bool(tel.synthetic),
+            "pixel_scale_arcsec_per_px": tel.pixel_scale_arcsec_per_px,
+            "sensors": [{"name": s.name, "kind": s.kind, "unit": s.unit} for s in tel.sensors],
+            "metadata": {str(k): str(v) for k, v in tel.metadata.items()}}
+
+
+def write_telemetry(telemetry: Telemetry, path: str | Path) -> None:
+    """Write ``telemetry`` as CSV (``.csv``) or NPZ (``.npz``); values round-trip exactly."""
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if suffix == ".npz":
+        arrays = {"format": np.array(MAGIC), "header_json": np.array(
+            json.dumps(_header_dict(telemetry)))}
+        for s in telemetry.sensors:
+            arrays[f"{s.name}.t_s"] = np.asarray(s.t_s)
+            arrays[f"{s.name}.xy"] = np.asarray(s.xy)
+        with p.open("wb") as fh:
+            np.savez_compressed(fh, **arrays)
+        return
+    if suffix != ".csv":
+        raise TelemetryError(f"{p}: unknown telemetry file type {p.suffix!r}; use .csv or .npz")
+    lines = [f"# {MAGIC}", f"# synthetic: {'true' if telemetry.synthetic else 'false'}"]
+    if telemetry.pixel_scale_arcsec_per_px is not None:
+        lines.append(f"# pixel_scale_arcsec_per_px: {telemetry.pixel_scale_arcsec_per_px!r}")
+    for s in telemetry.sensors:
+        lines.append(f"# sensor {s.name}: kind={s.kind}, unit={s.unit}")
+    for k, v in telemetry.metadata.items():
+        lines.append(f"# meta {k}: {v}")
+    lines.append(",".join(COLUMNS))
+    for s in telemetry.sensors:
+        name = s.name
+        lines.extend(f"{name},{t!r},{x!r},{y!r}"
+                     for t, (x, y) in zip(s.t_s.tolist(), s.xy.tolist()))
+    p.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+# ----------------------------------------------------------------------------- reading
+
+def _err(path, line: int | None, column: str | None, msg: str) -> TelemetryError:
+    where = f"{path}:{line}" if line is not None else str(path)
+    col = f" column '{column}':" if column else ""
+    return TelemetryError(f"{where}:{col} {msg}")
+
+
+def _parse_sensor_decl(path, line_no: int, name: str, value: str) -> tuple[str, str]:
+    fields = {}
+    for part in value.split(","):
+        if "=" not in part:
+            raise _err(path, line_no, None, f"sensor {name}: expected 'kind=fsc|gyro, unit=U', "
+                                            f"got {value!r}")
+        k, v = part.split("=", 1)
+        fields[k.strip()] = v.strip()
+    kind, unit = fields.get("kind"), fields.get("unit")
+    if kind not in ("fsc", "gyro"):
+        raise _err(path, line_no, None, f"sensor {name}: kind must be fsc or gyro, got {kind!r}")
+    valid = FSC_UNITS if kind == "fsc" else tuple(GYRO_UNITS)
+    if unit not in valid:
+        raise _err(path, line_no, None, f"sensor {name}: wrong unit {unit!r} for a {kind}; "
+                                        f"valid: {', '.join(valid)}")
+    return kind, unit
+
+
+@dataclass
+class _Header:
+    synthetic: bool | None = None
+    pixel_scale: float | None = None
+    sensors: dict[str, tuple[str, str]] = field(default_factory=dict)
+    metadata: dict[str, str] = field(default_factory=dict)
+
+
+def _parse_header_line(path, line_no: int, text: str, hdr: _Header) -> None:
+    body = text[1:].strip()
+    if not body or ":" not in body:
+        return  # a plain comment
+    key, value = (s.strip() for s in body.split(":", 1))
+    if key == "synthetic":
+        if value.lower() not in ("true", "false"):
+            raise _err(path, line_no, None, f"synthetic must be true or false, got {value!r}")
+        hdr.synthetic = value.lower() == "true"
+    elif key == "pixel_scale_arcsec_per_px":
+        try:
+            hdr.pixel_scale = float(value)
+        except ValueError:
+            hdr.pixel_scale = math.nan
+        if not (math.isfinite(hdr.pixel_scale) and hdr.pixel_scale > 0):
+            raise _err(path, line_no, None, f"pixel_scale_arcsec_per_px must be a positive "
+                                            f"number (arcsec/px), got {value!r}")
+    elif key.startswith("sensor "):
+        name = key[len("sensor "):].strip()
+        if not name or name in hdr.sensors:
+            raise _err(path, line_no, None, f"sensor name {name!r} empty or declared twice")
+        hdr.sensors[name] = _parse_sensor_decl(path, line_no, name, value)
+    elif key.startswith("meta "):
+        hdr.metadata[key[len("meta "):].strip()] = value
+
+
+def _to_float(path, cells: list[str], lines: list[int], column: str) -> np.ndarray:
+    arr = np.array(cells, dtype=object)
+    arr[arr == ""] = "nan"
+    try:
+        out = arr.astype(float)
+    except ValueError:
+        for c, ln in zip(cells, lines):
+            try:
+                float(c or "nan")
+            except ValueError:
+                raise _err(path, ln, column, f"not a number: {c!r}") from None
+        raise
+    return out
+
+
+def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, list[int]]],
+            row_word: str) -> TelemetryLoad:
+    """Shared validation and repair. ``data[name] = (t, xy, row_numbers)``."""
+    if hdr.synthetic is None:
+        raise _err(path, 1, None, "missing header line '# synthetic: true|false'")
+    repairs: list[str] = []
+    series = []
+    for name, (kind, unit) in hdr.sensors.items():
+        t, xy, rows = data.get(name, (np.zeros(0), np.zeros((0, 2)), []))
+        rows = np.asarray(rows)
+        if np.any(np.isinf(t)) or np.any(np.isnan(t)):
+            i = int(np.flatnonzero(~np.isfinite(t))[0])
+            raise _err(path, int(rows[i]), "t_s", f"sensor {name}: time stamp {t[i]} is not "
+                                                  "finite (only NaN in x/y is repaired)")
+        if np.any(np.isinf(xy)):
+            i, j = (int(v[0]) for v in np.nonzero(np.isinf(xy)))
+            raise _err(path, int(rows[i]), "xy"[j], f"sensor {name}: infinite value")
+        bad = np.isnan(xy).any(axis=1)
+        if bad.any():
+            shown = ", ".join(str(int(r)) for r in rows[bad][:10])
+            more = " ..." if bad.sum() > 10 else ""
+            repairs.append(f"{path}: dropped {int(bad.sum())} {name} sample(s) with NaN or "
+                           f"empty x/y at {row_word} {shown}{more}")
+            t, xy, rows = t[~bad], xy[~bad], rows[~bad]
+        if t.shape[0] < 2:
+            raise _err(path, None, None, f"sensor {name} has {t.shape[0]} valid sample(s); "
+                                         "at least 2 are needed")
+        d = np.diff(t)
+        if np.any(d <= 0):
+            i = int(np.flatnonzero(d <= 0)[0]) + 1
+            what = "duplicate time stamp" if d[i - 1] == 0 else "time stamp goes backwards"
+            raise _err(path, int(rows[i]), "t_s",
+                       f"sensor {name}: {what}: t_s = {t[i]!r} after {t[i - 1]!r} at "
+                       f"{row_word} {int(rows[i - 1])} (each sensor's time stamps must "
+                       "strictly increase)")
+        if kind == "fsc":
+            if unit != "px":
+                if hdr.pixel_scale is None:
+                    raise _err(path, None, None, "pixel_scale_arcsec_per_px is required to "
+                                                 f"convert {name} from {unit} to px")
+                xy = xy / (MAS_PER_ARCSEC if unit == "mas" else 1.0) / hdr.pixel_scale
+        else:
+            xy = xy * GYRO_UNITS[unit]
+        series.append(SensorSeries(name=name, kind=kind, t_s=_frozen(t), xy=_frozen(xy)))
+    if any(s.kind == "fsc" for s in series) and hdr.pixel_scale is None:
+        raise _err(path, 1, None, "missing header '# pixel_scale_arcsec_per_px: VALUE' "
+                                  "(needed to convert FSC px to arcsec)")
+    tel = Telemetry(sensors=tuple(series), pixel_scale_arcsec_per_px=hdr.pixel_scale,
+                    synthetic=bool(hdr.synthetic), metadata=dict(hdr.metadata))
+    return TelemetryLoad(telemetry=tel, repairs=repairs)
+
+
+def _read_csv(path: Path) -> TelemetryLoad:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise _err(path, None, None, "file not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise _err(path, None, None, f"cannot read file: {exc}") from None
+    lines = text.splitlines()
+    if not lines or not text.strip():
+        raise _err(path, 1, None, "empty telemetry file (expected the header "
+                                  f"'# {MAGIC}', the column row and data rows)")
+    if lines[0].strip() != f"# {MAGIC}":
+        raise _err(path, 1, None, f"not an fgs-verify telemetry file: the first line must be "
+                                  f"'# {MAGIC}', got {lines[0][:60]!r}")
+    hdr = _Header()
+    i = 1
+    while i < len(lines) and (lines[i].startswith("#") or not lines[i].strip()):
+        if lines[i].startswith("#"):
+            _parse_header_line(path, i + 1, lines[i], hdr)
+        i += 1
+    if i >= len(lines):
+        raise _err(path, len(lines), None, "no column row 'sensor,t_s,x,y' and no data rows")
+    header_line = i + 1
+    cols = [c.strip() for c in next(csv.reader([lines[i]]))]
+    missing = [c for c in COLUMNS if c not in cols]
+    if missing:
+        raise _err(path, header_line, missing[0], f"missing column(s) {', '.join(missing)}; "
+                                                  f"the column row must be {','.join(COLUMNS)}"
+                                                  f" (time in seconds), got {','.join(cols)}")
+    extra = [c for c in cols if c not in COLUMNS]
+    if extra:
+        raise _err(path, header_line, extra[0], f"unknown column(s) {', '.join(extra)}; "
+                                                f"expected exactly {','.join(COLUMNS)}")
+    idx = {c: cols.index(c) for c in COLUMNS}
+    if not hdr.sensors:
+        raise _err(path, header_line, None, "no sensors declared; add header lines like "
+                                            "'# sensor FSC1: kind=fsc, unit=px'")
+    per: dict[str, tuple[list, list, list, list]] = {n: ([], [], [], []) for n in hdr.sensors}
+    n_rows = 0
+    for line_no, row in enumerate(csv.reader(lines[i + 1:]), start=header_line + 1):
+        if not row or (len(row) == 1 and not row[0].strip()) or row[0].startswith("#"):
+            continue
+        if len(row) != len(cols):
+            raise _err(path, line_no, None, f"expected {len(cols)} cells, got {len(row)}")
+        name = row[idx["sensor"]].strip()
+        bucket = per.get(name)
+        if bucket is None:
+            raise _err(path, line_no, "sensor", f"unknown sensor {name!r}; declared: "
+                                                f"{', '.join(hdr.sensors)}")
+        bucket[0].append(row[idx["t_s"]].strip())
+        bucket[1].append(row[idx["x"]].strip())
+        bucket[2].append(row[idx["y"]].strip())
+        bucket[3].append(line_no)
+        n_rows += 1
+    if n_rows == 0:
+        raise _err(path, header_line, None, "empty telemetry file: no data rows after the "
+                                            "column row")
+    data = {}
+    for name, (ts, xs, ys, ln) in per.items():
+        if not ln:
+            raise _err(path, header_line, "sensor", f"sensor {name} is declared but has no rows")
+        t = _to_float(path, ts, ln, "t_s")
+        xy = np.stack([_to_float(path, xs, ln, "x"), _to_float(path, ys, ln, "y")], axis=1)
+        data[name] = (t, xy, ln)
+    return _finish(path, hdr, data, "line")
+
+
+def _read_npz(path: Path) -> TelemetryLoad:
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except FileNotFoundError:
+        raise _err(path, None, None, "file not found") from None
+    except (OSError, ValueError, EOFError) as exc:
+        raise _err(path, None, None, f"cannot read NPZ file: {exc}") from None
+    if not arrays:
+        raise _err(path, None, None, "empty telemetry file (no arrays)")
+    if str(arrays.get("format", "")) != MAGIC:
+        raise _err(path, None, "format", f"not an fgs-verify telemetry file (array 'format' "
+                                         f"must be {MAGIC!r})")
+    try:
+        h = json.loads(str(arrays["header_json"]))
+    except (KeyError, json.JSONDecodeError) as exc:
+        raise _err(path, None, "header_json", f"missing or invalid header: {exc}") from None
+    hdr = _Header(synthetic=h.get("synthetic"), pixel_scale=h.get("pixel_scale_arcsec_per_px"),
+                  metadata=dict(h.get("metadata", {})))
+    for decl in h.get("sensors", []):
+        name = str(decl.get("name"))
+        hdr.sensors[name] = _parse_sensor_decl(
+            path, 0, name, f"kind={decl.get('kind')}, unit={decl.get('unit')}")
+    if not hdr.sensors:
+        raise _err(path, None, "header_json", "no sensors declared")
+    data = {}
+    for name in hdr.sensors:
+        for key in (f"{name}.t_s", f"{name}.xy"):
+            if key not in arrays:
+                raise _err(path, None, key, f"missing array {key!r} for sensor {name}")
+        t = np.asarray(arrays[f"{name}.t_s"], dtype=float)
+        xy = np.asarray(arrays[f"{name}.xy"], dtype=float)
+        if t.ndim != 1 or xy.shape != (t.shape[0], 2):
+            raise _err(path, None, f"{name}.xy", f"shape {xy.shape} does not match "
+                                                 f"{name}.t_s {t.shape} (expected (K, 2))")
+        data[name] = (t, xy, list(range(t.shape[0])))
+    return _finish(path, hdr, data, "array row")
+
+
+def read_telemetry(path: str | Path) -> TelemetryLoad:
+    """Read a ``.csv`` or ``.npz`` telemetry file; see the module docstring for the format."""
+    p = Path(path)
+    if p.suffix.lower() == ".npz":
+        return _read_npz(p)
+    if p.suffix.lower() == ".csv":
+        return _read_csv(p)
+    raise _err(p, None, None, f"unknown telemetry file type {p.suffix!r}; use .csv or .npz")
+
+
+# ----------------------------------------------------------------------------- replay
+
+def replay_focal_plane_arcsec(telemetry: Telemetry, t_s: np.ndarray, *,
+                              delay_s: float = 0.0) -> np.ndarray:
+    """Star motion (FGS off) for the simulator, from the FSC record, at sim times t_s (N,).
+
+    The mean of all FSC cameras in sky arcsec, each linearly interpolated; time 0 of the sim
+    is the first FSC sample of the record; ``delay_s`` (s) shifts the record earlier to undo a
+    known FSC latency. The mean over the record is removed. Returns (N, 2) arcsec. Raises
+    :class:`TelemetryError` when t_s runs past the record.
+    """
+    cams = telemetry.fsc
+    if not cams:
+        raise TelemetryError("telemetry has no FSC sensor to replay as the disturbance")
+    t = np.asarray(t_s, dtype=float)
+    t0 = max(c.t_s[0] for c in cams) - delay_s
+    t_end = min(c.t_s[-1] for c in cams) - delay_s
+    need = t0 + t
+    if t.size and (need.min() < t0 - 1e-12 or need.max() > t_end + 1e-9):
+        raise TelemetryError(f"telemetry FSC record covers {t_end - t0:.3f} s but the "
+                             f"simulation needs t = {t.min():.3f} .. {t.max():.3f} s")
+    acc = np.zeros((t.size, 2))
+    for c in cams:
+        xy = telemetry.fsc_arcsec(c.name)
+        xy = xy - xy.mean(axis=0)
+        tc = c.t_s - delay_s
+        acc[:, 0] += np.interp(need, tc, xy[:, 0])
+        acc[:, 1] += np.interp(need, tc, xy[:, 1])
+    return acc / len(cams)

@@ -1,0 +1,40 @@
+"""Machine-readable outputs: ``results.json`` and ``traceability.csv``."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from typing import Any
+
+#: Columns of traceability.csv, in order.
+CSV_COLUMNS = ("requirement", "requirement_status", "criterion", "case", "verdict", "value",
+               "unit", "operator", "threshold", "margin", "margin_pct")
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def render_json(results: dict) -> str:
+    """Indented JSON (NaN/inf become null, keys in document order)."""
+    return json.dumps(_clean(results), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+def render_csv(results: dict) -> str:
+    """The trace matrix: one row per requirement criterion x case (uncovered: empty case)."""
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(CSV_COLUMNS)
+    for row in results["matrix"]:
+        writer.writerow(["" if row.get(k) is None else
+                         (repr(row[k]) if isinstance(row[k], float) else row[k])
+                         for k in CSV_COLUMNS])
+    return buf.getvalue()

@@ -1,0 +1,258 @@
+"""The report's view model: display-ready values built from the results document.
+
+Templates see only :class:`ReportView`; every string in it is plain text (the HTML
+template escapes it), numbers are already formatted, figures are ``data:`` URIs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from . import plots
+
+VERDICT_TEXT = {"pass": "PASS", "fail": "FAIL", "inconclusive": "INCONCLUSIVE",
+                "error": "ERROR", "not_run": "NOT RUN", None: "no case"}
+STATUS_TEXT = {"verified": "VERIFIED", "failed": "FAILED", "partial": "PARTIAL",
+               "not_verified": "NOT VERIFIED"}
+
+
+def fmt(value: float | None, digits: int = 4) -> str:
+    """A number with ``digits`` significant digits, or an em dash for None."""
+    if value is None:
+        return "—"
+    return f"{value:.{digits}g}"
+
+
+def fmt_signed(value: float | None, digits: int = 3) -> str:
+    """A signed number (``+1.23``) or an em dash."""
+    if value is None:
+        return "—"
+    return f"{value:+.{digits}g}"
+
+
+def _with_unit(value: float | None, unit: str | None) -> str:
+    return f"{fmt(value)} {unit or ''}".strip() if value is not None else "—"
+
+
+def _why(r: dict, cases: dict[str, dict]) -> list[str]:
+    """Why a requirement is not verified: its verdict-role cases that did not pass."""
+    out = []
+    for cr in r["criteria"]:
+        judged = [cases[cid] for cid in cr["cases"] if cid in cases
+                  and cases[cid].get("role", "verdict") == "verdict"]
+        if not judged:
+            out.append(f"{r['id']}#{cr['id']}: no verdict case")
+        for c in judged:
+            if c["verdict"] == "pass":
+                continue
+            if c["value"] is not None and c["threshold"] is not None:
+                out.append(f"{r['id']}#{cr['id']}: {c['id']} {VERDICT_TEXT[c['verdict']]} - "
+                           f"{c['metric']} = {_with_unit(c['value'], c['unit'])} "
+                           f"({c['statistic']}), required {c['operator']} "
+                           f"{c['threshold_text']}, margin {fmt_signed(c['margin_pct'])} %"
+                           + (f"; {c['reason']}" if c["reason"] else ""))
+            else:
+                out.append(f"{r['id']}#{cr['id']}: {c['id']} {VERDICT_TEXT[c['verdict']]} - "
+                           f"{c['reason']}")
+    return out
+
+
+def _conditions_text(conditions: dict) -> str:
+    return ", ".join(f"{k} = {v}" for k, v in conditions.items()) if conditions else ""
+
+
+@dataclass(frozen=True)
+class Figure:
+    caption: str
+    uri: str
+
+
+@dataclass(frozen=True)
+class MatrixRow:
+    requirement: str
+    requirement_status: str
+    criterion: str
+    case: str
+    role: str
+    verdict: str
+    value: str
+    threshold: str
+    margin: str
+    margin_pct: str
+
+
+@dataclass(frozen=True)
+class CaseView:
+    id: str
+    anchor: str
+    role: str
+    title: str
+    description: str
+    verdict: str
+    reason: str
+    value: str
+    checks: list[str]
+    scenario: list[str]
+    assumptions: list[str]
+    runs: str
+    figures: list[Figure]
+    file: str
+
+
+@dataclass(frozen=True)
+class CriterionView:
+    id: str
+    text: str
+    description: str
+    status: str
+    cases: str
+
+
+@dataclass(frozen=True)
+class RequirementView:
+    id: str
+    title: str
+    statement: str
+    rationale: str
+    source: str
+    parents: list[str]
+    method: str
+    spec_status: str
+    tags: str
+    status: str
+    notes: str
+    criteria: list[CriterionView]
+    cases: list[CaseView]
+    file: str
+
+
+@dataclass(frozen=True)
+class ReportView:
+    title: str
+    generated_at: str
+    git: str
+    version: str
+    options: str
+    stale: list[str]
+    requirement_counts: list[tuple[str, str, int]]
+    case_counts: list[tuple[str, str, int]]
+    headline: str
+    all_verified: bool
+    margin_figure: str | None
+    matrix: list[MatrixRow]
+    requirements: list[RequirementView]
+    scenarios: list[tuple[str, str, str, Figure | None]]
+    files: list[tuple[str, str]]
+    objectives: list[tuple[str, str, str]] = field(default_factory=list)
+    problems: list[tuple[str, str, list[str]]] = field(default_factory=list)
+
+
+def _case_view(c: dict, req_id: str, scen_figs: dict[str, Figure | None]) -> CaseView:
+    unit = c.get("unit") or ""
+    value = (f"{fmt(c['value'])} {unit} ({c['statistic']} over {len(c['runs'])} run(s))".replace(
+        "  ", " ")
+             if c.get("value") is not None else "—")
+    checks = []
+    for ch in c["checks"]:
+        mu = ch.get("margin_in_threshold_unit")
+        alt = f" = {fmt_signed(mu['value'])} {mu['unit']}" if mu and mu["unit"] != unit else ""
+        checks.append(f"{ch['requirement']}#{ch['criterion']}: {c['metric']} {ch['operator']} "
+                      f"{ch['threshold_text']} ({fmt(ch['threshold'])} {unit}) -> "
+                      f"{VERDICT_TEXT[ch['verdict']]}, margin {fmt_signed(ch['margin'])} "
+                      f"{unit}{alt} ({fmt_signed(ch['margin_pct'])} %)")
+    sc = c["scenario"]
+    scen = [f"model: {sc['model']} ({c.get('model_file') or '?'})"]
+    for key in ("controller", "sensors", "disturbance", "duration_s", "elevation_deg"):
+        if sc.get(key) is not None:
+            scen.append(f"{key}: {sc[key]}")
+    if c.get("seeds"):
+        scen.append(f"Monte Carlo: {len(c['seeds'])} seed(s) {c['seeds'][0]}..{c['seeds'][-1]}")
+    if c["window"].get("settle_s"):
+        scen.append(f"window: first {c['window']['settle_s']} s excluded (settling)")
+    if c.get("conditions"):
+        scen.append(f"conditions: {_conditions_text(c['conditions'])}")
+    statuses = [r["status"] for r in c["runs"]]
+    runs = f"{len(statuses)} run(s): " + ", ".join(
+        f"{statuses.count(s)} {s}" for s in ("ok", "not_run", "inconclusive", "error")
+        if statuses.count(s))
+    figs = []
+    for maker, caption in ((plots.runs_chart, "Per-run values"),
+                           (plots.elevation_chart, "Elevation sweep")):
+        uri = maker(c)
+        if uri:
+            figs.append(Figure(caption, uri))
+    for sid in c.get("scenario_ids", [])[:1]:
+        if scen_figs.get(sid):
+            figs.append(scen_figs[sid])
+    return CaseView(id=c["id"], anchor=f"{req_id}--{c['id']}", role=c.get("role", "verdict"),
+                    title=c["title"],
+                    description=c.get("description", ""), verdict=c["verdict"],
+                    reason=c.get("reason", ""), value=value, checks=checks, scenario=scen,
+                    assumptions=list(c.get("assumptions", [])), runs=runs, figures=figs,
+                    file=c.get("file", ""))
+
+
+def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
+    """Build the view model of ``results`` (a results document)."""
+    prov = results.get("provenance", {})
+    git = prov.get("git", {})
+    cases = {c["id"]: c for c in results["cases"]}
+    scen_figs: dict[str, Figure | None] = {}
+    scen_rows = []
+    for s in results.get("scenarios", []):
+        uri = plots.series_chart(s)
+        fig = Figure(f"Evidence: {s['id']} time series (first run)", uri) if uri else None
+        scen_figs[s["id"]] = fig
+        scen_rows.append((s["id"], s["label"], f"{s['simulations']} simulation(s), "
+                                                f"status {s['status']}", fig))
+    objectives = {o["id"]: o for o in results.get("objectives", [])}
+    reqs = []
+    for r in results["requirements"]:
+        crits = [CriterionView(cr["id"], f"{cr['metric']} {cr['operator']} {cr['threshold']}"
+                               + (f" ({_conditions_text(cr['conditions'])})"
+                                  if cr["conditions"] else ""),
+                               cr.get("description", ""), cr["status"],
+                               ", ".join(cr["cases"]) or "no case") for cr in r["criteria"]]
+        parents = [f"{p}: {objectives[p]['title']}" if p in objectives else p
+                   for p in r["parents"]]
+        reqs.append(RequirementView(
+            id=r["id"], title=r["title"], statement=r["statement"], rationale=r["rationale"],
+            source=r.get("source", ""), parents=parents, method=r["method"],
+            spec_status=r["spec_status"], tags=", ".join(r["tags"]), status=r["status"],
+            notes=r.get("notes", ""), criteria=crits,
+            cases=[_case_view(cases[cid], r["id"], scen_figs) for cid in r["cases"]
+                   if cid in cases],
+            file=r.get("file", "")))
+    matrix = [MatrixRow(m["requirement"], m["requirement_status"], m["criterion"],
+                        m["case"] or "—", m.get("role") or "", m["verdict"] or "none",
+                        _with_unit(m["value"], m["unit"]),
+                        f"{m['operator']} {m['threshold']}", fmt_signed(m["margin"]),
+                        fmt_signed(m["margin_pct"])) for m in results["matrix"]]
+    summ = results["summary"]
+    rc, cc = summ["requirements"], summ["cases"]
+    n_req = sum(rc.values())
+    headline = (f"{rc.get('verified', 0)} of {n_req} requirement(s) verified, "
+                f"{rc.get('failed', 0)} failed, {rc.get('partial', 0)} partial, "
+                f"{rc.get('not_verified', 0)} not verified; "
+                f"{summ.get('simulations', 0)} simulation(s) in "
+                f"{summ.get('scenarios', 0)} scenario(s)")
+    opts = prov.get("options", {})
+    return ReportView(
+        title="GigaBIT FGS verification report",
+        generated_at=results.get("generated_at", ""),
+        git=f"{git.get('commit', 'unknown')}" + (" (uncommitted changes)" if git.get("dirty")
+                                                 else ""),
+        version=str(prov.get("package_version", "")),
+        options=", ".join(f"{k} = {v}" for k, v in opts.items()) or "defaults",
+        stale=list(stale or []),
+        requirement_counts=[(s, STATUS_TEXT[s], rc.get(s, 0)) for s in STATUS_TEXT],
+        case_counts=[(v, VERDICT_TEXT[v], cc.get(v, 0)) for v in
+                     ("pass", "fail", "inconclusive", "error", "not_run")],
+        headline=headline, all_verified=n_req > 0 and rc.get("verified", 0) == n_req,
+        margin_figure=plots.margin_chart(results["cases"]), matrix=matrix,
+        requirements=reqs, scenarios=scen_rows,
+        files=[(p, sha[:12]) for p, sha in prov.get("files", {}).items()],
+        objectives=[(o["id"], o["title"], o.get("statement", "")) for o in
+                    results.get("objectives", [])],
+        problems=[(r["id"], r["status"], _why(r, cases)) for r in results["requirements"]
+                  if r["status"] != "verified"])

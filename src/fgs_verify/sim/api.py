@@ -1,0 +1,252 @@
+"""Public simulation API: a model file + scenario settings -> :class:`SimResult`.
+
+::
+
+    simulate_scenario(model, controller="lqr", sensors="fsc+gyro", duration_s=310, seed=1)
+    simulate_batch(model, seeds=[1, 2, ...], jobs=2, controller=..., ...)
+
+The run length is ``duration_s``; metrics cover the exposure window
+``[settle_s, duration_s]`` (``settle_s`` defaults to the model's ``control.settle_s``).
+Everything deterministic (plant, controller, estimator) is built once by
+:func:`prepare_scenario`; each seed then only draws its random inputs and runs the kernel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..control import CONTROLLERS, DiscreteController, build_controller
+from ..errors import BuildError, SimulationError
+from ..estimation import EstimatorDesign, design_estimator
+from ..estimation.design import bias_walk_equivalent
+from ..plant.fsm import DiscreteFsm, build_fsm
+from ..seeds import random_streams
+from ..spec import LoadedModel, ModelSpec
+from ..units import MAS_PER_ARCSEC, rad_to_mrad
+from .inputs import Disturbance, draw_sensor_inputs
+from .kernel import SENSOR_MODES
+from .loop import run_loop
+from .result import Signal, SimResult
+
+
+@dataclass(frozen=True)
+class ScenarioPlan:
+    """Everything about a scenario that does not depend on the seed."""
+
+    spec: ModelSpec
+    controller: DiscreteController
+    estimator: EstimatorDesign | None
+    dfsm: DiscreteFsm
+    jacobian_arcsec_per_rad: tuple[float, float]
+    sensors: str
+    duration_s: float
+    settle_s: float
+    elevation_deg: float | None
+    disturbance: str
+    warnings: tuple[str, ...]
+
+    @property
+    def base_rate_hz(self) -> int:
+        return self.spec.control.base_rate_hz
+
+    @property
+    def n_ticks(self) -> int:
+        """Ticks k = 0..N-1 with N = round(duration_s * base_rate) + 1."""
+        return int(round(self.duration_s * self.base_rate_hz)) + 1
+
+    @property
+    def window_start_tick(self) -> int:
+        return int(np.ceil(self.settle_s * self.base_rate_hz - 1e-9))
+
+
+def _spec_of(model: LoadedModel | ModelSpec) -> ModelSpec:
+    spec = model.spec if isinstance(model, LoadedModel) else model
+    missing = [s for s in ("control", "sensors", "disturbance") if getattr(spec, s) is None]
+    if missing:
+        raise BuildError(f"model {spec.name!r} has no {', '.join(missing)} section(s); "
+                         "the simulator needs control, sensors and disturbance")
+    return spec
+
+
+def prepare_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors: str,
+                     duration_s: float, elevation_deg: float | None = None,
+                     disturbance: str = "synthetic", settle_s: float | None = None,
+                     use_cache: bool = True) -> ScenarioPlan:
+    """Build plant, controller and estimator for a scenario (see :func:`simulate_scenario`)."""
+    from ..optics.los import build_los_model
+
+    spec = _spec_of(model)
+    if controller not in CONTROLLERS:
+        raise BuildError(f"unknown controller {controller!r}; choose one of "
+                         f"{', '.join(CONTROLLERS)}")
+    if sensors not in SENSOR_MODES:
+        raise BuildError(f"unknown sensor mode {sensors!r}; choose one of "
+                         f"{', '.join(SENSOR_MODES)}")
+    if not (np.isfinite(duration_s) and duration_s > 0):
+        raise BuildError(f"duration_s must be > 0, got {duration_s!r}")
+    ctl = spec.control
+    settle = ctl.settle_s if settle_s is None else float(settle_s)
+    if not 0.0 <= settle < duration_s:
+        raise BuildError(f"settle_s = {settle} s must lie in [0, duration_s = {duration_s} s)")
+    jac = np.diag(build_los_model(spec.los).jacobian_arcsec_per_rad())
+    jtuple = (float(jac[0]), float(jac[1]))
+    fsm = build_fsm(spec.fsm, jtuple)
+    ctrl = build_controller(controller, ctl, fsm, jtuple, use_cache=use_cache)
+    est = None
+    if sensors == "fsc+gyro":
+        g, f = spec.sensors.gyro, spec.sensors.fsc
+        est = design_estimator(
+            ctl.estimator, arw_arcsec_per_sqrt_s=g.arw_arcsec_per_sqrt_s,
+            bias_walk_arcsec_per_s_per_sqrt_s=bias_walk_equivalent(
+                g.bias_instability_arcsec_per_s, g.bias_correlation_time_s,
+                g.rate_random_walk_arcsec_per_s_per_sqrt_s),
+            centroid_sigmas_arcsec=tuple(c.centroid_noise_arcsec for c in f.cameras),
+            quantum_arcsec=f.quantum_arcsec)
+    warnings = tuple(ctrl.notes)
+    if sensors == "ideal":
+        warnings += ("sensors 'ideal': the controller sees the true centroid at the control "
+                     "rate (the paper's MIL); no FSC latency, noise or quantisation",)
+    if elevation_deg is not None and disturbance != "synthetic":
+        warnings += ("elevation_deg is ignored for replayed telemetry",)
+    return ScenarioPlan(spec, ctrl, est, fsm.discretize(1.0 / ctl.base_rate_hz), jtuple,
+                        sensors, float(duration_s), settle,
+                        None if disturbance != "synthetic" else elevation_deg, disturbance,
+                        warnings)
+
+
+def draw_disturbance(plan: ScenarioPlan, seed: int) -> Disturbance:
+    """The disturbance of one run: synthetic (stream ``jitter``) or replayed telemetry."""
+    n, rate = plan.n_ticks, plan.base_rate_hz
+    if plan.disturbance == "synthetic":
+        from ..disturbance import generate_jitter
+
+        jit = generate_jitter(plan.spec.disturbance, duration_s=plan.duration_s,
+                              rate_hz=float(rate), elevation_deg=plan.elevation_deg,
+                              rng=random_streams(seed)["jitter"])
+        if jit.focal_plane_arcsec.shape[0] != n:
+            raise SimulationError(f"jitter has {jit.focal_plane_arcsec.shape[0]} samples, "
+                                  f"expected {n}")
+        return Disturbance(jit.focal_plane_arcsec, jit.field_rotation_arcsec,
+                           jit.elevation_deg, "synthetic")
+    path = Path(plan.disturbance)
+    try:
+        from ..disturbance.telemetry import read_telemetry, replay_focal_plane_arcsec
+    except ImportError as exc:
+        raise BuildError(f"{path}: telemetry replay is not available in this build "
+                         f"({exc})") from None
+    load = read_telemetry(path)
+    d = replay_focal_plane_arcsec(load.telemetry, np.arange(n) / rate)
+    return Disturbance(np.ascontiguousarray(d, dtype=float), None, None, str(path))
+
+
+def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
+             record_estimator: bool = False) -> SimResult:
+    """One seed of a prepared scenario."""
+    streams = random_streams(seed)
+    dist = draw_disturbance(plan, seed)
+    d = dist.focal_plane_arcsec
+    inputs = None
+    if plan.sensors != "ideal":
+        inputs = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
+                                    streams=streams, with_gyro=plan.sensors == "fsc+gyro")
+    k0 = plan.window_start_tick
+    out = run_loop(plan.dfsm, plan.controller, d, sensors=plan.sensors,
+                   ticks_per_control=plan.spec.control.ticks_per_control, inputs=inputs,
+                   estimator=plan.estimator, record_estimator=record_estimator,
+                   store=store_signals, window_start_tick=k0)
+    win = out.window
+    metrics: dict[str, float] = {}
+    for i, ax in enumerate("xy"):
+        metrics[f"residual_std_mas_{ax}"] = float(win.std_arcsec[i] * MAS_PER_ARCSEC)
+        metrics[f"residual_rms_mas_{ax}"] = float(win.rms_arcsec[i] * MAS_PER_ARCSEC)
+        metrics[f"residual_p2v_mas_{ax}"] = float(win.p2v_arcsec[i] * MAS_PER_ARCSEC)
+        metrics[f"residual_mean_mas_{ax}"] = float(win.mean_arcsec[i] * MAS_PER_ARCSEC)
+        metrics[f"input_std_mas_{ax}"] = float(win.input_std_arcsec[i] * MAS_PER_ARCSEC)
+        metrics[f"input_rms_mas_{ax}"] = float(win.input_rms_arcsec[i] * MAS_PER_ARCSEC)
+        metrics[f"max_command_mrad_{ax}"] = float(rad_to_mrad(win.max_abs_command_rad[i]))
+    metrics["saturated_fraction"] = out.saturated_updates / max(out.controller_updates, 1)
+    metrics["exposure_window_s"] = win.n_ticks / plan.base_rate_hz
+    metrics["field_rotation_std_arcsec"] = (
+        float(np.std(dist.field_rotation_arcsec[k0:])) if dist.field_rotation_arcsec is not None
+        else float("nan"))
+    metrics["fsc_frames_used"] = float(out.frames_used)
+    signals: dict[str, Signal] = {}
+    frames: dict[str, Signal] = {}
+    time_s = np.zeros(0)
+    if store_signals:
+        time_s = np.arange(plan.n_ticks) / plan.base_rate_hz
+        signals = {
+            "residual_arcsec": Signal(out.residual_arcsec, "arcsec",
+                                      "residual centroid on the focal plane, FGS on"),
+            "input_arcsec": Signal(np.asarray(d), "arcsec", "input jitter, FGS off"),
+            "command_mrad": Signal(rad_to_mrad(out.command_rad), "mrad",
+                                   "saturated FSM command (theta, phi)"),
+            "estimate_arcsec": Signal(out.estimate_arcsec, "arcsec",
+                                      "centroid error the controller used"),
+        }
+        if inputs is not None and inputs.frame_delivery.size:
+            frames = {"delivery_s": Signal(inputs.frame_delivery / plan.base_rate_hz, "s"),
+                      "centroid_arcsec": Signal(out.frames_arcsec, "arcsec",
+                                                "FSC centroid as delivered (camera mean)")}
+    if record_estimator and out.estimator_trace.size:
+        frames["estimator_trace"] = Signal(out.estimator_trace, "arcsec, arcsec/s, variances",
+                                           "[d, b, P_dd, P_db, P_bb] per gyro sample")
+        frames["gyro_time_s"] = Signal(inputs.gyro_time_s, "s")
+        frames["gyro_bias_arcsec_per_s"] = Signal(inputs.gyro_bias_arcsec_per_s, "arcsec/s")
+    return SimResult(model=plan.spec.name, controller=plan.controller.name,
+                     sensors=plan.sensors, seed=int(seed), duration_s=plan.duration_s,
+                     settle_s=plan.settle_s, elevation_deg=dist.elevation_deg,
+                     disturbance=dist.source, base_rate_hz=plan.base_rate_hz,
+                     controller_rate_hz=plan.spec.control.controller_rate_hz,
+                     metrics=metrics, time_s=time_s, signals=signals, frames=frames,
+                     warnings=plan.warnings)
+
+
+def simulate_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors: str,
+                      duration_s: float, seed: int, elevation_deg: float | None = None,
+                      disturbance: str = "synthetic", settle_s: float | None = None,
+                      store_signals: bool = True) -> SimResult:
+    """Run one closed-loop scenario.
+
+    ``controller``: "p" | "pid" | "lqr"; ``sensors``: "ideal" | "fsc" | "fsc+gyro";
+    ``duration_s``: run length, s; ``seed``: non-negative int (all randomness derives from
+    it); ``elevation_deg``: None = the model's default; ``disturbance``: "synthetic" or a
+    telemetry file path; ``settle_s``: transient excluded from the metrics (None: model's).
+    ``store_signals=False`` skips the per-tick signals (metrics are identical).
+    """
+    plan = prepare_scenario(model, controller=controller, sensors=sensors,
+                            duration_s=duration_s, elevation_deg=elevation_deg,
+                            disturbance=disturbance, settle_s=settle_s)
+    return run_plan(plan, seed, store_signals=store_signals)
+
+
+def _run_seed(args: tuple[ScenarioPlan, int, bool]) -> SimResult:
+    plan, seed, store = args
+    return run_plan(plan, seed, store_signals=store)
+
+
+def simulate_batch(model: LoadedModel | ModelSpec, *, seeds: list[int], jobs: int = 1,
+                   store_signals: bool = False, **same_kwargs) -> list[SimResult]:
+    """Run the same scenario for every seed, in ``seeds`` order, on ``jobs`` processes.
+
+    Each seed's randomness comes only from the seed, so the results are bit-identical
+    whatever ``jobs`` is. Signals are not stored by default (Monte Carlo needs metrics).
+    """
+    if jobs < 1:
+        raise BuildError(f"jobs must be >= 1, got {jobs}")
+    for s in seeds:
+        if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or s < 0:
+            raise BuildError(f"seeds must be non-negative integers, got {s!r}")
+    plan = prepare_scenario(model, **same_kwargs)
+    work = [(plan, int(s), store_signals) for s in seeds]
+    if jobs == 1 or len(seeds) < 2:
+        return [_run_seed(w) for w in work]
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    ctx = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=min(jobs, len(seeds)), mp_context=ctx) as pool:
+        return list(pool.map(_run_seed, work, chunksize=max(1, len(work) // (4 * jobs))))

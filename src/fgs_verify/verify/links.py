@@ -1,0 +1,178 @@
+"""Cross-checks of one verification case against requirements, metrics, units and models."""
+
+from __future__ import annotations
+
+import difflib
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from .. import units
+from ..errors import Issue, SpecError
+from ..spec.loader import load_model, resolve_model_path
+from ..spec.validation import _describe
+from ..spec.yaml_source import YamlDocument
+from .metrics import Metric, MetricRegistry
+from .schema import CaseSpec, split_link
+
+
+def threshold_in_unit(text: str, unit: str) -> float:
+    """``"0.03 arcsec"`` in ``unit`` (``"mas"`` -> 30.0); ``ValueError`` if it does not fit."""
+    q = units.parse_quantity(text)
+    try:
+        return units.convert(q, unit)
+    except ValueError:
+        target = unit or "dimensionless"
+        raise ValueError(f"threshold {text!r} ({q.unit.physical_type}) does not convert to "
+                         f"the metric's unit {target!r}") from None
+
+
+def _resolve_links(spec: CaseSpec, doc: YamlDocument, reqs, metric: Metric | None,
+                   issues: list[Issue]) -> list[tuple[Any, Any, int]]:
+    """(requirement, criterion, link index) for every valid link."""
+    out = []
+    for i, link in enumerate(spec.verifies):
+        rid, cid = split_link(link)
+        req = reqs.get(rid)
+        if req is None:
+            close = difflib.get_close_matches(rid, sorted(reqs), n=3, cutoff=0.6)
+            hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
+            issues.append(doc.issue(("verifies", i), f"link to unknown requirement {rid!r}{hint}"))
+            continue
+        crits = req.spec.criteria
+        names = ", ".join(f"{rid}#{c.id}" for c in crits)
+        if cid is not None:
+            match = [c for c in crits if c.id == cid]
+            if not match:
+                issues.append(doc.issue(("verifies", i), f"requirement {rid} has no criterion "
+                                                         f"{cid!r}; its criteria: {names}"))
+                continue
+        else:
+            match = ([c for c in crits if c.metric == spec.metric] if len(crits) > 1 else
+                     list(crits))
+            if len(match) != 1:
+                issues.append(doc.issue(("verifies", i),
+                                        f"requirement {rid} has {len(crits)} criteria; name one "
+                                        f"as REQ#criterion: {names}"))
+                continue
+        crit = match[0]
+        if crit.metric != spec.metric:
+            issues.append(doc.issue(("metric",), f"case metric {spec.metric!r} differs from "
+                                                  f"the metric {crit.metric!r} of {rid}#{crit.id}"))
+            continue
+        out.append((req, crit, i))
+    return out
+
+
+def _check_criterion(req, ci: int, crit, metric: Metric, issues: list[Issue]) -> float | None:
+    try:
+        return threshold_in_unit(crit.threshold, metric.unit)
+    except ValueError as exc:
+        issues.append(req.document.issue(("criteria", ci, "threshold"), str(exc)))
+        return None
+
+
+def _merge_conditions(spec: CaseSpec, doc: YamlDocument, linked, metric: Metric,
+                      issues: list[Issue]):
+    merged: dict[str, Any] = {}
+    origin: dict[str, tuple[YamlDocument, tuple]] = {}
+    for req, crit, _ in linked:
+        ci = req.spec.criteria.index(crit)
+        for key, value in crit.conditions.items():
+            if key in merged and merged[key] != value:
+                issues.append(doc.issue(("verifies",), f"linked criteria disagree on condition "
+                                                       f"{key!r} ({merged[key]!r} vs {value!r}); "
+                                                       "split the case"))
+                return None
+            merged[key] = value
+            origin[key] = (req.document, ("criteria", ci, "conditions", key))
+    for key, value in spec.conditions.items():
+        if key in merged and merged[key] != value:
+            issues.append(doc.issue(("conditions", key),
+                                    f"condition {key!r} = {value!r} contradicts the linked "
+                                    f"criterion's {merged[key]!r}"))
+            return None
+        merged[key] = value
+        origin[key] = (doc, ("conditions", key))
+    try:
+        return metric.conditions.model_validate(merged)
+    except ValidationError as exc:
+        for err in exc.errors(include_url=False):
+            loc = tuple(err["loc"])
+            src_doc, prefix = origin.get(loc[0], (doc, ("conditions",))) if loc else (
+                doc, ("conditions",))
+            rest = loc[1:] if loc and loc[0] in origin else loc
+            msg = _describe({**err, "loc": ("conditions",) + tuple(loc)})
+            allowed = ", ".join(metric.conditions.model_fields) or "none"
+            issues.append(src_doc.issue(prefix + tuple(rest),
+                                        f"{msg} (conditions of metric {metric.name}: "
+                                        f"{allowed})"))
+        return None
+
+
+def _check_scenario(spec: CaseSpec, doc: YamlDocument, needs_sim: bool,
+                    issues: list[Issue]) -> None:
+    sc = spec.scenario
+    if needs_sim:
+        for name in ("controller", "sensors", "duration_s"):
+            if getattr(sc, name) is None:
+                issues.append(doc.issue(("scenario",), f"metric {spec.metric} needs a "
+                                                       f"simulation: scenario.{name} is missing"))
+        if sc.duration_s is not None and spec.window.settle_s >= sc.duration_s:
+            issues.append(doc.issue(("window", "settle_s"),
+                                    f"window.settle_s = {spec.window.settle_s:g} s leaves no "
+                                    f"window in scenario.duration_s = {sc.duration_s:g} s"))
+    n_runs = (sc.monte_carlo.runs if needs_sim else 1) * len(sc.elevations_deg)
+    if spec.statistic == "value" and n_runs > 1:
+        issues.append(doc.issue(("statistic",), f"statistic 'value' needs exactly one run, "
+                                                f"but the case has {n_runs} (seeds x "
+                                                "elevations); use mean, median, p95, max or min"))
+
+
+def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list[Issue],
+                     models: dict, model_hashes: dict) -> str | None:
+    from .project import sha256_file
+    try:
+        path = resolve_model_path(spec.scenario.model, root)
+    except SpecError as exc:
+        issues.append(doc.issue(("scenario", "model"), exc.issues[0].message))
+        return None
+    key = str(path)
+    if key not in models and key not in model_hashes:
+        try:
+            models[key] = load_model(path, root)
+        except SpecError as exc:
+            issues.extend(exc.issues)
+        model_hashes[key] = sha256_file(path)
+    return key if key in models else None
+
+
+def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: MetricRegistry,
+                 issues: list[Issue], models: dict, model_hashes: dict) -> dict[str, Any]:
+    """Check ``spec`` against everything else; return the LoadedCase fields it resolves."""
+    from .project import ResolvedLink
+    model_path = _load_case_model(root, spec, doc, issues, models, model_hashes)
+    if spec.metric not in registry:
+        issues.append(doc.issue(("metric",), registry.unknown_message(spec.metric)))
+        return {"model_path": model_path}
+    metric = registry[spec.metric]
+    linked = _resolve_links(spec, doc, reqs, metric, issues)
+    links = []
+    for req, crit, _ in linked:
+        value = _check_criterion(req, req.spec.criteria.index(crit), crit, metric, issues)
+        if value is not None:
+            links.append(ResolvedLink(req.spec.id, crit.id, crit.operator, value,
+                                      crit.threshold))
+    conditions = _merge_conditions(spec, doc, linked, metric, issues)
+    if conditions is not None:
+        _check_scenario(spec, doc, metric.needs_simulation(conditions), issues)
+    uncertainty = 0.0
+    if spec.uncertainty is not None:
+        try:
+            uncertainty = abs(threshold_in_unit(spec.uncertainty, metric.unit))
+        except ValueError as exc:
+            issues.append(doc.issue(("uncertainty",), str(exc).replace("threshold",
+                                                                        "uncertainty")))
+    return {"links": tuple(links), "conditions": conditions, "model_path": model_path,
+            "uncertainty": uncertainty}

@@ -1,0 +1,178 @@
+"""The results document (``results.json``): cases, requirement roll-up, trace matrix,
+scenarios with evidence, provenance. Every renderer reads only this document.
+
+Top-level keys: ``schema``, ``schema_version``, ``generated_at`` (the only timestamp),
+``provenance``, ``summary``, ``objectives``, ``requirements``, ``cases``, ``scenarios``,
+``matrix``. Values of a case are in the metric's ``unit``; ``checks[].margin_in_threshold_unit``
+repeats the margin in the unit the requirement wrote its threshold in.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .. import units
+from .provenance import relative_path, stamp, utc_timestamp
+from .project import Project
+from .runner import CaseOutcome, ScenarioKey
+from .verdicts import STATUSES, VERDICTS, criterion_status, requirement_status
+
+SCHEMA = "fgs-verify/results"
+SCHEMA_VERSION = 1
+
+
+def _threshold_unit_margin(check, unit: str) -> dict | None:
+    """The margin expressed in the unit the requirement wrote its threshold in."""
+    if check.margin is None:
+        return None
+    target = str(units.parse_quantity(check.threshold_text).unit)
+    m = units.parse_quantity(f"{check.margin!r} {unit}" if unit else check.margin)
+    try:
+        return {"value": units.convert(m, target), "unit": target}
+    except ValueError:
+        return None
+
+
+def _scenario_ids(scenarios: dict[ScenarioKey, dict]) -> dict[ScenarioKey, str]:
+    return {k: f"S{i + 1:02d}" for i, k in enumerate(scenarios)}
+
+
+def _case_record(o: CaseOutcome, project: Project, sids: dict) -> dict:
+    spec, root = o.case.spec, project.root
+    binding = min(o.checks, key=lambda c: (c.margin_pct if c.margin_pct is not None
+                                           else c.margin)) if o.checks else None
+    sc = spec.scenario
+    return {
+        "id": spec.id, "title": spec.title, "description": spec.description,
+        "verifies": list(o.case.requirement_ids), "links": list(spec.verifies),
+        "metric": spec.metric, "unit": o.unit, "statistic": spec.statistic,
+        "conditions": o.case.conditions.model_dump(mode="json") if o.case.conditions else {},
+        "value": o.value, "verdict": o.verdict, "reason": o.reason,
+        "threshold": binding.threshold if binding else None,
+        "threshold_text": binding.threshold_text if binding else None,
+        "operator": binding.operator if binding else None,
+        "margin": binding.margin if binding else None,
+        "margin_pct": binding.margin_pct if binding else None,
+        "uncertainty": o.case.uncertainty, "role": spec.role,
+        "checks": [{"requirement": c.requirement_id, "criterion": c.criterion_id,
+                    "operator": c.operator, "threshold": c.threshold,
+                    "threshold_text": c.threshold_text, "verdict": c.verdict,
+                    "margin": c.margin, "margin_pct": c.margin_pct,
+                    "margin_in_threshold_unit": _threshold_unit_margin(c, o.unit)}
+                   for c in o.checks],
+        "runs": [{"seed": r.seed, "elevation_deg": r.elevation_deg, "value": r.value,
+                  "status": r.status, "reason": r.reason} for r in o.runs],
+        "seeds": sorted({r.seed for r in o.runs if r.seed is not None}),
+        "scenario": sc.model_dump(mode="json"), "window": spec.window.model_dump(mode="json"),
+        "scenario_ids": [sids[k] for k in o.scenario_keys if k in sids],
+        "assumptions": list(spec.assumptions), "tags": list(spec.tags),
+        "file": relative_path(o.case.path, root), "sha256": o.case.sha256,
+        "model_file": relative_path(o.case.model_path, root) if o.case.model_path else None,
+        "model_sha256": project.model_hashes.get(o.case.model_path),
+    }
+
+
+def _requirement_record(rid: str, project: Project, cases: dict[str, dict]) -> dict:
+    r = project.requirements[rid]
+    crits, statuses = [], []
+    for crit in r.spec.criteria:
+        linked = [c for c in cases.values()
+                  if any(link.requirement_id == rid and link.criterion_id == crit.id
+                         for link in project.cases[c["id"]].links)]
+        verdicts = [_verdict_for(c, rid, crit.id) for c in linked if c["role"] == "verdict"]
+        status = criterion_status(verdicts)
+        statuses.append(status)
+        crits.append({"id": crit.id, "description": crit.description, "metric": crit.metric,
+                      "operator": crit.operator, "threshold": crit.threshold,
+                      "conditions": crit.conditions, "status": status,
+                      "cases": [c["id"] for c in linked]})
+    return {
+        "id": rid, "title": r.spec.title, "statement": r.spec.statement,
+        "rationale": r.spec.rationale, "source": r.spec.source, "parents": r.spec.parents,
+        "method": r.spec.method, "spec_status": r.spec.status, "tags": r.spec.tags,
+        "notes": r.spec.notes, "status": requirement_status(statuses), "criteria": crits,
+        "cases": sorted({cid for c in crits for cid in c["cases"]}),
+        "file": relative_path(r.path, project.root), "sha256": r.sha256,
+    }
+
+
+def _verdict_for(case: dict, rid: str, cid: str) -> str:
+    """A case's verdict for one criterion: its check's verdict, or the case verdict when it
+    has no checks (not_run / error / inconclusive before any comparison)."""
+    for ch in case["checks"]:
+        if ch["requirement"] == rid and ch["criterion"] == cid:
+            return "inconclusive" if case["verdict"] == "inconclusive" and ch["verdict"] in (
+                "pass", "fail") else ch["verdict"]
+    return case["verdict"]
+
+
+def _matrix(requirements: list[dict], cases: dict[str, dict]) -> list[dict]:
+    rows = []
+    for r in requirements:
+        for crit in r["criteria"]:
+            if not crit["cases"]:
+                rows.append({"requirement": r["id"], "requirement_status": r["status"],
+                             "criterion": crit["id"], "case": None, "role": None,
+                             "verdict": None,
+                             "value": None, "unit": None, "operator": crit["operator"],
+                             "threshold": crit["threshold"], "margin": None,
+                             "margin_pct": None})
+            for cid in crit["cases"]:
+                c = cases[cid]
+                ch = next((x for x in c["checks"] if x["requirement"] == r["id"]
+                           and x["criterion"] == crit["id"]), None)
+                rows.append({"requirement": r["id"], "requirement_status": r["status"],
+                             "criterion": crit["id"], "case": cid, "role": c["role"],
+                             "verdict": _verdict_for(c, r["id"], crit["id"]),
+                             "value": c["value"], "unit": c["unit"],
+                             "operator": crit["operator"], "threshold": crit["threshold"],
+                             "margin": ch["margin"] if ch else None,
+                             "margin_pct": ch["margin_pct"] if ch else None})
+    return rows
+
+
+def exit_code_for(document: dict) -> int:
+    """0 when every requirement in the run is verified, else 1."""
+    reqs = document.get("requirements", [])
+    return 0 if reqs and all(r["status"] == "verified" for r in reqs) else 1
+
+
+def build_results(project: Project, outcomes: Sequence[CaseOutcome],
+                  scenarios: dict[ScenarioKey, dict], *, requirement_ids: Sequence[str],
+                  options: dict) -> dict:
+    """Assemble the results document (deterministic apart from ``generated_at``)."""
+    sids = _scenario_ids(scenarios)
+    cases = {o.case.spec.id: _case_record(o, project, sids) for o in outcomes}
+    requirements = [_requirement_record(rid, project, cases) for rid in sorted(requirement_ids)]
+    root = project.root
+    files: dict[str, str] = {}
+    for r in project.requirements.values():
+        files[relative_path(r.path, root)] = r.sha256
+    for o in project.objectives.values():
+        files[relative_path(o.document.path, root)] = o.sha256
+    for c in project.cases.values():
+        files[relative_path(c.path, root)] = c.sha256
+    for path, sha in project.model_hashes.items():
+        files[relative_path(path, root)] = sha
+    doc = {
+        "schema": SCHEMA, "schema_version": SCHEMA_VERSION, "generated_at": utc_timestamp(),
+        "provenance": stamp(root, files, options),
+        "summary": {
+            "requirements": {s: sum(r["status"] == s for r in requirements) for s in STATUSES},
+            "cases": {v: sum(c["verdict"] == v for c in cases.values()) for v in VERDICTS},
+            "simulations": sum(s["simulations"] for s in scenarios.values()),
+            "scenarios": len(scenarios),
+        },
+        "objectives": [{"id": o.id, "title": o.title, "statement": o.statement,
+                        "parents": list(o.parents)} for _, o in sorted(project.objectives.items())],
+        "requirements": requirements,
+        "cases": [cases[k] for k in sorted(cases)],
+        "scenarios": [{"id": sids[k], "label": k.label(), "model_file": relative_path(
+            k.model_path, root), "controller": k.controller, "sensors": k.sensors,
+            "disturbance": k.disturbance, "duration_s": k.duration_s, "settle_s": k.settle_s,
+            "elevation_deg": k.elevation_deg, **v} for k, v in scenarios.items()],
+        "matrix": _matrix(requirements, cases),
+    }
+    doc["summary"]["exit_code"] = exit_code_for(doc)
+    return doc
+

@@ -1,0 +1,71 @@
+"""Top-level verification entry points used by the CLI (run, trace, selection)."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Callable, Sequence
+
+from ..errors import Issue, SpecError
+from .metrics import MetricRegistry
+from .project import Project
+from .results import build_results
+from .runner import run_cases, select_cases
+
+
+def select_ids(project: Project, only: Sequence[str] | None) -> tuple[list[str], list[str]]:
+    """(requirement ids, case ids) selected by ``--only`` (requirement or case ids).
+
+    Raises :class:`SpecError` for an id that is neither, naming close matches.
+    """
+    if not only:
+        return sorted(project.requirements), sorted(project.cases)
+    known = set(project.requirements) | set(project.cases)
+    bad = []
+    for ident in only:
+        if ident not in known:
+            close = difflib.get_close_matches(ident, sorted(known), n=3, cutoff=0.6)
+            hint = f"; did you mean {', '.join(close)}?" if close else ""
+            bad.append(Issue("--only", 1, 1, f"unknown requirement or case id {ident!r}{hint}"))
+    if bad:
+        raise SpecError(bad)
+    cases = [c.spec.id for c in select_cases(project, only)]
+    reqs = {i for i in only if i in project.requirements}
+    for cid in cases:
+        reqs.update(project.cases[cid].requirement_ids)
+    return sorted(reqs), cases
+
+
+def run_verification(project: Project, registry: MetricRegistry | None = None, *,
+                     only: Sequence[str] | None = None, jobs: int = 1,
+                     max_runs: int | None = None, progress: bool = False,
+                     simulator: Callable | None = None) -> dict:
+    """Run the selected cases of a valid ``project``; return the results document.
+
+    ``max_runs`` caps the Monte Carlo seeds per case (a quick smoke run; recorded in the
+    provenance options). Raises :class:`SpecError` if the project has errors.
+    """
+    project.raise_for_errors()
+    if registry is None:
+        from .builtin import default_registry
+        registry = default_registry()
+    req_ids, case_ids = select_ids(project, only)
+    cases = [project.cases[c] for c in case_ids]
+    outcomes, scenarios = run_cases(project, registry, cases, jobs=jobs, max_runs=max_runs,
+                                    progress=progress, simulator=simulator)
+    options = {"only": sorted(only) if only else None, "max_runs": max_runs}
+    return build_results(project, outcomes, scenarios, requirement_ids=req_ids,
+                         options=options)
+
+
+def trace_rows(project: Project) -> list[dict]:
+    """Requirement criterion <-> case links without running anything."""
+    rows = []
+    for rid, r in sorted(project.requirements.items()):
+        for crit in r.spec.criteria:
+            linked = [c.spec.id for c in project.cases_for(rid)
+                      if any(link.requirement_id == rid and link.criterion_id == crit.id
+                             for link in c.links)]
+            rows.append({"requirement": rid, "criterion": crit.id, "metric": crit.metric,
+                         "operator": crit.operator, "threshold": crit.threshold,
+                         "cases": linked})
+    return rows

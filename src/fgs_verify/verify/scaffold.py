@@ -1,0 +1,90 @@
+"""Commented templates for ``fgs-verify new requirement ID`` and ``new case ID``.
+
+The templates validate as written (they use registered metrics), so a user edits a file
+that already passes ``fgs-verify validate`` and changes it step by step.
+"""
+
+from __future__ import annotations
+
+import re
+
+from .metrics import MetricRegistry
+from .schema import ID_PATTERN
+
+
+def check_id(ident: str) -> str | None:
+    """None for a valid id, else why not."""
+    if re.fullmatch(ID_PATTERN, ident):
+        return None
+    return (f"invalid id {ident!r}: use upper-case words joined by '-', e.g. GB-FGS-030 or "
+            "VC-FGS-030-01")
+
+
+def _metric_lines(registry: MetricRegistry) -> str:
+    return "\n".join(f"#   {m.name:<20} [{m.unit or '1'}] {m.summary}" for m in
+                     sorted(registry, key=lambda m: m.name))
+
+
+def requirement_template(ident: str, registry: MetricRegistry) -> str:
+    """YAML text of a new requirement ``ident``."""
+    return f"""\
+# Requirement {ident}. The file name must equal the id. Check with: fgs-verify validate
+id: {ident}
+title: Short title of the requirement
+# The requirement text as approved ("shall ..."). Quote it if it contains ': '.
+statement: >-
+  The FGS shall ...
+rationale: Why this requirement exists and where its number comes from.
+source: Document, table or analysis the statement is taken from
+# Parents: science objectives (requirements/_science_objectives.yaml) or other requirements.
+parents: [SCI-WL-01]
+method: analysis        # analysis | test | inspection | demonstration
+status: draft           # draft | proposed | approved | deprecated
+tags: [fgs]
+# Machine-checkable criteria: metric OPERATOR threshold. The threshold carries a unit that
+# must convert to the metric's unit ("0.03 arcsec" and "30 mas" are equal); a bare number
+# is dimensionless. Operators: <, <=, >, >=. Conditions are metric parameters
+# (see `fgs-verify list metrics`). Registered metrics:
+{_metric_lines(registry)}
+criteria:
+  - id: main            # lower-case; cases link to it as {ident}#main
+    description: What this criterion checks
+    metric: los_residual_std
+    operator: "<"
+    threshold: 0.03 arcsec
+    conditions: {{axis: both-max}}
+"""
+
+
+def case_template(ident: str, verifies: list[str], registry: MetricRegistry) -> str:
+    """YAML text of a new verification case ``ident`` linked to ``verifies``."""
+    links = ", ".join(verifies)
+    return f"""\
+# Verification case {ident}. The file name must equal the id. Check: fgs-verify validate
+id: {ident}
+title: What this case shows
+description: How the case verifies the linked criteria.
+# Links up: REQ-ID (a requirement with one criterion using this metric) or REQ-ID#criterion.
+verifies: [{links}]
+# The scenario to simulate. Optics-only metrics need just `model`.
+scenario:
+  model: gigabit              # a name in models/ or a path to a model file
+  controller: lqr             # p | pid | lqr
+  sensors: fsc+gyro           # ideal | fsc | fsc+gyro
+  disturbance: synthetic      # synthetic, or a telemetry file (.csv/.npz) to replay
+  duration_s: 320.0           # simulated time, s (window = duration_s - settle_s)
+  # elevation_deg: [20.0, 40.0, 60.0]   # one value or a sweep, deg (default: the model's)
+  monte_carlo: {{runs: 10, seed: 1}}     # seeds seed .. seed+runs-1
+window: {{settle_s: 10.0}}      # transient excluded from the evaluation, s
+# The metric (must match the linked criteria) and the statistic over all runs:
+# value (one run) | mean | median | p95 (needs >= 20 runs) | max | min. Metrics:
+{_metric_lines(registry)}
+metric: los_residual_std
+statistic: max
+# role: verdict (decides the requirement) | informative (reported, not rolled up)
+role: verdict
+# uncertainty: 2 mas         # |margin| within this -> inconclusive
+assumptions:
+  - State every assumption the verdict rests on.
+tags: []
+"""

@@ -1,0 +1,17 @@
+id: VC-OTA-050-04
+title: PSF FWHM 600-800 nm, worst wavelength, with the GB-FGS-010 jitter allocation
+description: >-
+  Diffraction PSF of the GigaBIT aperture with its static WFE, convolved with an isotropic
+  Gaussian jitter of 30 mas per axis (GB-FGS-010's allocation, used in full), at the worst
+  wavelength of the band.
+verifies: ["GB-OTA-050#psf-600-800"]
+scenario:
+  model: gigabit
+metric: psf_fwhm
+conditions:
+  statistic: worst            # reading: the benchmark holds at every wavelength of the band
+  jitter: {source: allocation, value: 30 mas}
+assumptions:
+  - Jitter = 30 mas RMS per axis, the whole GB-FGS-010 allocation (no other image motion).
+  - Aperture, central obscuration and static WFE from models/gigabit.yaml (GigaBIT obscuration not given by the paper).
+tags: [ota, psf]
