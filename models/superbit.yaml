@@ -75,9 +75,12 @@ disturbance:
   # alignment with the yaw direction", so y = cross-elevation (yaw), x = elevation (pitch).
   focal_plane_axes: x_el_y_xel
   lines:
-    - name: pendulation                      # paper: 0.4108 Hz; Q is an assumption (10-30)
+    # paper: 0.4108 Hz. Q is an assumption: 50 (damping ratio 0.01; the thin air at float
+    # damps the pendulum weakly). With Q = 30 the peak of one 840 s record scatters by
+    # ~0.003 Hz rms, so the paper's 4-digit peak suggests a sharp line.
+    - name: pendulation
       frequency_hz: 0.4108
-      quality_factor: 30.0
+      quality_factor: 50.0
       weight: {yaw: 1.0, pitch: 0.9, roll: 0.25}
     - name: side_low                         # paper: "around 0.31 Hz" in y
       frequency_hz: 0.31
@@ -86,7 +89,7 @@ disturbance:
     - name: side_high                        # paper: "around 0.6 Hz" in y
       frequency_hz: 0.6
       quality_factor: 20.0
-      weight: {yaw: 0.3, pitch: 0.0, roll: 0.1}
+      weight: {yaw: 0.45, pitch: 0.0, roll: 0.1}
   drift:                                     # paper: FSC "spectral leakage near 0 Hz ... drift"
     corner_hz: 0.005
     weight: {yaw: 0.25, pitch: 0.3, roll: 0.1}
@@ -160,7 +163,7 @@ control:
   # "weighting term that reflects the confidence in the gyroscopes' data" has two readings:
   #   exact:   pseudo-measurement noise = gyro noise over the delay, with its cross-covariance
   #            with the propagated state (consistent: NEES inside chi^2 bounds);
-  #   inflate: R~ = sigma_c^2 + N^2 (t_a - t_m), no cross term (literal; conservative).
+  #   inflate: R~ = sigma_c^2 + N^2 (t_a - t_m), no cross term (literal; overconfident).
   estimator:
     gyro_weighting: exact
     delay_handling: pseudo_measurement     # or: ignore (treat frames as current; baseline)

@@ -146,7 +146,7 @@ def test_exact_normalisation_hits_target_at_calibration_elevation(dspec):
 
 def test_expected_normalisation_is_unbiased_over_seeds(dspec):
     # Monte Carlo over seeds: mean of the 300 s window variance equals target^2
-    n_seeds = 64
+    n_seeds = 100
     var = np.array([np.var(_jit(dspec, s, duration_s=300.0, rate_hz=25.0).focal_plane_arcsec,
                            axis=0) for s in range(n_seeds)])
     mean, sem = var.mean(axis=0), var.std(axis=0, ddof=1) / math.sqrt(n_seeds)

@@ -89,14 +89,15 @@ def test_conflicts_follow_the_allocation(gigabit):
     assert not [c for c in tight.conflicts if c.kind == "allocation_exceeds_fwhm_budget"]
     # exactly the bands whose budget is below the allocation are flagged
     flagged = {c.band_nm for c in loose.conflicts if c.kind == "allocation_exceeds_fwhm_budget"}
-    assert flagged == {b.band_nm for b in loose.bands if b.max_jitter_rms_arcsec < 0.03}
+    assert flagged == {b.band_nm for b in loose.bands
+                       if 0.0 < b.max_jitter_rms_arcsec < 0.03}
     for c in loose.conflicts:
         if c.kind == "allocation_exceeds_fwhm_budget":
             assert c.requirements == ("GB-OTA-050", "GB-FGS-010")
     strehl_flags = {c.band_nm for c in loose.conflicts
                     if c.kind == "allocation_exceeds_strehl_budget"}
     assert strehl_flags == {b.band_nm for b in loose.bands
-                            if b.max_jitter_rms_arcsec_strehl < 0.03}
+                            if 0.0 < b.max_jitter_rms_arcsec_strehl < 0.03}
     for b in loose.bands:  # at the allocation the FWHM sits on the right side of the limit
         assert (b.fwhm_at_allocation_arcsec > b.limit_arcsec) == (b.max_jitter_rms_arcsec < 0.03)
 
@@ -120,6 +121,7 @@ def test_static_wfe_strehl_conflict():
     bad = perf.jitter_budget(telescope(wfe_nm=25.0, benchmarks=band), 0.0)
     good = perf.jitter_budget(telescope(wfe_nm=10.0, benchmarks=band), 0.0)
     assert "static_strehl_below_limit" in {c.kind for c in bad.conflicts}
+    assert "allocation_exceeds_strehl_budget" not in {c.kind for c in bad.conflicts}
     assert bad.bands[0].max_jitter_rms_arcsec_strehl == 0.0
     assert "static_strehl_below_limit" not in {c.kind for c in good.conflicts}
 
@@ -127,14 +129,14 @@ def test_static_wfe_strehl_conflict():
 def test_band_average_budget_is_looser_than_worst(gigabit):
     worst = perf.jitter_budget(gigabit, 0.03, statistic="worst")
     avg = perf.jitter_budget(gigabit, 0.03, statistic="band_average")
-    for w, a in zip(worst.bands, avg.bands):
+    for w, a in zip(worst.bands, avg.bands, strict=True):
         assert a.max_jitter_rms_arcsec >= w.max_jitter_rms_arcsec
 
 
 def test_larger_wfe_shrinks_the_jitter_budget():
     b0 = perf.jitter_budget(telescope(wfe_nm=0.0), 0.03).bands
     b1 = perf.jitter_budget(telescope(wfe_nm=18.0), 0.03).bands
-    for x, y in zip(b0, b1):
+    for x, y in zip(b0, b1, strict=True):
         assert y.max_jitter_rms_arcsec <= x.max_jitter_rms_arcsec
         assert y.max_jitter_rms_arcsec_strehl < x.max_jitter_rms_arcsec_strehl
 

@@ -283,8 +283,37 @@ def test_elevation_gravity_sag_placeholder():
 
 def test_psf_image_is_centred_and_symmetric():
     psf = monochromatic_psf(1.35, 0.3, 500.0, jitter_rms_arcsec=0.01)
-    ax, img = psf_image(psf, 0.3, 61)
+    _, img = psf_image(psf, 0.3, 61)
     assert img.shape == (61, 61)
     assert np.unravel_index(np.argmax(img), img.shape) == (30, 30)
     np.testing.assert_allclose(img, img.T, rtol=1e-12)
     np.testing.assert_allclose(img, img[::-1, :], rtol=1e-12)
+
+
+@pytest.mark.parametrize("corr_len_m, wfe_nm", [(0.135, 15.0), (0.45, 30.0)])
+def test_wfe_model_matches_phase_screen_monte_carlo(corr_len_m, wfe_nm):
+    """Independent oracle for the WFE model: seeded Gaussian-correlated phase screens on a
+    pupil grid; the on-axis Strehl of one screen is |<exp(i phi)>_pupil|^2, averaged here."""
+    d, eps, lam = 1.35, 0.3, 300.0
+    n_pupil, n_field = 128, 256
+    px_m = d / n_pupil
+    y, x = (np.mgrid[:n_pupil, :n_pupil] - (n_pupil - 1) / 2) * px_m
+    r = np.hypot(x, y)
+    pupil = (r <= d / 2) & (r >= eps * d / 2)
+    sigma_k_px = corr_len_m / 2 / px_m       # c(r) = exp(-(r/l)^2) <=> kernel std l/2
+    f = np.fft.fftfreq(n_field)
+    transfer = np.exp(-2 * math.pi**2 * sigma_k_px**2 * (f[:, None] ** 2 + f[None, :] ** 2))
+    kernel_rms = math.sqrt(np.mean(transfer**2))   # Parseval: RMS of the filtered unit noise
+    sigma_phi = 2 * math.pi * wfe_nm / lam
+    rng = np.random.default_rng(20260613)
+    strehls = []
+    for _ in range(200):
+        noise = rng.standard_normal((n_field, n_field))
+        screen = np.fft.ifft2(np.fft.fft2(noise) * transfer).real / kernel_rms * sigma_phi
+        phi = screen[:n_pupil, :n_pupil][pupil]
+        strehls.append(abs(np.mean(np.exp(1j * phi))) ** 2)
+    mc = float(np.mean(strehls))
+    mc_err = float(np.std(strehls) / math.sqrt(len(strehls)))
+    tel = make_telescope(static_wfe_rms_nm=wfe_nm, wfe_correlation_length_m=corr_len_m)
+    model = perf.strehl_ratio(tel, (lam, lam), 0.0, include_jitter=False)
+    assert abs(model - mc) < 4 * mc_err + 3e-3

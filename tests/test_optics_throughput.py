@@ -179,3 +179,14 @@ def test_messages_say_what_would_be_valid(tmp_path, gigabit_path):
         load_model(str(path))
     msgs = [i.message for i in info.value.issues]
     assert any("covers 300-800 nm" in m and "design_band_nm is 250-800" in m for m in msgs)
+
+
+@pytest.mark.parametrize("name", ["gigabit", "superbit"])
+def test_telescope_spec_round_trips_and_lists_assumptions(repo_root, name):
+    tel = load_model(name, repo_root).spec.telescope
+    assert TelescopeSpec.model_validate(tel.model_dump()) == tel
+    assert TelescopeSpec.model_validate_json(tel.model_dump_json()) == tel
+    ids = [a.id for a in tel.assumptions]
+    assert len(ids) == len(set(ids)) >= 5
+    with pytest.raises(ValueError):   # frozen
+        tel.aperture_diameter_m = 2.0

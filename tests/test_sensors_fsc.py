@@ -154,3 +154,32 @@ def test_bad_sensor_specs_are_located_errors(old, new, needle):
     with pytest.raises(SpecError) as exc:
         validate_document(parse_yaml_text(text, "m.yaml"), ModelSpec)
     assert needle in str(exc.value) and "m.yaml:" in str(exc.value)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(10.0, 19.0), st.floats(0.0, 0.2), st.floats(0.1, 1.0), st.integers(0, 10**6))
+def test_schedule_invariants_for_any_valid_spec(mean_rate_hz, latency_s, exposure_frac, seed):
+    from fgs_verify.spec.sensors import FscCamera, FscSpec
+    spec = FscSpec(pixel_scale_arcsec_per_px=0.1703, quantum_px=0.1, mean_rate_hz=mean_rate_hz,
+                   min_rate_hz=9.0, max_rate_hz=20.0, exposure_s=exposure_frac / 20.0,
+                   latency_s=latency_s, cameras=[FscCamera(name="A", centroid_noise_arcsec=0.01)])
+    s = draw_fsc_schedule(spec, duration_s=30.0, rng=np.random.default_rng(seed))
+    assert np.all(np.diff(s.exposure_start_s) > 0)
+    assert np.all(s.exposure_end_s <= s.delivery_s) and s.delivery_s[-1] <= 30.0
+    assert np.all(s.exposure_end_s[:-1] <= s.exposure_start_s[1:] + 1e-12)  # no overlap
+    assert s.noise_arcsec.shape == (1, s.n_frames, 2)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.floats(-5.0, 5.0), min_size=4, max_size=30), st.floats(0.0, 1.0),
+       st.floats(0.01, 1.0))
+def test_exposure_average_matches_fine_grid_mean(values, start_frac, width_frac):
+    t = np.linspace(0.0, 1.0, len(values))
+    y = np.asarray(values)[:, None]
+    a = start_frac * 0.9
+    b = min(1.0, a + width_frac * (1.0 - a) + 1e-3)
+    avg = float(exposure_average(t, y, np.array([a]), np.array([b]))[0, 0])
+    fine = np.linspace(a, b, 20001)
+    ref = float(np.trapezoid(np.interp(fine, t, y[:, 0]), fine) / (b - a))
+    assert avg == pytest.approx(ref, abs=1e-6 * (1 + np.max(np.abs(values))))
+    assert min(values) - 1e-9 <= avg <= max(values) + 1e-9

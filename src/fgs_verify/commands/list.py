@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from .common import print_json
+from .verify_args import add_project_argument
 
 
 def register(sub) -> None:
@@ -16,6 +17,7 @@ def register(sub) -> None:
     p.add_argument("what", nargs="?", choices=("requirements", "cases", "metrics"),
                    default="requirements", help="what to list (default: requirements)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    add_project_argument(p)
     p.set_defaults(func=_list)
 
 

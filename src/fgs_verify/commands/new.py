@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import sys
+
+from .verify_args import add_project_argument
 from pathlib import Path
 
 
@@ -19,6 +21,7 @@ def register(sub) -> None:
     p.add_argument("--verifies", metavar="REQ", nargs="+", default=None,
                    help="(case) requirement links, REQ-ID or REQ-ID#criterion "
                         "(default: a placeholder REQ-ID to edit)")
+    add_project_argument(p)
     p.set_defaults(func=_new)
 
 

@@ -213,13 +213,13 @@ def _summary(args: argparse.Namespace) -> int:
     qe = data["min_throughput_with_qe"]
     lines = [
         f"model {data['model']}  optics summary",
-        f"  field_of_view_deg2         {data['field_of_view_deg2']:.4f} ({data['pixel_count'] / 1e6:.0f}"
-        f" Mpx at {data['plate_scale_arcsec_per_px']:.4f}\"/px)",
+        f"  field_of_view_deg2         {data['field_of_view_deg2']:.4f} "
+        f"({data['pixel_count'] / 1e6:.0f} Mpx at {data['plate_scale_arcsec_per_px']:.4f}\"/px)",
         f"  wavelength_coverage_nm     {data['wavelength_coverage_nm'][0]:g}-"
         f"{data['wavelength_coverage_nm'][1]:g} (limited to what the tables span)",
         f"  min_throughput             {data['min_throughput']:.4f} at "
         f"{data['min_throughput_wavelength_nm']:g} nm (mirrors x filter)",
-        f"  min_throughput_with_qe     " + (f"{qe:.4f} at "
+        "  min_throughput_with_qe     " + (f"{qe:.4f} at "
                                            f"{data['min_throughput_with_qe_wavelength_nm']:g} nm"
                                            if qe is not None else "n/a (no detector_qe table)"),
         f"  elevation sweep (jitter {args.jitter_rms_arcsec:g}\"):",

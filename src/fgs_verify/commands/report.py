@@ -7,17 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-FORMATS = ("html", "pdf", "junit", "json", "csv")
-
-
-def add_format_argument(p) -> None:
-    """``--format`` shared by run and report."""
-    p.add_argument("--format", dest="formats", metavar="FMT", nargs="+", choices=FORMATS,
-                   default=list(FORMATS),
-                   help="outputs to write: html (report.html), pdf (report.pdf), junit "
-                        "(junit.xml), json (results.json), csv (traceability.csv); "
-                        "default: all five")
-
+from .verify_args import add_format_argument, add_project_argument
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -30,6 +20,7 @@ def register(sub) -> None:
     p.add_argument("--out", metavar="DIR",
                    help="output folder (default: the folder holding RESULTS.json)")
     add_format_argument(p)
+    add_project_argument(p)
     p.set_defaults(func=_report)
 
 

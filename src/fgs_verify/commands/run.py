@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .report import add_format_argument
+from .verify_args import add_format_argument, add_project_argument
 
 
 def register(sub) -> None:
@@ -35,11 +35,13 @@ def register(sub) -> None:
     add_format_argument(p)
     p.add_argument("--no-progress", action="store_true",
                    help="no progress bar (it is shown only when stderr is a terminal)")
+    add_project_argument(p)
     p.set_defaults(func=_run)
 
 
-def print_summary(results: dict, file=sys.stdout) -> None:
-    """One line per case and per requirement."""
+def print_summary(results: dict, file=None) -> None:
+    """One line per case and per requirement (on ``file``, default stdout)."""
+    file = file or sys.stdout
     from ..report.view import STATUS_TEXT, VERDICT_TEXT, fmt, fmt_signed
 
     for c in results["cases"]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from .common import print_json
+from .verify_args import add_project_argument
 
 
 def register(sub) -> None:
@@ -17,6 +18,7 @@ def register(sub) -> None:
     p.add_argument("--results", metavar="RESULTS.json",
                    help="results file of a run: add verdicts and margins")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    add_project_argument(p)
     p.set_defaults(func=_trace)
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+from .verify_args import add_project_argument
+
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -20,6 +22,7 @@ def register(sub) -> None:
                "(or a warning with --strict).")
     p.add_argument("--strict", action="store_true",
                    help="treat warnings as errors (exit 2 when any warning is printed)")
+    add_project_argument(p)
     p.set_defaults(func=_validate)
 
 

@@ -4,5 +4,10 @@ from .build import CONTROLLERS, build_controller
 from .discrete import DiscreteController, null_controller
 from .lqr import SIGN_NOTE
 
-__all__ = ["CONTROLLERS", "DiscreteController", "SIGN_NOTE", "build_controller",
-           "null_controller"]
+__all__ = [
+           "CONTROLLERS",
+           "SIGN_NOTE",
+           "DiscreteController",
+           "build_controller",
+           "null_controller",
+]

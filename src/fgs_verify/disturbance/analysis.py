@@ -5,18 +5,25 @@ angle in sky arcsec, and the FFT amplitude spectrum with its peaks. Angles:
 
 * FSC: centroid px * pixel scale;
 * gyro: the rate integrated to an angle (cumulative trapezoid), minus its least-squares
-  line (the bias turns into a ramp that is not jitter).
+  line (the bias turns into a ramp that is not jitter). Its ``std_arcsec`` is taken after a
+  zero-phase high-pass at ``gyro_highpass_hz`` (0.05 Hz), because the integrated angle random walk
+  (N sqrt(T): 3.5" over 840 s for 0.002 deg/sqrt(h)) would otherwise dominate it; FSC std is
+  the plain std (the paper's figure).
 
 Spectrum: the angle resampled linearly on a uniform grid at the sensor's mean rate, linear
 trend removed, Hann window, one-sided amplitude 2|X|/sum(w) (a sine of amplitude A shows A).
 Peaks: local maxima of the power smoothed over ``smooth_hz`` between ``min_peak_hz`` (drift
-leakage near 0 Hz is ignored, as in the paper) and ``max_peak_hz``, at least 20 % of the
-strongest in amplitude, strongest first; the frequency is the power-weighted centroid of the
+leakage near 0 Hz is ignored, as in the paper) and ``max_peak_hz``, at least 15 % of the
+strongest in amplitude, at least ``min_separation_hz`` apart (the ragged skirt of a random
+line is not a separate peak), strongest first; the frequency is the power-weighted centroid of the
 raw spectrum within +-smooth_hz (a narrowband random line has a ragged top).
 
 FSC-gyro lag: the mean of the FSCs and the gyro angle on a common grid at the gyro rate over
-their overlap, both band-passed (zero phase) to [lag_band_hz], normalised cross-correlation
-summed over x and y, peak refined by a parabola. Positive: the FSC lags the gyro.
+their overlap, both band-passed (zero phase, 2nd-order Butterworth) to ``lag_band_hz``
+(default 0.5-5 Hz: above the drift and the gyro's angle-random-walk-dominated low frequencies,
+below the FSC Nyquist frequency; on the synthetic data this gives ~0.7 ms rms error, against
+~2 ms for 0.1-2 Hz), normalised cross-correlation summed over x and y, peak refined by a
+parabola. Positive: the FSC lags the gyro.
 """
 
 from __future__ import annotations
@@ -82,7 +89,7 @@ class FlightAnalysis:
             "duration_s": self.duration_s,
             "sensors": {n: {"kind": s.kind, "samples": s.samples, "duration_s": s.duration_s,
                             "mean_rate_hz": s.mean_rate_hz,
-                            "std_arcsec": dict(zip(AXES, s.std_arcsec)),
+                            "std_arcsec": dict(zip(AXES, s.std_arcsec, strict=True)),
                             "peaks_hz": {ax: [k.frequency_hz for k in s.peaks[ax]] for ax in AXES}}
                         for n, s in self.sensors.items()},
             "peaks_hz": {ax: [k.frequency_hz for k in self.peaks[ax]] for ax in AXES},
@@ -116,18 +123,20 @@ def amplitude_spectrum(t_s: np.ndarray, xy: np.ndarray, rate_hz: float) -> Spect
 
 
 def find_peaks(spec: Spectrum, axis: int, *, min_hz: float = 0.05, max_hz: float = 2.0,
-               smooth_hz: float = 0.01, n_max: int = 5, rel_height: float = 0.2) -> list[Peak]:
+               smooth_hz: float = 0.01, n_max: int = 5, rel_height: float = 0.15,
+               min_separation_hz: float = 0.05) -> list[Peak]:
     """Spectral peaks of one axis, strongest first (see module docstring)."""
     f, a = spec.frequency_hz, spec.amplitude_arcsec[:, axis]
     df = f[1] - f[0]
-    half = max(1, int(round(smooth_hz / df)))
+    half = max(1, round(smooth_hz / df))
     power = a * a
     kernel = np.ones(2 * half + 1) / (2 * half + 1)
     smooth = np.sqrt(np.convolve(power, kernel, mode="same"))
     band = (f >= min_hz) & (f <= max_hz)
     if not band.any():
         return []
-    idx, _ = scipy.signal.find_peaks(np.where(band, smooth, 0.0), distance=max(1, 2 * half))
+    sep = max(1, round(min_separation_hz / df))
+    idx, _ = scipy.signal.find_peaks(np.where(band, smooth, 0.0), distance=sep)
     idx = idx[band[idx]]
     if idx.size == 0:
         return []
@@ -156,7 +165,7 @@ def _mean_fsc(tel: Telemetry) -> tuple[np.ndarray, np.ndarray]:
 
 
 def fsc_gyro_lag(t_fsc: np.ndarray, fsc_arcsec: np.ndarray, t_gyro: np.ndarray,
-                 gyro_angle_arcsec: np.ndarray, *, band_hz: tuple[float, float] = (0.1, 2.0),
+                 gyro_angle_arcsec: np.ndarray, *, band_hz: tuple[float, float] = (0.5, 5.0),
                  max_lag_s: float = 1.0) -> tuple[float, dict[str, float], float]:
     """Lag of the FSC behind the gyro angle, s: (combined, per axis, correlation at peak)."""
     dt = float(np.median(np.diff(t_gyro)))
@@ -194,7 +203,8 @@ def _parabolic_peak(c: np.ndarray, lags: np.ndarray) -> float:
 
 def analyze_telemetry(tel: Telemetry, *, min_peak_hz: float = 0.05, max_peak_hz: float = 2.0,
                       smooth_hz: float = 0.01, n_peaks: int = 5,
-                      lag_band_hz: tuple[float, float] = (0.1, 2.0)) -> FlightAnalysis:
+                      lag_band_hz: tuple[float, float] = (0.5, 5.0),
+                      gyro_highpass_hz: float = 0.05) -> FlightAnalysis:
     """The paper's flight-data analysis of ``tel`` (needs at least one FSC)."""
     if not tel.fsc:
         raise TelemetryError("telemetry has no FSC sensor; the analysis needs at least one")
@@ -208,7 +218,12 @@ def analyze_telemetry(tel: Telemetry, *, min_peak_hz: float = 0.05, max_peak_hz:
         spec = amplitude_spectrum(s.t_s, ang, rate)
         pk = {ax: find_peaks(spec, i, min_hz=min_peak_hz, max_hz=max_peak_hz,
                              smooth_hz=smooth_hz, n_max=n_peaks) for i, ax in enumerate(AXES)}
-        std = np.std(ang, axis=0)
+        if s.kind == "gyro":
+            sos = scipy.signal.butter(2, gyro_highpass_hz, btype="highpass", fs=rate,
+                                      output="sos")
+            std = np.std(scipy.signal.sosfiltfilt(sos, ang, axis=0), axis=0)
+        else:
+            std = np.std(ang, axis=0)
         out[s.name] = SensorAnalysis(s.name, s.kind, s.samples, dur, float(rate),
                                      (float(std[0]), float(std[1])), pk, spec, s.t_s, ang)
     t_f, fsc_mean = _mean_fsc(tel)

@@ -15,8 +15,9 @@ common yaw/roll gain scale the source so that the focal-plane standard deviation
 
 * ``rms_normalisation: expected`` (default): the gains make the *expected* std over
   ``calibration_window_s`` equal to the target (closed form, including the loss of the slow
-  drift's variance to the window mean). Realisations scatter about it (~10 % for a Q = 30
-  line over 300 s), which is what a Monte Carlo verification must see.
+  drift's variance to the window mean). Realisations scatter about it (shipped models, 300 s:
+  std of x 0.15-0.26", of y 0.32-0.50" between the 5th and 95th percentile over seeds), which
+  is what a Monte Carlo verification must see.
 * ``exact``: the gains are fitted per realisation, so the std of the returned series at the
   calibration elevation equals the target exactly (reproduces the paper's single
   0.200"/0.400" case, but hides realisation-to-realisation spread).
@@ -24,16 +25,18 @@ common yaw/roll gain scale the source so that the focal-plane standard deviation
 The source is then projected at the requested elevation (:mod:`projection`), so another
 elevation gives a different focal-plane RMS. ``rate_arcsec_per_s`` is the time derivative
 (exact derivative of the cubic spline that carries the base-rate series to ``rate_hz``).
-Cost: filters at the base rate (~50 Hz) plus one vectorised spline evaluation, no Python
-per-sample loops.
+Cost: filters at the base rate (~50 Hz, ``scipy.signal.lfilter``) plus a compiled (numba)
+spline evaluation, no Python per-sample loops.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
+from numba import njit
 
 from ..spec.disturbance import DisturbanceSpec, GondolaWeights
 from ..units import deg_to_rad
@@ -44,7 +47,7 @@ from .processes import (
     first_order_lowpass,
     resonator,
 )
-from .projection import AXIS_MAPS, project_gondola
+from .projection import AXIS_MAPS, projection_matrix
 
 
 def _frozen(a: np.ndarray) -> np.ndarray:
@@ -86,7 +89,18 @@ def n_samples(duration_s: float, rate_hz: float) -> int:
 
 def component_filters(spec: DisturbanceSpec, rate_hz: float
                       ) -> list[tuple[str, StationaryFilter, GondolaWeights]]:
-    """(name, unit-variance filter, weights) of every component, in generation order."""
+    """(name, unit-variance filter, weights) of every component, in generation order.
+
+    Cached per (spec content, rate): the filters and their stationary laws are pure functions
+    of both, and a Monte Carlo batch asks for the same ones every run.
+    """
+    return list(_component_filters_cached(spec.model_dump_json(), float(rate_hz)))
+
+
+@lru_cache(maxsize=32)
+def _component_filters_cached(spec_json: str, rate_hz: float
+                              ) -> tuple[tuple[str, StationaryFilter, GondolaWeights], ...]:
+    spec = DisturbanceSpec.model_validate_json(spec_json)
     comps = [(ln.name, resonator(ln.frequency_hz, ln.quality_factor, rate_hz), ln.weight)
              for ln in spec.lines]
     if spec.drift is not None:
@@ -95,7 +109,7 @@ def component_filters(spec: DisturbanceSpec, rate_hz: float
     if spec.broadband is not None:
         comps.append(("broadband", butterworth_lowpass(spec.broadband.bandwidth_hz, rate_hz),
                       spec.broadband.weight))
-    return comps
+    return tuple(comps)
 
 
 def _targets_el_xel(spec: DisturbanceSpec) -> tuple[float, float]:
@@ -111,6 +125,12 @@ def expected_gains(spec: DisturbanceSpec, rate_hz: float) -> tuple[float, float]
     cross-elevation axis = g_yr^2 sum_c (w_yaw^2 cos^2 E + w_roll^2 sin^2 E) v_c, with v_c the
     expected window variance of unit component c over ``calibration_window_s``.
     """
+    return _expected_gains_cached(spec.model_dump_json(), float(rate_hz))
+
+
+@lru_cache(maxsize=32)
+def _expected_gains_cached(spec_json: str, rate_hz: float) -> tuple[float, float]:
+    spec = DisturbanceSpec.model_validate_json(spec_json)
     e = deg_to_rad(spec.calibration_elevation)
     n_win = n_samples(spec.calibration_window_s, rate_hz)
     var_el = var_xel = 0.0
@@ -138,26 +158,66 @@ def base_rate_hz(spec: DisturbanceSpec, rate_hz: float) -> tuple[float, int]:
     return rate_hz / m, m
 
 
-def _spline_upsample(y_base: np.ndarray, base_hz: float, m: int, n: int
-                     ) -> tuple[np.ndarray, np.ndarray]:
-    """Cubic-spline values and time derivatives at k / (m base_hz), k < n; y_base (n_b, c).
+@dataclass(frozen=True)
+class _Spline:
+    """Cubic spline through base-rate samples, evaluated on the m-times finer grid.
 
-    Evaluated as one batched matrix product: the power basis of the m sub-sample offsets
-    (m, 4) times each interval's spline coefficients (4, c).
+    ``coef`` (n_b - 1, 4, c): per-interval power coefficients (u^3, u^2, u, 1), u = t - knot;
+    ``last`` / ``last_der`` (c,): value and slope at the final knot. Evaluation is a compiled
+    (numba) Horner loop written straight into the (n, c) output: the output size, not Python,
+    sets the cost.
     """
-    from scipy.interpolate import CubicSpline
 
-    cs = CubicSpline(np.arange(y_base.shape[0]) / base_hz, y_base, axis=0)
-    coef = np.ascontiguousarray(cs.c.transpose(1, 0, 2))                 # (n_b-1, 4, c)
-    u = np.arange(m) / m / base_hz
-    basis = np.stack([u ** 3, u ** 2, u, np.ones(m)], axis=1)[None]      # (1, m, 4)
-    dbasis = np.stack([3.0 * u ** 2, 2.0 * u, np.ones(m), np.zeros(m)], axis=1)[None]
-    nch = y_base.shape[1]
-    val = np.matmul(basis, coef).reshape(-1, nch)
-    der = np.matmul(dbasis, coef).reshape(-1, nch)
-    val = np.concatenate([val, y_base[-1:]], axis=0)[:n]
-    der = np.concatenate([der, np.asarray(cs(cs.x[-1], 1))[None, :]], axis=0)[:n]
-    return val, der
+    coef: np.ndarray
+    last: np.ndarray
+    last_der: np.ndarray
+    base_hz: float
+    m: int
+
+    @classmethod
+    def fit(cls, y_base: np.ndarray, base_hz: float, m: int) -> _Spline:
+        from scipy.interpolate import CubicSpline
+
+        cs = CubicSpline(np.arange(y_base.shape[0]) / base_hz, y_base, axis=0)
+        return cls(np.ascontiguousarray(cs.c.transpose(1, 0, 2)), y_base[-1].copy(),
+                   np.asarray(cs(cs.x[-1], 1)), base_hz, m)
+
+    def mapped(self, matrix: np.ndarray) -> _Spline:
+        """The spline of ``y @ matrix.T`` (a linear map of the channels)."""
+        n_int, order, nch = self.coef.shape
+        coef = (self.coef.reshape(-1, nch) @ matrix.T).reshape(n_int, order, -1)
+        return _Spline(coef, matrix @ self.last, matrix @ self.last_der, self.base_hz, self.m)
+
+    def evaluate(self, n: int, derivative: bool = False) -> np.ndarray:
+        """(n, c) values (or time derivatives) at k / (m base_hz), k = 0..n-1."""
+        u = np.arange(self.m) / self.m / self.base_hz
+        last = self.last_der if derivative else self.last
+        return _eval_spline(self.coef, u, last, n, derivative)
+
+
+@njit(cache=True)
+def _eval_spline(coef, u, last, n, derivative):  # pragma: no cover - compiled
+    """Horner evaluation of per-interval cubics; row k = i m + j uses interval i, offset u[j]."""
+    n_int, _, nch = coef.shape
+    m = u.shape[0]
+    out = np.empty((n, nch))
+    for i in range(n_int):
+        for j in range(m):
+            k = i * m + j
+            if k >= n:
+                return out
+            uu = u[j]
+            for c in range(nch):
+                a3, a2, a1, a0 = coef[i, 0, c], coef[i, 1, c], coef[i, 2, c], coef[i, 3, c]
+                if derivative:
+                    out[k, c] = (3.0 * a3 * uu + 2.0 * a2) * uu + a1
+                else:
+                    out[k, c] = ((a3 * uu + a2) * uu + a1) * uu + a0
+    k = n_int * m
+    if k < n:
+        for c in range(nch):
+            out[k, c] = last[c]
+    return out
 
 
 def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
@@ -173,7 +233,8 @@ def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
 
     The components are drawn at :func:`base_rate_hz` and spline-interpolated to ``rate_hz``;
     ``rate_arcsec_per_s`` is the spline's exact derivative, so integrating it reproduces
-    ``focal_plane_arcsec``. Same spec, arguments and generator state give bit-identical output.
+    ``focal_plane_arcsec``. In ``exact`` mode the std of the returned (interpolated) series is
+    the target. Same spec, arguments and generator state give bit-identical output.
     """
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"duration_s must be > 0, got {duration_s!r}")
@@ -190,25 +251,25 @@ def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
         y = draw_stationary(filt, n_base, 3, rng)  # always 3 channels: fixed stream use
         raw += y.T * np.asarray(w.as_tuple())
     if spec.rms_normalisation == "exact":
-        fp_cal, _ = project_gondola(raw, spec.calibration_elevation, "x_el_y_xel")
+        spline = _Spline.fit(raw, base_hz, m)
+        gondola = spline.evaluate(n)
+        cal = projection_matrix(spec.calibration_elevation, "x_el_y_xel")[:2]
+        s_el, s_xel = np.std(gondola @ cal.T, axis=0)
         t_el, t_xel = _targets_el_xel(spec)
-        s_el, s_xel = np.std(fp_cal, axis=0)
         gains = (t_el / s_el, t_xel / s_xel)
+        scale3 = np.array([gains[1], gains[0], gains[1]])
+        gondola *= scale3
+        spline = spline.mapped(np.diag(scale3))
     else:
         gains = expected_gains(spec, base_hz)
-    raw *= np.array([gains[1], gains[0], gains[1]])
-    gondola, gondola_rate = _spline_upsample(raw, base_hz, m, n)
-    fp, rot = project_gondola(gondola, elev, spec.focal_plane_axes)
-    rate, _ = project_gondola(gondola_rate, elev, spec.focal_plane_axes)
-    if spec.rms_normalisation == "exact":
-        # re-impose the exact std after interpolation (spline changes it by < 1e-4)
-        fp_chk, _ = project_gondola(gondola, spec.calibration_elevation, "x_el_y_xel")
-        corr = np.array(_targets_el_xel(spec)) / np.std(fp_chk, axis=0)
-        scale3 = np.array([corr[1], corr[0], corr[1]])
-        gondola, gondola_rate = gondola * scale3, gondola_rate * scale3
-        fp, rot = project_gondola(gondola, elev, spec.focal_plane_axes)
-        rate, _ = project_gondola(gondola_rate, elev, spec.focal_plane_axes)
-        gains = (gains[0] * corr[0], gains[1] * corr[1])
+        raw *= np.array([gains[1], gains[0], gains[1]])
+        spline = _Spline.fit(raw, base_hz, m)
+        gondola = spline.evaluate(n)
+    proj = projection_matrix(elev, spec.focal_plane_axes)
+    fp_spline = spline.mapped(proj[:2])
+    fp = fp_spline.evaluate(n)
+    rate = fp_spline.evaluate(n, derivative=True)
+    rot = spline.mapped(proj[2:]).evaluate(n)[:, 0]
     t = np.arange(n, dtype=float) / rate_hz
     return JitterSeries(t_s=_frozen(t), focal_plane_arcsec=_frozen(fp),
                         rate_arcsec_per_s=_frozen(rate), field_rotation_arcsec=_frozen(rot),

@@ -98,6 +98,8 @@ def make_stationary(b, a) -> StationaryFilter:
     P = 0.5 * (P + P.T)
     w, v = np.linalg.eigh(P)
     sqrt_p = v * np.sqrt(np.clip(w, 0.0, None))
+    for arr in (b, a, A, B, P, sqrt_p):
+        arr.setflags(write=False)  # shared through the generator's cache
     return StationaryFilter(b=b, a=a, A=A, B=B, D=D, P=P, sqrt_P=sqrt_p)
 
 

@@ -17,7 +17,8 @@ from ..sensors.fsc import draw_fsc_schedule, measure_fsc
 from ..sensors.gyro import simulate_gyro
 from ..spec.model import ModelSpec
 from .jitter import generate_jitter
-from .telemetry import SensorSeries, Telemetry, _frozen
+from .telemetry import SensorSeries, Telemetry
+from .telemetry_model import _frozen
 
 GYRO_NAME = "GYRO"
 
@@ -63,5 +64,6 @@ def synthesize_flight(model: ModelSpec, *, duration_s: float, seed: int,
     }
     if strongest is not None:
         meta["truth_main_line_hz"] = repr(strongest.frequency_hz)
-    return Telemetry(sensors=tuple(sensors), pixel_scale_arcsec_per_px=fsc.pixel_scale_arcsec_per_px,
+    return Telemetry(sensors=tuple(sensors),
+                     pixel_scale_arcsec_per_px=fsc.pixel_scale_arcsec_per_px,
                      synthetic=True, metadata=meta)

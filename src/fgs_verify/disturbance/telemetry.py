@@ -51,6 +51,7 @@ import numpy as np
 
 from ..errors import TelemetryError
 from ..units import ARCSEC_PER_DEG, ARCSEC_PER_RAD, MAS_PER_ARCSEC, S_PER_H
+from .telemetry_model import SensorSeries, Telemetry, TelemetryLoad, _frozen
 
 MAGIC = "fgs-verify telemetry v1"
 COLUMNS = ("sensor", "t_s", "x", "y")
@@ -58,74 +59,6 @@ COLUMNS = ("sensor", "t_s", "x", "y")
 FSC_UNITS = ("px", "arcsec", "mas")
 GYRO_UNITS = {"arcsec/s": 1.0, "mas/s": 1.0 / MAS_PER_ARCSEC, "deg/s": ARCSEC_PER_DEG,
               "deg/h": ARCSEC_PER_DEG / S_PER_H, "rad/s": ARCSEC_PER_RAD}
-
-
-def _frozen(a) -> np.ndarray:
-    a = np.ascontiguousarray(a, dtype=float)
-    a.setflags(write=False)
-    return a
-
-
-@dataclass(frozen=True)
-class SensorSeries:
-    """One sensor's samples: ``t_s`` (K,) s, strictly increasing; ``xy`` (K, 2) in px (fsc)
-    or arcsec/s (gyro), focal-plane axes (x, y)."""
-
-    name: str
-    kind: str  # "fsc" | "gyro"
-    t_s: np.ndarray
-    xy: np.ndarray
-
-    @property
-    def unit(self) -> str:
-        return "px" if self.kind == "fsc" else "arcsec/s"
-
-    @property
-    def samples(self) -> int:
-        return int(self.t_s.shape[0])
-
-
-@dataclass(frozen=True)
-class Telemetry:
-    """Flight (or synthetic flight-like) telemetry of the FGS sensors, see module docstring."""
-
-    sensors: tuple[SensorSeries, ...]
-    pixel_scale_arcsec_per_px: float | None
-    synthetic: bool
-    metadata: dict[str, str] = field(default_factory=dict)
-
-    def sensor(self, name: str) -> SensorSeries:
-        for s in self.sensors:
-            if s.name == name:
-                return s
-        raise KeyError(f"no sensor {name!r}; have {', '.join(self.names)}")
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        return tuple(s.name for s in self.sensors)
-
-    @property
-    def fsc(self) -> tuple[SensorSeries, ...]:
-        return tuple(s for s in self.sensors if s.kind == "fsc")
-
-    @property
-    def gyros(self) -> tuple[SensorSeries, ...]:
-        return tuple(s for s in self.sensors if s.kind == "gyro")
-
-    def fsc_arcsec(self, name: str) -> np.ndarray:
-        """(K, 2) centroid of FSC ``name`` in sky arcsec (px * pixel scale)."""
-        s = self.sensor(name)
-        if s.kind != "fsc":
-            raise KeyError(f"sensor {name!r} is a {s.kind}, not an FSC")
-        return s.xy * float(self.pixel_scale_arcsec_per_px)
-
-
-@dataclass(frozen=True)
-class TelemetryLoad:
-    """Result of :func:`read_telemetry`: the data and the list of repairs applied."""
-
-    telemetry: Telemetry
-    repairs: list[str]
 
 
 # ----------------------------------------------------------------------------- writing
@@ -163,7 +96,7 @@ def write_telemetry(telemetry: Telemetry, path: str | Path) -> None:
     for s in telemetry.sensors:
         name = s.name
         lines.extend(f"{name},{t!r},{x!r},{y!r}"
-                     for t, (x, y) in zip(s.t_s.tolist(), s.xy.tolist()))
+                     for t, (x, y) in zip(s.t_s.tolist(), s.xy.tolist(), strict=True))
     p.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
@@ -233,7 +166,7 @@ def _to_float(path, cells: list[str], lines: list[int], column: str) -> np.ndarr
     try:
         out = arr.astype(float)
     except ValueError:
-        for c, ln in zip(cells, lines):
+        for c, ln in zip(cells, lines, strict=True):
             try:
                 float(c or "nan")
             except ValueError:
@@ -247,6 +180,11 @@ def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, li
     """Shared validation and repair. ``data[name] = (t, xy, row_numbers)``."""
     if hdr.synthetic is None:
         raise _err(path, 1, None, "missing header line '# synthetic: true|false'")
+    if hdr.pixel_scale is not None and not (
+            isinstance(hdr.pixel_scale, (int, float)) and math.isfinite(hdr.pixel_scale)
+            and hdr.pixel_scale > 0):
+        raise _err(path, 1, None, f"pixel_scale_arcsec_per_px must be a positive number "
+                                  f"(arcsec/px), got {hdr.pixel_scale!r}")
     repairs: list[str] = []
     series = []
     for name, (kind, unit) in hdr.sensors.items():
@@ -296,7 +234,7 @@ def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, li
 
 def _read_csv(path: Path) -> TelemetryLoad:
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise _err(path, None, None, "file not found") from None
     except (OSError, UnicodeDecodeError) as exc:
@@ -413,29 +351,31 @@ def read_telemetry(path: str | Path) -> TelemetryLoad:
 # ----------------------------------------------------------------------------- replay
 
 def replay_focal_plane_arcsec(telemetry: Telemetry, t_s: np.ndarray, *,
-                              delay_s: float = 0.0) -> np.ndarray:
+                              start_s: float = 0.0) -> np.ndarray:
     """Star motion (FGS off) for the simulator, from the FSC record, at sim times t_s (N,).
 
-    The mean of all FSC cameras in sky arcsec, each linearly interpolated; time 0 of the sim
-    is the first FSC sample of the record; ``delay_s`` (s) shifts the record earlier to undo a
-    known FSC latency. The mean over the record is removed. Returns (N, 2) arcsec. Raises
-    :class:`TelemetryError` when t_s runs past the record.
+    The mean of all FSC cameras in sky arcsec, each linearly interpolated between its time
+    stamps, minus its mean over the record. Sim time 0 is the record time
+    ``start_s`` after the latest first FSC sample (so every camera has data). The FSC record
+    still carries its sensor effects (exposure averaging, noise, quantisation, and its delay
+    behind the true motion, which a constant time origin does not matter for). Returns
+    (N, 2) arcsec; :class:`TelemetryError` when t_s runs past the record.
     """
     cams = telemetry.fsc
     if not cams:
         raise TelemetryError("telemetry has no FSC sensor to replay as the disturbance")
     t = np.asarray(t_s, dtype=float)
-    t0 = max(c.t_s[0] for c in cams) - delay_s
-    t_end = min(c.t_s[-1] for c in cams) - delay_s
+    t0 = max(c.t_s[0] for c in cams) + float(start_s)
+    t_end = min(c.t_s[-1] for c in cams)
     need = t0 + t
-    if t.size and (need.min() < t0 - 1e-12 or need.max() > t_end + 1e-9):
-        raise TelemetryError(f"telemetry FSC record covers {t_end - t0:.3f} s but the "
-                             f"simulation needs t = {t.min():.3f} .. {t.max():.3f} s")
+    if t.size and (t.min() < 0.0 or need.max() > t_end + 1e-9):
+        raise TelemetryError(f"telemetry FSC record covers {t_end - t0:.3f} s after "
+                             f"start_s = {start_s:g} s but the simulation needs "
+                             f"t = {t.min():.3f} .. {t.max():.3f} s")
     acc = np.zeros((t.size, 2))
     for c in cams:
         xy = telemetry.fsc_arcsec(c.name)
         xy = xy - xy.mean(axis=0)
-        tc = c.t_s - delay_s
-        acc[:, 0] += np.interp(need, tc, xy[:, 0])
-        acc[:, 1] += np.interp(need, tc, xy[:, 1])
+        acc[:, 0] += np.interp(need, c.t_s, xy[:, 0])
+        acc[:, 1] += np.interp(need, c.t_s, xy[:, 1])
     return acc / len(cams)

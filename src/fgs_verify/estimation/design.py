@@ -19,10 +19,14 @@ exposure before gyro sample j and ``tau = sum_j a_j dt_j`` (so ``H = [1, tau]``)
 
 * ``exact``: ``R~ = sigma_c² + var(w)`` *and* the cross-covariance ``M = cov(x_prior, w)``,
   which the propagation itself builds up (the same gyro noise entered the prior); the update
-  is the correlated-noise Kalman update (filterpy ``update_correlated`` is its oracle). This is
-  consistent (NEES inside the chi² bounds).
+  is the correlated-noise Kalman update, ``K = (P Hᵀ + M) S⁻¹``. With one frame pending at a
+  time this equals an augmented-state filter (its filterpy oracle in the tests); with
+  overlapping frames the cross-covariance between two pending frames' gyro noise is
+  neglected. Consistent: NEES inside the chi² bounds.
 * ``inflate``: the paper's literal weighting, ``z~ = z - mean y + sum a_j (g_j - b^) dt_j``,
-  ``H = [1, 0]``, ``R~ = sigma_c² + N² (t_a - t_m)`` and no cross term: conservative.
+  ``H = [1, 0]``, ``R~ = sigma_c² + N² (t_a - t_m)`` and no cross term. It ignores that the
+  prior already holds the same gyro noise, so it is *overconfident* (centroid NEES ~1.5
+  instead of 1 on the SuperBIT model; see tests/test_estimation_kalman.py).
 
 ``delay_handling: ignore`` uses the frame as if it were current (naive baseline).
 

@@ -19,6 +19,9 @@ A :class:`Conflict` is recorded when a requirement pair cannot both hold as allo
 - ``optics_exceed_fwhm_limit`` (GB-OTA-050 x the optical design assumptions): even zero
   jitter misses the limit;
 - ``static_strehl_below_limit`` (GB-OTA-060 x the static WFE budget, OTA reading).
+
+When the optics alone miss a limit, only that conflict is listed for the band (the
+allocation conflict follows from it).
 """
 
 from __future__ import annotations
@@ -160,7 +163,7 @@ def _band_conflicts(b: BandBudget) -> list[Conflict]:
             f"{where}: the optics alone give FWHM {b.fwhm_static_arcsec:.4f}\" > "
             f"{b.limit_arcsec:g}\" (diffraction {b.fwhm_diffraction_arcsec:.4f}\"); no jitter "
             f"is allowed, so GB-OTA-050 cannot hold with the assumed aperture/obscuration/WFE"))
-    if b.allocation_arcsec > b.max_jitter_rms_arcsec:
+    elif b.allocation_arcsec > b.max_jitter_rms_arcsec:
         out.append(Conflict(
             "allocation_exceeds_fwhm_budget", ("GB-OTA-050", "GB-FGS-010"), b.band_nm,
             f"{where}: GB-FGS-010 allows {b.allocation_arcsec:g}\" RMS per axis, which gives "
@@ -171,7 +174,7 @@ def _band_conflicts(b: BandBudget) -> list[Conflict]:
             "static_strehl_below_limit", ("GB-OTA-060",), b.band_nm,
             f"{where}: static-WFE Strehl {b.strehl_static:.3f} < {b.strehl_limit:g} "
             f"(OTA reading of GB-OTA-060; the WFE budget is too large)"))
-    if b.allocation_arcsec > b.max_jitter_rms_arcsec_strehl:
+    elif b.allocation_arcsec > b.max_jitter_rms_arcsec_strehl:
         out.append(Conflict(
             "allocation_exceeds_strehl_budget", ("GB-OTA-060", "GB-FGS-010"), b.band_nm,
             f"{where}: reading GB-OTA-060 with jitter, Strehl at {b.allocation_arcsec:g}\" is "

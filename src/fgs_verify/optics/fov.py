@@ -13,7 +13,8 @@ from ..units import ARCSEC_PER_RAD, DEG2_PER_SR, um_to_m
 
 def plate_scale_arcsec_per_px(telescope: TelescopeSpec) -> float:
     """Science-camera pixel scale, arcsec per pixel."""
-    return ARCSEC_PER_RAD * um_to_m(telescope.science_camera.pixel_pitch_um) / telescope.focal_length_m
+    pitch_m = um_to_m(telescope.science_camera.pixel_pitch_um)
+    return ARCSEC_PER_RAD * pitch_m / telescope.focal_length_m
 
 
 def detector_field_deg(telescope: TelescopeSpec) -> tuple[float, float]:
@@ -36,4 +37,4 @@ def pixel_count(telescope: TelescopeSpec) -> int:
     return cam.detector_count * cam.format_px.x * cam.format_px.y
 
 
-__all__ = ["plate_scale_arcsec_per_px", "detector_field_deg", "field_of_view_deg2", "pixel_count"]
+__all__ = ["detector_field_deg", "field_of_view_deg2", "pixel_count", "plate_scale_arcsec_per_px"]

@@ -223,7 +223,19 @@ def image_quality_at_elevation(telescope: TelescopeSpec, band_nm: tuple[float, f
                                         elevation_deg=elevation_deg))
 
 
-__all__ = ["band_fwhm_arcsec", "strehl_ratio", "field_of_view_deg2", "wavelength_coverage_nm",
-           "min_throughput", "jitter_budget", "image_quality_at_elevation",
-           "ElevationImageQuality", "total_wfe_rms_nm", "gravity_sag_wfe_rms_nm",
-           "with_aperture", "band_samples", "NOT_COVERED", "Statistic"]
+__all__ = [
+    "NOT_COVERED",
+    "ElevationImageQuality",
+    "Statistic",
+    "band_fwhm_arcsec",
+    "band_samples",
+    "field_of_view_deg2",
+    "gravity_sag_wfe_rms_nm",
+    "image_quality_at_elevation",
+    "jitter_budget",
+    "min_throughput",
+    "strehl_ratio",
+    "total_wfe_rms_nm",
+    "wavelength_coverage_nm",
+    "with_aperture",
+]

@@ -63,9 +63,9 @@ def plot_psf(telescope: TelescopeSpec, band_nm: tuple[float, float], jitter_rms_
     fig.colorbar(im, ax=a0, shrink=0.85)
     r = np.linspace(0.0, 2.0 * half_width, 600)
     p0 = diff.peak
+    wfe_nm = perf.total_wfe_rms_nm(telescope, elevation_deg)
     for psf, label, style in ((diff, "diffraction only", "k--"),
-                              (stat, f"+ static WFE {perf.total_wfe_rms_nm(telescope, elevation_deg):g}"
-                                     " nm RMS", "C0-"),
+                              (stat, f"+ static WFE {wfe_nm:g} nm RMS", "C0-"),
                               (full, f"+ jitter {jitter_rms_arcsec * 1e3:g} mas RMS/axis", "C3-")):
         a1.plot(r * 1e3, psf.profile(r) / p0, style,
                 label=f"{label}: FWHM {psf.fwhm_arcsec() * 1e3:.1f} mas, "
@@ -117,4 +117,4 @@ def plot_budget(budget, out_dir: str | Path, *, model_name: str) -> list[Path]:
     return paths
 
 
-__all__ = ["plot_psf", "plot_budget"]
+__all__ = ["plot_budget", "plot_psf"]

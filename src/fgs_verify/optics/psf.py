@@ -8,7 +8,7 @@ Method (exact for the stated model, no FFT grid):
    nu = f / f_c, f_c = D / lambda (cycles/rad), T(0) = 1, T = 0 for nu >= 1.
 2. **Static WFE.** A Gaussian random phase screen of RMS sigma_phi = 2 pi sigma_w / lambda
    and Gaussian correlation c(r) = exp(-(r/l)^2) in the pupil multiplies the OTF (ensemble
-   average, Goodman, *Statistical Optics* §8.2) by exp(-sigma_phi^2 (1 - c(nu D))). The
+   average, Goodman, *Statistical Optics*, ch. 8) by exp(-sigma_phi^2 (1 - c(nu D))). The
    Strehl tends to the extended Marechal value exp(-sigma_phi^2) when l << D (light goes to a
    wide halo) and the core broadens when l ~ D. Deterministic: no seed is needed.
 3. **Jitter.** A per-axis Gaussian LOS jitter sigma (isotropic) multiplies the OTF by
@@ -26,6 +26,7 @@ Angles are arcsec on the sky, wavelengths nm, lengths m.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -108,6 +109,11 @@ class RadialPsf:
     coeff: np.ndarray
     scale_arcsec: float
 
+    def __post_init__(self) -> None:
+        # instances are shared through caches: make the arrays read-only
+        self.omega_rad_per_arcsec.setflags(write=False)
+        self.coeff.setflags(write=False)
+
     def profile(self, theta_arcsec) -> np.ndarray:
         """PSF at radii ``theta_arcsec`` (any shape) in 1/arcsec^2."""
         th = np.asarray(theta_arcsec, dtype=float)
@@ -157,14 +163,14 @@ class RadialPsf:
         w = w / w.sum()
         return RadialPsf(
             omega_rad_per_arcsec=np.concatenate([p.omega_rad_per_arcsec for p in psfs]),
-            coeff=np.concatenate([wi * p.coeff for wi, p in zip(w, psfs)]),
+            coeff=np.concatenate([wi * p.coeff for wi, p in zip(w, psfs, strict=True)]),
             scale_arcsec=min(p.scale_arcsec for p in psfs))
 
 
 def _panel_nodes(breaks: list[float], n: int) -> tuple[np.ndarray, np.ndarray]:
     x, w = np.polynomial.legendre.leggauss(n)
     nodes, weights = [], []
-    for a, b in zip(breaks[:-1], breaks[1:]):
+    for a, b in itertools.pairwise(breaks):
         nodes.append(0.5 * (b - a) * x + 0.5 * (b + a))
         weights.append(0.5 * (b - a) * w)
     return np.concatenate(nodes), np.concatenate(weights)
@@ -252,6 +258,15 @@ def psf_image(psf: RadialPsf, half_width_arcsec: float, n_px: int = 201) -> tupl
     return axis, np.interp(r, r_grid, prof)
 
 
-__all__ = ["annular_otf", "gaussian_jitter_otf", "random_wfe_otf", "RadialPsf",
-           "psf_from_radial_otf", "monochromatic_psf", "band_wavelengths_nm",
-           "trapezoid_weights", "psf_image", "GAUSS_FWHM_PER_SIGMA"]
+__all__ = [
+    "GAUSS_FWHM_PER_SIGMA",
+    "RadialPsf",
+    "annular_otf",
+    "band_wavelengths_nm",
+    "gaussian_jitter_otf",
+    "monochromatic_psf",
+    "psf_from_radial_otf",
+    "psf_image",
+    "random_wfe_otf",
+    "trapezoid_weights",
+]

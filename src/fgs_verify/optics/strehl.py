@@ -34,5 +34,9 @@ def jitter_strehl_approx(jitter_rms_arcsec: float, aperture_m: float,
     return 1.0 / (1.0 + 0.5 * math.pi**2 * x**2)
 
 
-__all__ = ["strehl_from_peak", "extended_marechal_strehl", "marechal_strehl",
-           "jitter_strehl_approx"]
+__all__ = [
+    "extended_marechal_strehl",
+    "jitter_strehl_approx",
+    "marechal_strehl",
+    "strehl_from_peak",
+]

@@ -22,7 +22,8 @@ def psf_summary(telescope: TelescopeSpec, band_nm: tuple[float, float],
     (no jitter), ``fwhm_diffraction_arcsec``, ``strehl`` (with jitter), ``strehl_static``,
     the cross-checks ``strehl_extended_marechal`` (WFE only, shortest wavelength) and
     ``strehl_approx_product`` (extended Marechal x the jitter approximation), and
-    ``fwhm_quadrature_approx_arcsec`` (sqrt(FWHM_d^2 + (2.3548 sigma)^2), for reference only).
+    ``fwhm_quadrature_approx_arcsec`` (sqrt(FWHM_d^2 + (2.3548 sigma)^2), for reference only),
+    ``lambda_over_d_arcsec`` at the band's long edge.
     """
     lo, hi = float(band_nm[0]), float(band_nm[1])
     j = float(jitter_rms_arcsec)

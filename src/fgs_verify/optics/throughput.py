@@ -110,6 +110,12 @@ def wavelength_coverage_nm(telescope: TelescopeSpec, min_response: float = 0.0
     return float(wl[ok[0]]), float(wl[ok[-1]])
 
 
-__all__ = ["interpolate_table", "mirror_train_reflectance", "system_throughput",
-           "throughput_curve", "min_throughput_in_band", "wavelength_coverage_nm",
-           "band_grid_nm"]
+__all__ = [
+    "band_grid_nm",
+    "interpolate_table",
+    "min_throughput_in_band",
+    "mirror_train_reflectance",
+    "system_throughput",
+    "throughput_curve",
+    "wavelength_coverage_nm",
+]

@@ -1,7 +1,7 @@
 """Figures for the report, drawn from the results document only (matplotlib, Agg).
 
-Each function returns an SVG ``data:`` URI (text rendered as paths, so the figure looks the
-same in any browser and in WeasyPrint) or None when there is nothing to draw.
+Each function returns a PNG ``data:`` URI (inline, so the report is readable offline) or
+None when there is nothing to draw.
 """
 
 from __future__ import annotations
@@ -21,18 +21,23 @@ def _pyplot():
     matplotlib.use("Agg", force=True)
     import matplotlib.pyplot as plt
 
-    plt.rcParams.update({"svg.fonttype": "path", "svg.hashsalt": "fgs-verify",
-                         "font.size": 8, "axes.titlesize": 9, "axes.grid": True,
+    plt.rcParams.update({"font.size": 8, "axes.titlesize": 9, "axes.grid": True,
                          "grid.alpha": 0.3})
     return plt
 
 
+#: Raster resolution of the figures, dots per inch.
+DPI = 130
+
+
 def _to_uri(fig) -> str:
+    """PNG data URI (a raster keeps the HTML light and WeasyPrint fast; SVG paths took
+    ~1 s per figure to paint in the PDF)."""
     plt = _pyplot()
     buf = io.BytesIO()
-    fig.savefig(buf, format="svg", bbox_inches="tight", metadata={"Date": None})
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight", metadata={"Software": None})
     plt.close(fig)
-    return "data:image/svg+xml;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
 
 
 def margin_chart(cases: Sequence[dict]) -> str | None:
@@ -42,7 +47,8 @@ def margin_chart(cases: Sequence[dict]) -> str | None:
         return None
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(7.0, 0.28 * len(rows) + 0.9))
-    labels = [c["id"] for c in rows][::-1]
+    labels = [c["id"] + (" (info)" if c.get("role") == "informative" else "")
+              for c in rows][::-1]
     vals = [max(-100.0, min(100.0, c["margin_pct"])) for c in rows][::-1]
     colours = [VERDICT_COLOURS.get(c["verdict"], "#757575") for c in rows][::-1]
     ax.barh(range(len(rows)), vals, color=colours)
@@ -52,7 +58,8 @@ def margin_chart(cases: Sequence[dict]) -> str | None:
     ax.set_yticks(range(len(rows)), labels)
     ax.axvline(0.0, color="black", lw=0.8)
     ax.set_xlim(-130, 130)
-    ax.set_xlabel("margin to threshold, % (positive: meets; bars clipped at ±100 %)")
+    ax.set_xlabel("margin to threshold, % (positive: meets; bars clipped at ±100 %; "
+                  "info: informative case)")
     ax.set_title("Margin of every judged verification case")
     return _to_uri(fig)
 
@@ -78,6 +85,8 @@ def runs_chart(case: dict) -> str | None:
         ax.axhline(case["value"], color="black", lw=1.0, ls="--",
                    label=f"{case['statistic']} = {case['value']:.4g} {unit}")
     ax.set_xlabel("seed")
+    from matplotlib.ticker import MaxNLocator
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_ylabel(f"{case['metric']} [{unit}]")
     ax.set_title(f"{case['id']}: per-run values ({len(runs)} runs)")
     ax.legend(fontsize=6.5, loc="best")
@@ -107,6 +116,28 @@ def elevation_chart(case: dict) -> str | None:
     return _to_uri(fig)
 
 
+def curve_chart(case: dict) -> str | None:
+    """The metric's evidence curve (e.g. throughput versus wavelength) with the threshold."""
+    ev = case.get("evidence") or {}
+    if not ev.get("x") or not ev.get("y"):
+        return None
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.0, 2.4))
+    unit = case.get("unit") or "-"
+    ax.plot(ev["x"], ev["y"], "o-", ms=3, lw=1.0, color="#1f77b4", label=case["metric"])
+    if ev.get("y_ref"):
+        ax.plot(ev["x"], ev["y_ref"], "s--", ms=2.5, lw=0.9, color="#555555",
+                label=ev.get("ref_label", "reference"))
+    if case.get("threshold") is not None:
+        ax.axhline(case["threshold"], color="#c62828", lw=1.2,
+                   label=f"threshold {case['operator']} {case['threshold']:.4g} {unit}")
+    ax.set_xlabel(ev.get("x_label", ""))
+    ax.set_ylabel(f"{case['metric']} [{unit}]")
+    ax.set_title(f"{case['id']}: {ev.get('title', '')}")
+    ax.legend(fontsize=6.5, loc="best")
+    return _to_uri(fig)
+
+
 def series_chart(scenario: dict) -> str | None:
     """Time series of the evidence signals of a scenario's first run (one panel per unit)."""
     ev = scenario.get("evidence") or {}
@@ -122,12 +153,22 @@ def series_chart(scenario: dict) -> str | None:
     for ax, (unit, names) in zip(axes[:, 0], by_unit.items(), strict=True):
         for name in names:
             s = sigs[name]
-            ax.plot(s["t_s"], [float("nan") if v is None else v for v in s["values"]],
+            ax.plot(s.get("t_s", ev.get("t_s")),
+                    [float("nan") if v is None else v for v in s["values"]],
                     lw=0.7, label=name)
         ax.set_ylabel(unit)
         ax.legend(fontsize=6.5, loc="upper right")
-        if scenario.get("settle_s"):
-            ax.axvline(scenario["settle_s"], color="grey", ls=":", lw=0.8)
+        settle = scenario.get("settle_s") or 0.0
+        if settle:
+            ax.axvline(settle, color="grey", ls=":", lw=0.8)
+        # Scale to the evaluation window so the start-up transient does not hide it.
+        inside = [v for n in names for t, v in zip(sigs[n].get("t_s", ev.get("t_s")),
+                                                    sigs[n]["values"], strict=True)
+                  if v is not None and t >= settle]
+        if inside:
+            lo, hi = min(inside), max(inside)
+            pad = 0.08 * (hi - lo) or 1.0
+            ax.set_ylim(lo - pad, hi + pad)
     axes[-1, 0].set_xlabel("time, s (dotted: end of settling, start of the window)")
     seed = (scenario.get("seeds") or ["?"])[0]
     axes[0, 0].set_title(f"{scenario['id']}: {scenario['label']} (seed {seed})")

@@ -58,7 +58,12 @@ def _why(r: dict, cases: dict[str, dict]) -> list[str]:
 
 
 def _conditions_text(conditions: dict) -> str:
-    return ", ".join(f"{k} = {v}" for k, v in conditions.items()) if conditions else ""
+    """``k = v`` pairs; nested mappings inline, None values left out."""
+    def one(v):
+        if isinstance(v, dict):
+            return "{" + ", ".join(f"{k}: {one(x)}" for k, x in v.items() if x is not None) + "}"
+        return str(v)
+    return ", ".join(f"{k} = {one(v)}" for k, v in conditions.items() if v is not None)
 
 
 @dataclass(frozen=True)
@@ -162,22 +167,29 @@ def _case_view(c: dict, req_id: str, scen_figs: dict[str, Figure | None]) -> Cas
                       f"{unit}{alt} ({fmt_signed(ch['margin_pct'])} %)")
     sc = c["scenario"]
     scen = [f"model: {sc['model']} ({c.get('model_file') or '?'})"]
-    for key in ("controller", "sensors", "disturbance", "duration_s", "elevation_deg"):
-        if sc.get(key) is not None:
-            scen.append(f"{key}: {sc[key]}")
+    simulated = bool(c.get("seeds"))   # optics-only cases draw no seeds
+    for key, label, unit_text in (("controller", "controller", ""), ("sensors", "sensors", ""),
+                                  ("disturbance", "disturbance", ""),
+                                  ("duration_s", "simulated duration", " s"),
+                                  ("elevation_deg", "elevation", " deg")):
+        if sc.get(key) is not None and (simulated or key == "elevation_deg"):
+            scen.append(f"{label}: {sc[key]}{unit_text}")
     if c.get("seeds"):
         scen.append(f"Monte Carlo: {len(c['seeds'])} seed(s) {c['seeds'][0]}..{c['seeds'][-1]}")
     if c["window"].get("settle_s"):
         scen.append(f"window: first {c['window']['settle_s']} s excluded (settling)")
-    if c.get("conditions"):
-        scen.append(f"conditions: {_conditions_text(c['conditions'])}")
+    shown = {k: v for k, v in (c.get("conditions") or {}).items() if v is not None}
+    if shown:
+        scen.append(f"conditions: {_conditions_text(shown)}")
     statuses = [r["status"] for r in c["runs"]]
     runs = f"{len(statuses)} run(s): " + ", ".join(
         f"{statuses.count(s)} {s}" for s in ("ok", "not_run", "inconclusive", "error")
         if statuses.count(s))
     figs = []
     for maker, caption in ((plots.runs_chart, "Per-run values"),
-                           (plots.elevation_chart, "Elevation sweep")):
+                           (plots.elevation_chart, "Elevation sweep"),
+                           (plots.curve_chart, "Evidence across the band (sub-bands of the "
+                                               "criterion's band; the value is the worst)")):
         uri = maker(c)
         if uri:
             figs.append(Figure(caption, uri))

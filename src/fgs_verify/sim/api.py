@@ -55,7 +55,7 @@ class ScenarioPlan:
     @property
     def n_ticks(self) -> int:
         """Ticks k = 0..N-1 with N = round(duration_s * base_rate) + 1."""
-        return int(round(self.duration_s * self.base_rate_hz)) + 1
+        return round(self.duration_s * self.base_rate_hz) + 1
 
     @property
     def window_start_tick(self) -> int:
@@ -168,7 +168,7 @@ def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
         metrics[f"input_rms_mas_{ax}"] = float(win.input_rms_arcsec[i] * MAS_PER_ARCSEC)
         metrics[f"max_command_mrad_{ax}"] = float(rad_to_mrad(win.max_abs_command_rad[i]))
     metrics["saturated_fraction"] = out.saturated_updates / max(out.controller_updates, 1)
-    metrics["exposure_window_s"] = win.n_ticks / plan.base_rate_hz
+    metrics["exposure_window_s"] = max(win.n_ticks - 1, 0) / plan.base_rate_hz
     metrics["field_rotation_std_arcsec"] = (
         float(np.std(dist.field_rotation_arcsec[k0:])) if dist.field_rotation_arcsec is not None
         else float("nan"))

@@ -36,8 +36,12 @@ MAX_CONTROLLER_STATES = 4
 
 
 def padded_controller(ac, bc, cc, dc, aw):
-    """``(gm (6, 10), aw (4, 2))``: ``gm = [[Cc, Dc], [Ac, Bc]]`` with the controller state
-    zero-padded to :data:`MAX_CONTROLLER_STATES` (exact: padded states stay 0)."""
+    """``(gm (6, 10), aw (4, 2), flags (3,))`` for the kernel.
+
+    ``gm = [[Cc, Dc], [Ac, Bc]]`` acts on ``[xc; e; x]``; the controller state is
+    zero-padded to :data:`MAX_CONTROLLER_STATES` (exact: padded states stay 0).
+    ``flags = [n_states, Dc has FSM-state columns, Bc has FSM-state columns]`` let the
+    kernel skip blocks that are zero (same result: they would add exact zeros)."""
     n = ac.shape[0]
     if n > MAX_CONTROLLER_STATES:
         raise ValueError(f"controller has {n} states; the kernel holds at most "
@@ -50,18 +54,19 @@ def padded_controller(ac, bc, cc, dc, aw):
     gm[2:2 + n, m:] = bc
     awp = np.zeros((m, 2))
     awp[:n] = aw
-    return gm, awp
+    flags = np.array([n, bool(np.any(dc[:, 2:])), bool(np.any(bc[:, 2:]))], dtype=np.int64)
+    return gm, awp, flags
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _quantize(v, q):
     if q > 0.0:
         return math.floor(v / q + 0.5) * q
     return v
 
 
-@njit(cache=True)
-def run_kernel(ad, bd, cm, gm, aw, n_ctrl, u_limit, d, mode,
+@njit(cache=True, error_model="numpy")
+def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                g_tick, g_time, g_rate, g_dt, f_start, f_end, f_deliv, f_noise, quantum,
                kf, weighting, delay_mode, dt, est_rec, store, k0):
     """Run the loop. Shapes: ``ad`` (4,4), ``bd`` (4,2), ``cm`` (2,4); controller arrays as in
@@ -106,18 +111,69 @@ def run_kernel(ad, bd, cm, gm, aw, n_ctrl, u_limit, d, mode,
     c00, c01, c02, c03 = cm[0, 0], cm[0, 1], cm[0, 2], cm[0, 3]
     c10, c11, c12, c13 = cm[1, 0], cm[1, 1], cm[1, 2], cm[1, 3]
     countdown = 1                 # controller updates at k = 0, n_ctrl, 2 n_ctrl, ...
-    g00, g01, g02, g03, g04, g05, g06, g07, g08, g09 = (
-        gm[0, 0], gm[0, 1], gm[0, 2], gm[0, 3], gm[0, 4], gm[0, 5], gm[0, 6], gm[0, 7], gm[0, 8], gm[0, 9])
-    g10, g11, g12, g13, g14, g15, g16, g17, g18, g19 = (
-        gm[1, 0], gm[1, 1], gm[1, 2], gm[1, 3], gm[1, 4], gm[1, 5], gm[1, 6], gm[1, 7], gm[1, 8], gm[1, 9])
-    g20, g21, g22, g23, g24, g25, g26, g27, g28, g29 = (
-        gm[2, 0], gm[2, 1], gm[2, 2], gm[2, 3], gm[2, 4], gm[2, 5], gm[2, 6], gm[2, 7], gm[2, 8], gm[2, 9])
-    g30, g31, g32, g33, g34, g35, g36, g37, g38, g39 = (
-        gm[3, 0], gm[3, 1], gm[3, 2], gm[3, 3], gm[3, 4], gm[3, 5], gm[3, 6], gm[3, 7], gm[3, 8], gm[3, 9])
-    g40, g41, g42, g43, g44, g45, g46, g47, g48, g49 = (
-        gm[4, 0], gm[4, 1], gm[4, 2], gm[4, 3], gm[4, 4], gm[4, 5], gm[4, 6], gm[4, 7], gm[4, 8], gm[4, 9])
-    g50, g51, g52, g53, g54, g55, g56, g57, g58, g59 = (
-        gm[5, 0], gm[5, 1], gm[5, 2], gm[5, 3], gm[5, 4], gm[5, 5], gm[5, 6], gm[5, 7], gm[5, 8], gm[5, 9])
+    n_xc = cflags[0]
+    x_out = cflags[1] != 0
+    x_state = cflags[2] != 0
+    g00 = gm[0, 0]
+    g01 = gm[0, 1]
+    g02 = gm[0, 2]
+    g03 = gm[0, 3]
+    g04 = gm[0, 4]
+    g05 = gm[0, 5]
+    g06 = gm[0, 6]
+    g07 = gm[0, 7]
+    g08 = gm[0, 8]
+    g09 = gm[0, 9]
+    g10 = gm[1, 0]
+    g11 = gm[1, 1]
+    g12 = gm[1, 2]
+    g13 = gm[1, 3]
+    g14 = gm[1, 4]
+    g15 = gm[1, 5]
+    g16 = gm[1, 6]
+    g17 = gm[1, 7]
+    g18 = gm[1, 8]
+    g19 = gm[1, 9]
+    g20 = gm[2, 0]
+    g21 = gm[2, 1]
+    g22 = gm[2, 2]
+    g23 = gm[2, 3]
+    g24 = gm[2, 4]
+    g25 = gm[2, 5]
+    g26 = gm[2, 6]
+    g27 = gm[2, 7]
+    g28 = gm[2, 8]
+    g29 = gm[2, 9]
+    g30 = gm[3, 0]
+    g31 = gm[3, 1]
+    g32 = gm[3, 2]
+    g33 = gm[3, 3]
+    g34 = gm[3, 4]
+    g35 = gm[3, 5]
+    g36 = gm[3, 6]
+    g37 = gm[3, 7]
+    g38 = gm[3, 8]
+    g39 = gm[3, 9]
+    g40 = gm[4, 0]
+    g41 = gm[4, 1]
+    g42 = gm[4, 2]
+    g43 = gm[4, 3]
+    g44 = gm[4, 4]
+    g45 = gm[4, 5]
+    g46 = gm[4, 6]
+    g47 = gm[4, 7]
+    g48 = gm[4, 8]
+    g49 = gm[4, 9]
+    g50 = gm[5, 0]
+    g51 = gm[5, 1]
+    g52 = gm[5, 2]
+    g53 = gm[5, 3]
+    g54 = gm[5, 4]
+    g55 = gm[5, 5]
+    g56 = gm[5, 6]
+    g57 = gm[5, 7]
+    g58 = gm[5, 8]
+    g59 = gm[5, 9]
     w00, w01, w10, w11 = aw[0, 0], aw[0, 1], aw[1, 0], aw[1, 1]
     w20, w21, w30, w31 = aw[2, 0], aw[2, 1], aw[3, 0], aw[3, 1]
     z0 = z1 = z2 = z3 = 0.0       # controller state (zero-padded to 4)
@@ -261,37 +317,46 @@ def run_kernel(ad, bd, cm, gm, aw, n_ctrl, u_limit, d, mode,
                 est_rec[j - 1, a, 2] = p11[a]
                 est_rec[j - 1, a, 3] = p12[a]
                 est_rec[j - 1, a, 4] = p22[a]
-        # 5. estimate of the residual
+        # 5. estimate of the FGS-off star position (the residual estimate is e = ed + y)
         if mode == MODE_IDEAL:
-            e0, e1 = c0, c1
+            ed0 = d[k, 0]
+            ed1 = d[k, 1]
         elif mode == MODE_FSC:
-            e0, e1 = hold[0] + y0, hold[1] + y1
+            ed0 = hold[0]
+            ed1 = hold[1]
         else:
             lag = k * dt - t_gyro_last
-            e0 = kd[0] + g_last[0] * lag + y0
-            e1 = kd[1] + g_last[1] * lag + y1
+            ed0 = kd[0] + g_last[0] * lag
+            ed1 = kd[1] + g_last[1] * lag
+        e0 = ed0 + y0
+        e1 = ed1 + y1
         # 6. controller
         countdown -= 1
         if countdown == 0:
             countdown = n_ctrl
-            v0 = (((g00 * z0 + g01 * z1) + (g02 * z2 + g03 * z3))
-                  + (g04 * e0 + g05 * e1)
-                  + ((g06 * x0 + g07 * x1) + (g08 * x2 + g09 * x3)))
-            v1 = (((g10 * z0 + g11 * z1) + (g12 * z2 + g13 * z3))
-                  + (g14 * e0 + g15 * e1)
-                  + ((g16 * x0 + g17 * x1) + (g18 * x2 + g19 * x3)))
-            zn0 = (((g20 * z0 + g21 * z1) + (g22 * z2 + g23 * z3))
-                  + (g24 * e0 + g25 * e1)
-                  + ((g26 * x0 + g27 * x1) + (g28 * x2 + g29 * x3)))
-            zn1 = (((g30 * z0 + g31 * z1) + (g32 * z2 + g33 * z3))
-                  + (g34 * e0 + g35 * e1)
-                  + ((g36 * x0 + g37 * x1) + (g38 * x2 + g39 * x3)))
-            zn2 = (((g40 * z0 + g41 * z1) + (g42 * z2 + g43 * z3))
-                  + (g44 * e0 + g45 * e1)
-                  + ((g46 * x0 + g47 * x1) + (g48 * x2 + g49 * x3)))
-            zn3 = (((g50 * z0 + g51 * z1) + (g52 * z2 + g53 * z3))
-                  + (g54 * e0 + g55 * e1)
-                  + ((g56 * x0 + g57 * x1) + (g58 * x2 + g59 * x3)))
+            # G [xc; e; x] block by block; blocks that are zero for this controller are
+            # skipped (flags fixed for the run: the branches are always predicted)
+            v0 = (g00 * z0 + g01 * z1) + (g04 * e0 + g05 * e1)
+            v1 = (g10 * z0 + g11 * z1) + (g14 * e0 + g15 * e1)
+            zn0 = (g20 * z0 + g21 * z1) + (g24 * e0 + g25 * e1)
+            zn1 = (g30 * z0 + g31 * z1) + (g34 * e0 + g35 * e1)
+            zn2 = 0.0
+            zn3 = 0.0
+            if n_xc > 2:
+                v0 += g02 * z2 + g03 * z3
+                v1 += g12 * z2 + g13 * z3
+                zn0 += g22 * z2 + g23 * z3
+                zn1 += g32 * z2 + g33 * z3
+                zn2 = ((g40 * z0 + g41 * z1) + (g42 * z2 + g43 * z3)) + (g44 * e0 + g45 * e1)
+                zn3 = ((g50 * z0 + g51 * z1) + (g52 * z2 + g53 * z3)) + (g54 * e0 + g55 * e1)
+            if x_out:
+                v0 += (g06 * x0 + g07 * x1) + (g08 * x2 + g09 * x3)
+                v1 += (g16 * x0 + g17 * x1) + (g18 * x2 + g19 * x3)
+            if x_state:
+                zn0 += (g26 * x0 + g27 * x1) + (g28 * x2 + g29 * x3)
+                zn1 += (g36 * x0 + g37 * x1) + (g38 * x2 + g39 * x3)
+                zn2 += (g46 * x0 + g47 * x1) + (g48 * x2 + g49 * x3)
+                zn3 += (g56 * x0 + g57 * x1) + (g58 * x2 + g59 * x3)
             s0c = min(max(v0, -u_limit), u_limit)
             s1c = min(max(v1, -u_limit), u_limit)
             if s0c != v0 or s1c != v1:

@@ -88,7 +88,7 @@ class LoopOutput:
     saturated_updates: int
     controller_updates: int
     frames_used: int
-    window: "WindowStats"
+    window: WindowStats
 
 
 @dataclass(frozen=True)
@@ -108,7 +108,7 @@ class WindowStats:
     n_ticks: int
 
     @classmethod
-    def from_sums(cls, win: np.ndarray, n: int) -> "WindowStats":
+    def from_sums(cls, win: np.ndarray, n: int) -> WindowStats:
         """From the kernel's shifted sums (see :func:`~fgs_verify.sim.kernel.run_kernel`)."""
         if n <= 0:
             nan = np.full(2, np.nan)

@@ -50,4 +50,5 @@ class SimResult:
         try:
             return self.metrics[name]
         except KeyError:
-            raise KeyError(f"unknown metric {name!r}; known: {', '.join(sorted(self.metrics))}")
+            raise KeyError(f"unknown metric {name!r}; known: "
+                           f"{', '.join(sorted(self.metrics))}") from None

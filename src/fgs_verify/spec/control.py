@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator
 
 from .base import NonNegativeFloat, PositiveFloat, PositivePerAxis, StrictModel
 
@@ -76,7 +76,8 @@ class EstimatorSpec(StrictModel):
     ``exact``: the pseudo-measurement noise is the gyro noise accumulated over the delay,
     together with its cross-covariance with the propagated state (a consistent filter);
     ``inflate``: the literal reading, ``R~ = sigma_c² + N²·(t_a - t_m)`` with no cross term
-    (conservative). ``delay_handling: ignore`` treats every frame as current (naive baseline).
+    (overconfident: it counts the same gyro noise twice as independent).
+    ``delay_handling: ignore`` treats every frame as current (naive baseline).
     The noise scales multiply the sensor model's values to give the filter's assumed values
     (1 = a filter matched to the sensors).
     """
@@ -107,13 +108,14 @@ class ControlSpec(StrictModel):
     lqr: LqrControlSpec
     estimator: EstimatorSpec
 
-    @model_validator(mode="after")
-    def _rates_divide(self) -> "ControlSpec":
-        if self.base_rate_hz % self.controller_rate_hz:
-            raise ValueError(f"controller_rate_hz ({self.controller_rate_hz}) must divide "
-                             f"base_rate_hz ({self.base_rate_hz}) exactly, e.g. "
-                             f"{self.base_rate_hz} or {self.base_rate_hz // 2}")
-        return self
+    @field_validator("controller_rate_hz")
+    @classmethod
+    def _rates_divide(cls, rate: int, info: ValidationInfo) -> int:
+        base = info.data.get("base_rate_hz")
+        if base is not None and base % rate:
+            raise ValueError(f"controller_rate_hz ({rate}) must divide base_rate_hz ({base}) "
+                             f"exactly, e.g. {base} or {base // 2}")
+        return rate
 
     @property
     def ticks_per_control(self) -> int:

@@ -244,6 +244,17 @@ class TelescopeSpec(StrictModel):
 
 
 
-__all__ = ["TelescopeSpec", "CentralObscuration", "GravitySag", "ScienceCamera", "Mirror",
-           "ReflectanceTable", "TransmissionTable", "QeTable", "FwhmBenchmark", "PsfSettings",
-           "Assumption", "FiniteFloat"]
+__all__ = [
+    "Assumption",
+    "CentralObscuration",
+    "FiniteFloat",
+    "FwhmBenchmark",
+    "GravitySag",
+    "Mirror",
+    "PsfSettings",
+    "QeTable",
+    "ReflectanceTable",
+    "ScienceCamera",
+    "TelescopeSpec",
+    "TransmissionTable",
+]

@@ -9,6 +9,8 @@ reason; no value is ever made up.
 from __future__ import annotations
 
 import importlib
+import itertools
+from collections.abc import Callable
 from typing import Annotated, Literal
 
 from pydantic import Field, field_validator, model_validator
@@ -237,8 +239,56 @@ def _thermal(inp: MetricInput) -> float:
     return float(fn(tel, inp.conditions.night_duration_h))
 
 
+#: Sample points of the evidence curves across a band.
+CURVE_POINTS = 16
+
+
+def _band_curve(inp: MetricInput, value_at: Callable[[tuple[float, float]], float],
+                title: str) -> dict:
+    """``value_at`` on narrow sub-bands across the case's band: a curve versus wavelength."""
+    lo, hi = inp.conditions.band_nm
+    edges = [lo + (hi - lo) * k / CURVE_POINTS for k in range(CURVE_POINTS + 1)]
+    x, y = [], []
+    for a, b in itertools.pairwise(edges):
+        x.append(0.5 * (a + b))
+        y.append(float(value_at((a, b))))
+    return {"title": title, "x_label": "wavelength, nm (sub-band centre)", "x": x, "y": y}
+
+
+def _psf_curve(inp: MetricInput) -> dict:
+    c, tel = inp.conditions, _telescope(inp)
+    fn = _optics_function("band_fwhm_arcsec")
+    jit = _jitter_arcsec(inp, c.jitter)
+    curve = _band_curve(inp, lambda band: fn(tel, band, jit, "worst", **_elevation(inp)),
+                        f"PSF FWHM across the band (jitter {jit * 1e3:.3g} mas per axis)")
+    ref = _band_curve(inp, lambda band: fn(tel, band, 0.0, "worst", **_elevation(inp)), "")
+    return {**curve, "y_ref": ref["y"], "ref_label": "same optics without jitter"}
+
+
+def _strehl_curve(inp: MetricInput) -> dict:
+    c, tel = inp.conditions, _telescope(inp)
+    fn = _optics_function("strehl_ratio")
+    jit = _jitter_arcsec(inp, c.jitter) if c.include_jitter else 0.0
+    what = f"with {jit * 1e3:.3g} mas jitter" if c.include_jitter else "static WFE only"
+    return _band_curve(inp, lambda band: fn(tel, band, jit, c.include_jitter, "worst",
+                                            **_elevation(inp)),
+                       f"Strehl ratio across the band ({what})")
+
+
+def _throughput_curve(inp: MetricInput) -> dict:
+    c, tel = inp.conditions, _telescope(inp)
+    fn = _optics_function("min_throughput")
+    what = "with detector QE" if c.include_detector_qe else "mirrors and filters"
+    return _band_curve(inp, lambda band: fn(tel, band, c.include_detector_qe),
+                       f"Throughput across the band ({what})")
+
+
 def _sim_always(_c) -> bool:
     return True
+
+
+def _never_sim(_c) -> bool:
+    return False
 
 
 def default_registry() -> MetricRegistry:
@@ -270,12 +320,12 @@ def default_registry() -> MetricRegistry:
         Metric("psf_fwhm", "arcsec",
                "PSF FWHM over a band (diffraction of the telescope's aperture convolved with "
                "the LOS jitter), from fgs_verify.optics.performance.band_fwhm_arcsec.",
-               _psf_fwhm, PsfConditions, lambda c: _jitter_needs_sim(c.jitter)),
+               _psf_fwhm, PsfConditions, lambda c: _jitter_needs_sim(c.jitter), _psf_curve),
         Metric("strehl_ratio", "",
                "Strehl ratio over a band (static WFE, optionally times the jitter Strehl), "
                "from fgs_verify.optics.performance.strehl_ratio.",
                _strehl, StrehlConditions,
-               lambda c: c.include_jitter and _jitter_needs_sim(c.jitter)),
+               lambda c: c.include_jitter and _jitter_needs_sim(c.jitter), _strehl_curve),
         Metric("field_of_view", "deg2",
                "Science camera active field of view on the sky, from "
                "fgs_verify.optics.performance.field_of_view_deg2.", _fov),
@@ -288,7 +338,7 @@ def default_registry() -> MetricRegistry:
         Metric("throughput_min", "",
                "Minimum optical throughput (0..1) over a band, from "
                "fgs_verify.optics.performance.min_throughput.", _throughput,
-               ThroughputConditions),
+               ThroughputConditions, _never_sim, _throughput_curve),
         Metric("thermal_wfe_drift", "nm",
                "Wavefront-error drift of the OTA over a night at float (needs a thermal model "
                "in the telescope section).", _thermal, ThermalConditions),

@@ -42,7 +42,8 @@ def _rank(name: str) -> int:
 
 
 def extract_series(sim: Any) -> dict | None:
-    """``{"t_s": [...], "signals": {name: {"unit", "values"}}}`` from a SimResult, or None."""
+    """``{"t_s": [...], "signals": {name: {"unit", "group", "values"}}}`` from a SimResult
+    (``t_s`` per signal instead when the signals have different time bases), or None."""
     signals = getattr(sim, "signals", None)
     if not signals:
         return None
@@ -62,7 +63,15 @@ def extract_series(sim: Any) -> dict | None:
         if t.shape[0] != values.shape[0]:
             continue
         step = max(1, math.ceil(values.shape[0] / MAX_POINTS))
-        for col_name, col in _columns(name, values):
-            chosen[col_name] = {"unit": unit, "group": group, "t_s": _round(t[::step]),
+        t_kept = _round(t[::step])
+        for col_name, col in _columns(group, values):
+            chosen[col_name] = {"unit": unit, "group": group, "t_s": t_kept,
                                 "values": _round(col[::step])}
-    return {"signals": chosen} if chosen else None
+    if not chosen:
+        return None
+    t_common = next(iter(chosen.values()))["t_s"]
+    if all(s["t_s"] == t_common for s in chosen.values()):
+        for s in chosen.values():
+            del s["t_s"]
+        return {"t_s": t_common, "signals": chosen}
+    return {"signals": chosen}

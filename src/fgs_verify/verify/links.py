@@ -29,12 +29,14 @@ def threshold_in_unit(text: str, unit: str) -> float:
 
 
 def _resolve_links(spec: CaseSpec, doc: YamlDocument, reqs, metric: Metric | None,
-                   issues: list[Issue]) -> list[tuple[Any, Any, int]]:
+                   issues: list[Issue], broken: set[str]) -> list[tuple[Any, Any, int]]:
     """(requirement, criterion, link index) for every valid link."""
     out = []
     for i, link in enumerate(spec.verifies):
         rid, cid = split_link(link)
         req = reqs.get(rid)
+        if req is None and rid in broken:
+            continue   # the requirement file itself is invalid and already reported
         if req is None:
             close = difflib.get_close_matches(rid, sorted(reqs), n=3, cutoff=0.6)
             hint = f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
@@ -102,6 +104,8 @@ def _merge_conditions(spec: CaseSpec, doc: YamlDocument, linked, metric: Metric,
             loc = tuple(err["loc"])
             src_doc, prefix = origin.get(loc[0], (doc, ("conditions",))) if loc else (
                 doc, ("conditions",))
+            if err.get("type") == "extra_forbidden" and src_doc is not doc:
+                continue   # an unknown key in a requirement is reported with the requirement
             rest = loc[1:] if loc and loc[0] in origin else loc
             msg = _describe({**err, "loc": ("conditions",) + tuple(loc)})
             allowed = ", ".join(metric.conditions.model_fields) or "none"
@@ -149,7 +153,8 @@ def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list
 
 
 def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: MetricRegistry,
-                 issues: list[Issue], models: dict, model_hashes: dict) -> dict[str, Any]:
+                 issues: list[Issue], models: dict, model_hashes: dict,
+                 broken: set[str] = frozenset()) -> dict[str, Any]:
     """Check ``spec`` against everything else; return the LoadedCase fields it resolves."""
     from .project import ResolvedLink
     model_path = _load_case_model(root, spec, doc, issues, models, model_hashes)
@@ -157,7 +162,7 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
         issues.append(doc.issue(("metric",), registry.unknown_message(spec.metric)))
         return {"model_path": model_path}
     metric = registry[spec.metric]
-    linked = _resolve_links(spec, doc, reqs, metric, issues)
+    linked = _resolve_links(spec, doc, reqs, metric, issues, broken)
     links = []
     for req, crit, _ in linked:
         value = _check_criterion(req, req.spec.criteria.index(crit), crit, metric, issues)

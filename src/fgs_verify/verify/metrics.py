@@ -70,6 +70,9 @@ class Metric:
     compute: Callable[[MetricInput], float]
     conditions: type[BaseModel] = NoConditions
     needs_simulation: Callable[[BaseModel], bool] = _never
+    #: Optional evidence for the report from one run: ``{"title", "x_label", "x", "y"}``
+    #: (a curve in the metric's unit, e.g. throughput versus wavelength).
+    evidence: Callable[[MetricInput], dict] | None = None
 
     @property
     def summary(self) -> str:

@@ -150,11 +150,12 @@ def _duplicate(kind: str, ident: str, doc: YamlDocument, key: tuple, first: Yaml
 def _load_requirements(root: Path, issues: list[Issue]):
     reqs: dict[str, LoadedRequirement] = {}
     objectives: dict[str, LoadedObjective] = {}
+    broken: set[str] = set()
     folder = root / "requirements"
     if not folder.is_dir():
         issues.append(Issue(str(folder), 1, 1, "no requirements/ folder in the project "
                                                "(use --project DIR to name the project)"))
-        return reqs, objectives
+        return reqs, objectives, broken
     for path in sorted(folder.glob("*.yaml")):
         doc = _load(path, issues)
         if doc is None:
@@ -174,6 +175,8 @@ def _load_requirements(root: Path, issues: list[Issue]):
             continue
         spec = _validate(doc, RequirementSpec, issues)
         if spec is None:
+            if isinstance(doc.data, dict) and isinstance(doc.data.get("id"), str):
+                broken.add(doc.data["id"])   # reported already; links to it are not re-reported
             continue
         _check_file_name(doc, spec.id, path, issues)
         if spec.id in reqs or spec.id in objectives:
@@ -189,7 +192,31 @@ def _load_requirements(root: Path, issues: list[Issue]):
                                         f"[{seen[crit.id]}])"))
             seen.setdefault(crit.id, i)
         reqs[spec.id] = LoadedRequirement(spec, doc, sha)
-    return reqs, objectives
+    return reqs, objectives, broken
+
+
+def _check_criteria(reqs, registry: MetricRegistry, issues: list[Issue]) -> None:
+    """Criterion checks that need no case: metric known, threshold unit, condition keys."""
+    from .links import threshold_in_unit
+
+    for r in reqs.values():
+        for i, crit in enumerate(r.spec.criteria):
+            if crit.metric not in registry:
+                issues.append(r.document.issue(("criteria", i, "metric"),
+                                               registry.unknown_message(crit.metric)))
+                continue
+            metric = registry[crit.metric]
+            try:
+                threshold_in_unit(crit.threshold, metric.unit)
+            except ValueError as exc:
+                issues.append(r.document.issue(("criteria", i, "threshold"), str(exc)))
+            known = list(metric.conditions.model_fields)
+            for key in crit.conditions:
+                if key not in known:
+                    issues.append(r.document.issue(
+                        ("criteria", i, "conditions", key),
+                        f"unknown condition {key!r} for metric {metric.name} (known: "
+                        f"{', '.join(known) or 'none'})"))
 
 
 def _close(name: str, known) -> str:
@@ -243,7 +270,7 @@ def _check_parents(reqs, objectives, issues: list[Issue]) -> None:
 
 
 def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
-                models: dict, model_hashes: dict) -> dict[str, LoadedCase]:
+                models: dict, model_hashes: dict, broken: set[str]) -> dict[str, LoadedCase]:
     cases: dict[str, LoadedCase] = {}
     folder = root / "verification"
     if not folder.is_dir():
@@ -260,7 +287,8 @@ def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
         if spec.id in cases:
             _duplicate("case", spec.id, doc, ("id",), cases[spec.id].document, ("id",), issues)
             continue
-        resolved = resolve_case(root, spec, doc, reqs, registry, issues, models, model_hashes)
+        resolved = resolve_case(root, spec, doc, reqs, registry, issues, models, model_hashes,
+                                broken)
         cases[spec.id] = LoadedCase(spec=spec, document=doc, sha256=sha256_file(path),
                                     **resolved)
     return cases
@@ -294,11 +322,12 @@ def load_project(project_dir: str | Path = ".", registry: MetricRegistry | None 
         registry = default_registry()
     root = Path(project_dir)
     issues: list[Issue] = []
-    reqs, objectives = _load_requirements(root, issues)
+    reqs, objectives, broken = _load_requirements(root, issues)
     _check_parents(reqs, objectives, issues)
+    _check_criteria(reqs, registry, issues)
     models: dict[str, Any] = {}
     model_hashes: dict[str, str] = {}
-    cases = _load_cases(root, reqs, registry, issues, models, model_hashes)
+    cases = _load_cases(root, reqs, registry, issues, models, model_hashes, broken)
     _coverage_warnings(reqs, cases, issues)
     seen: set[Issue] = set()
     unique = [i for i in issues if not (i in seen or seen.add(i))]

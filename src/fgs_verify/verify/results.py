@@ -33,6 +33,14 @@ def _threshold_unit_margin(check, unit: str) -> dict | None:
         return None
 
 
+def _rounded(evidence: dict | None) -> dict | None:
+    """Evidence curves with 6 significant digits (small, deterministic JSON)."""
+    if not evidence:
+        return None
+    return {k: ([float(f"{v:.6g}") for v in val] if isinstance(val, list) else val)
+            for k, val in evidence.items()}
+
+
 def _scenario_ids(scenarios: dict[ScenarioKey, dict]) -> dict[ScenarioKey, str]:
     return {k: f"S{i + 1:02d}" for i, k in enumerate(scenarios)}
 
@@ -66,6 +74,7 @@ def _case_record(o: CaseOutcome, project: Project, sids: dict) -> dict:
         "scenario": sc.model_dump(mode="json"), "window": spec.window.model_dump(mode="json"),
         "scenario_ids": [sids[k] for k in o.scenario_keys if k in sids],
         "assumptions": list(spec.assumptions), "tags": list(spec.tags),
+        "evidence": _rounded(o.evidence),
         "file": relative_path(o.case.path, root), "sha256": o.case.sha256,
         "model_file": relative_path(o.case.model_path, root) if o.case.model_path else None,
         "model_sha256": project.model_hashes.get(o.case.model_path),

@@ -14,6 +14,7 @@ missing API or model section makes it ``not_run`` with the reason.
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import math
 import sys
@@ -86,6 +87,7 @@ class CaseOutcome:
     checks: tuple[Check, ...]
     runs: tuple[RunOutcome, ...]
     scenario_keys: tuple[ScenarioKey, ...] = ()
+    evidence: dict | None = None
 
 
 @dataclass
@@ -149,6 +151,16 @@ def _evaluate(metric, inp: MetricInput) -> tuple[float | None, str, str]:
     if not math.isfinite(value):
         return None, "error", f"metric {metric.name} returned a non-finite value ({value})"
     return value, "ok", ""
+
+
+def _case_evidence(metric, inp: MetricInput, store: dict, case_id: str) -> None:
+    """The metric's evidence curve from the case's first successful run (once per case)."""
+    if metric.evidence is None or case_id in store:
+        return
+    try:
+        store[case_id] = metric.evidence(inp)
+    except Exception as exc:  # evidence is a figure: its failure never changes a verdict
+        store[case_id] = {"error": f"{type(exc).__name__}: {exc}"}
 
 
 def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
@@ -221,6 +233,7 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
     reason = getattr(simulator, "unavailable_reason", lambda: None)() if needs else None
     bar = _progress(sum(len(v) for v in needs.values()), progress)
     outcomes_by_run: dict[tuple[str, int | None, float | None], RunOutcome] = {}
+    evidence: dict[str, dict] = {}
     for key in sorted(needs, key=lambda k: (k.model_path, k.controller, k.sensors,
                                             k.disturbance, k.duration_s, k.settle_s,
                                             -1.0 if k.elevation_deg is None else k.elevation_deg)):
@@ -265,7 +278,7 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
                 if scenarios[key]["evidence"] is None:
                     scenarios[key]["evidence"] = extract_series(res)
                 _evaluate_sim_runs(project, registry, cases, plans, key, seed, res,
-                                   outcomes_by_run)
+                                   outcomes_by_run, evidence)
         if key in failures:
             scenarios[key]["status"] = failures[key][0]
     if bar:
@@ -278,9 +291,11 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
         for seed, elev, key in plans[case.spec.id]:
             if key is None:
                 model = project.models[case.model_path]
-                value, status, why = _evaluate(metric, MetricInput(model, case.conditions,
-                                                                   elevation_deg=elev))
+                inp = MetricInput(model, case.conditions, elevation_deg=elev)
+                value, status, why = _evaluate(metric, inp)
                 runs.append(RunOutcome(None, elev, value, status, why))
+                if status == "ok":
+                    _case_evidence(metric, inp, evidence, case.spec.id)
                 continue
             keys.append(key)
             got = outcomes_by_run.get((case.spec.id, seed, elev))
@@ -288,16 +303,20 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
                 status, why = failures.get(key, ("error", "simulation result missing"))
                 got = RunOutcome(seed, elev, None, status, why)
             runs.append(got)
-        outcomes.append(_aggregate(case, metric.unit, runs, tuple(dict.fromkeys(keys))))
+        outcome = _aggregate(case, metric.unit, runs, tuple(dict.fromkeys(keys)))
+        outcomes.append(dataclasses.replace(outcome, evidence=evidence.get(case.spec.id)))
     return outcomes, scenarios
 
 
-def _evaluate_sim_runs(project, registry, cases, plans, key, seed, res, out) -> None:
+def _evaluate_sim_runs(project, registry, cases, plans, key, seed, res, out,
+                       evidence: dict) -> None:
     model = project.models[key.model_path]
     for case in cases:
         for s, e, k in plans[case.spec.id]:
             if k == key and s == seed:
                 metric = registry[case.spec.metric]
-                value, status, why = _evaluate(metric, MetricInput(
-                    model, case.conditions, sim=res, seed=seed, elevation_deg=e))
+                inp = MetricInput(model, case.conditions, sim=res, seed=seed, elevation_deg=e)
+                value, status, why = _evaluate(metric, inp)
                 out[(case.spec.id, seed, e)] = RunOutcome(seed, e, value, status, why)
+                if status == "ok":
+                    _case_evidence(metric, inp, evidence, case.spec.id)

@@ -1,0 +1,122 @@
+"""Figures of the flight analysis, like the paper's: centroid scatter on the 1/10-px grid,
+FSC1/FSC2/gyro time series, amplitude spectrum. matplotlib (Agg) is imported lazily."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .analysis import AXES, FlightAnalysis
+from .telemetry import Telemetry
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=True)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, out_dir: Path, stem: str) -> list[Path]:
+    paths = []
+    for ext in ("png", "svg"):
+        p = out_dir / f"{stem}.{ext}"
+        fig.savefig(p, dpi=120, bbox_inches="tight")
+        paths.append(p)
+    return paths
+
+
+def _grid(ax, xy: np.ndarray, quantum_px: float) -> None:
+    """Draw the quantisation grid as two line collections (cheap, unlike minor ticks)."""
+    lo, hi = xy.min(axis=0) - quantum_px, xy.max(axis=0) + quantum_px
+    if np.any((hi - lo) / quantum_px > 400):  # too dense to see; skip
+        return
+    gx = np.arange(np.floor(lo[0] / quantum_px), np.ceil(hi[0] / quantum_px) + 1) * quantum_px
+    gy = np.arange(np.floor(lo[1] / quantum_px), np.ceil(hi[1] / quantum_px) + 1) * quantum_px
+    ax.vlines(gx, gy[0], gy[-1], lw=0.25, color="0.7", zorder=0)
+    ax.hlines(gy, gx[0], gx[-1], lw=0.25, color="0.7", zorder=0)
+    ax.set_xlim(gx[0], gx[-1])
+    ax.set_ylim(gy[0], gy[-1])
+
+
+def plot_scatter(tel: Telemetry, out_dir: Path, *, quantum_px: float = 0.1) -> list[Path]:
+    """Centroid scatter of each FSC in px with the quantisation grid drawn."""
+    plt = _plt()
+    cams = tel.fsc
+    fig, axes = plt.subplots(1, len(cams), figsize=(4.6 * len(cams), 4.4), squeeze=False)
+    for ax, cam in zip(axes[0], cams, strict=True):
+        ax.plot(cam.xy[:, 0], cam.xy[:, 1], ".", ms=2, alpha=0.4)
+        ax.set_title(f"{cam.name}: {cam.samples} centroids")
+        ax.set_xlabel("x centroid [px]")
+        ax.set_ylabel("y centroid [px]")
+        _grid(ax, cam.xy, quantum_px)
+        ax.set_aspect("equal", adjustable="box")
+    fig.suptitle(f"FSC centroids (grid: {quantum_px:g} px)"
+                 + (" — SYNTHETIC" if tel.synthetic else ""))
+    paths = _save(fig, out_dir, "centroid_scatter")
+    plt.close(fig)
+    return paths
+
+
+def plot_time_series(analysis: FlightAnalysis, out_dir: Path, *, window_s: float = 10.0
+                     ) -> list[Path]:
+    """FSC1/FSC2 (zero-order hold) and the integrated gyro over a window, per axis."""
+    plt = _plt()
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    fscs = [s for s in analysis.sensors.values() if s.kind == "fsc"]
+    t0 = max(s.angle_t_s[0] for s in analysis.sensors.values())
+    ref = fscs[0]
+    for i, (ax, name) in enumerate(zip(axes, AXES, strict=True)):
+        for s in analysis.sensors.values():
+            sel = (s.angle_t_s >= t0) & (s.angle_t_s <= t0 + window_s)
+            t, y = s.angle_t_s[sel], s.angle_arcsec[sel, i]
+            if s.kind == "gyro" and t.size > 2:
+                # the gyro gives angle changes only, and its integral random-walks: fit its
+                # offset and drift to the FSC over the window (as an estimator would)
+                diff = y - np.interp(t, ref.angle_t_s, ref.angle_arcsec[:, i])
+                y = y - np.polyval(np.polyfit(t - t0, diff, 1), t - t0)
+            ax.plot(t - t0, y, label=s.name, lw=1.0,
+                    drawstyle="steps-post" if s.kind == "fsc" else "default")
+        ax.set_ylabel(f"{name} [arcsec]")
+        ax.grid(lw=0.3)
+    axes[0].legend(loc="upper right", fontsize=8)
+    axes[-1].set_xlabel(f"time since {t0:.2f} s [s]")
+    fig.suptitle(f"{len(fscs)} FSC (zero-order hold) and integrated gyro "
+                 "(offset and drift fitted to the FSC in the window)", fontsize=10)
+    paths = _save(fig, out_dir, "time_series")
+    plt.close(fig)
+    return paths
+
+
+def plot_spectrum(analysis: FlightAnalysis, out_dir: Path, *, max_hz: float = 1.5
+                  ) -> list[Path]:
+    """FFT amplitude spectrum per sensor and axis, with the detected peaks marked."""
+    plt = _plt()
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    for i, (ax, name) in enumerate(zip(axes, AXES, strict=True)):
+        for s in analysis.sensors.values():
+            f, a = s.spectrum.frequency_hz, s.spectrum.amplitude_arcsec[:, i]
+            sel = f <= max_hz
+            ax.plot(f[sel], a[sel], lw=0.8, label=s.name)
+        for p in analysis.peaks[name]:
+            ax.axvline(p.frequency_hz, color="k", lw=0.5, ls=":")
+            ax.annotate(f"{p.frequency_hz:.4f} Hz", (p.frequency_hz, p.amplitude_arcsec),
+                        fontsize=7, rotation=90, va="bottom")
+        ax.set_ylabel(f"{name} amplitude [arcsec]")
+        ax.grid(lw=0.3)
+    axes[0].legend(loc="upper right", fontsize=8)
+    axes[-1].set_xlabel("frequency [Hz]")
+    fig.suptitle("FFT amplitude spectrum (Hann window)")
+    paths = _save(fig, out_dir, "amplitude_spectrum")
+    plt.close(fig)
+    return paths
+
+
+def write_figures(tel: Telemetry, analysis: FlightAnalysis, out_dir: str | Path) -> list[Path]:
+    """All three figures as PNG and SVG in ``out_dir`` (created); returns the paths."""
+    d = Path(out_dir)
+    d.mkdir(parents=True, exist_ok=True)
+    return plot_scatter(tel, d) + plot_time_series(analysis, d) + plot_spectrum(analysis, d)

@@ -1,0 +1,118 @@
+"""End-to-end CLI: run / report / list / trace / new on copies of the shipped project."""
+
+from __future__ import annotations
+
+import json
+import math
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from fgs_verify.cli import main
+
+from verify_builders import copy_shipped_project
+
+OUTPUTS = ["junit.xml", "report.html", "report.pdf", "results.json", "traceability.csv"]
+
+
+@pytest.fixture
+def proj(tmp_path):
+    return copy_shipped_project(tmp_path / "proj")
+
+
+def run(proj, out, *args):
+    return main(["--project", str(proj), "run", "--out", str(out), *args])
+
+
+def test_run_optics_requirements_writes_all_outputs(proj, tmp_path, capsys):
+    out = tmp_path / "out"
+    code = run(proj, out, "--only", "GB-OTA-020", "GB-OTA-030")
+    res = json.loads((out / "results.json").read_text())
+    assert sorted(p.name for p in out.iterdir()) == OUTPUTS
+    statuses = {r["id"]: r["status"] for r in res["requirements"]}
+    assert set(statuses) == {"GB-OTA-020", "GB-OTA-030"}
+    assert code == (0 if set(statuses.values()) == {"verified"} else 1)
+    junit = ET.parse(out / "junit.xml").getroot()
+    assert len(junit.findall("./testsuite/testcase")) == len(res["cases"]) == 3
+    for c in res["cases"]:
+        assert c["verdict"] in ("pass", "fail")
+        assert math.isfinite(c["value"]) and c["unit"] in ("deg2", "nm")
+    assert "VC-OTA-020-01" in capsys.readouterr().out
+
+
+def test_exit_1_when_a_requirement_fails(proj, tmp_path):
+    req = proj / "requirements" / "GB-OTA-020.yaml"
+    req.write_text(req.read_text().replace("threshold: 0.18 deg2", "threshold: 100 deg2"))
+    out = tmp_path / "out"
+    assert run(proj, out, "--only", "GB-OTA-020", "--format", "json", "junit") == 1
+    res = json.loads((out / "results.json").read_text())
+    assert res["requirements"][0]["status"] == "failed"
+    assert res["cases"][0]["margin"] < 0
+    failure = ET.parse(out / "junit.xml").getroot().find("./testsuite/testcase/failure")
+    assert failure is not None and "threshold >= 100 deg2" in failure.get("message")
+
+
+def test_unknown_only_id_is_invalid_input(proj, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert run(proj, out, "--only", "GB-OTA-02") == 2
+    assert not out.exists()
+    assert "did you mean GB-OTA-020" in capsys.readouterr().err
+
+
+def test_two_runs_give_identical_results_apart_from_timestamps(proj, tmp_path):
+    docs = []
+    for name in ("a", "b"):
+        assert run(proj, tmp_path / name, "--only", "GB-OTA-070", "--format", "json") in (0, 1)
+        doc = json.loads((tmp_path / name / "results.json").read_text())
+        assert doc.pop("generated_at")
+        docs.append(doc)
+    assert docs[0] == docs[1]
+
+
+def test_simulation_case_runs_through_the_real_simulator(proj, tmp_path):
+    docs = []
+    for name, jobs in (("a", "1"), ("b", "2")):
+        out = tmp_path / name
+        run(proj, out, "--only", "VC-FGS-010-02", "--max-runs", "2", "--jobs", jobs,
+            "--format", "json")
+        doc = json.loads((out / "results.json").read_text())
+        doc.pop("generated_at")
+        docs.append(doc)
+    c = docs[0]["cases"][0]
+    assert c["id"] == "VC-FGS-010-02" and c["verdict"] in ("pass", "fail"), c["reason"]
+    assert 0.0 < c["value"] < 1000.0 and c["unit"] == "mas"
+    assert c["seeds"] == [1000, 1001]
+    assert docs[0]["summary"]["simulations"] == 2
+    assert docs[0] == docs[1]      # bit-identical whatever --jobs is
+
+
+def test_new_requirement_and_case_validate_end_to_end(proj, capsys):
+    assert main(["--project", str(proj), "new", "requirement", "GB-FGS-030"]) == 0
+    assert main(["--project", str(proj), "validate"]) == 0
+    err = capsys.readouterr().err
+    assert "GB-FGS-030.yaml:2:5: warning: requirement GB-FGS-030 has no verification case" in err
+    assert main(["--project", str(proj), "new", "case", "VC-FGS-030-01",
+                 "--verifies", "GB-FGS-030#main"]) == 0
+    assert main(["--project", str(proj), "validate", "--strict"]) == 0
+    assert main(["--project", str(proj), "trace"]) == 0
+    assert "GB-FGS-030  main" in capsys.readouterr().out
+    # never overwrite, reject bad ids
+    assert main(["--project", str(proj), "new", "requirement", "GB-FGS-030"]) == 2
+    assert main(["--project", str(proj), "new", "case", "vc_1"]) == 2
+    assert "invalid id 'vc_1'" in capsys.readouterr().err
+
+
+def test_list_and_trace(proj, tmp_path, capsys):
+    assert main(["--project", str(proj), "list"]) == 0
+    listed = capsys.readouterr().out
+    assert "GB-OTA-050" in listed and "4 criteria" in listed
+    assert main(["--project", str(proj), "list", "metrics"]) == 0
+    assert "psf_fwhm" in capsys.readouterr().out
+    assert main(["--project", str(proj), "list", "cases", "--json"]) == 0
+    cases = json.loads(capsys.readouterr().out)
+    assert {c["id"] for c in cases} >= {"VC-FGS-010-01", "VC-OTA-070-02"}
+    out = tmp_path / "out"
+    run(proj, out, "--only", "GB-OTA-020", "--format", "json")
+    capsys.readouterr()
+    assert main(["--project", str(proj), "trace", "--results", str(out / "results.json")]) == 0
+    assert "VC-OTA-020-01" in capsys.readouterr().out

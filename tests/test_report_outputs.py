@@ -1,0 +1,134 @@
+"""Renderers: escaping, JUnit / CSV / JSON structure, atomic writes, stale detection."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import xml.etree.ElementTree as ET
+
+import pytest
+
+from fgs_verify.report import render_all, write_reports
+from fgs_verify.report.junit import render_junit
+from fgs_verify.report.tables import render_csv, render_json
+from fgs_verify.verify import load_project, run_verification
+
+from verify_builders import FakeSimulator, empty_project, requirement, sim_case, write
+
+EVIL = "<script>alert('x')</script>"
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    root = empty_project(tmp_path_factory.mktemp("proj"))
+    write(root / "requirements" / "GB-FGS-010.yaml",
+          requirement("GB-FGS-010", statement=f"Hold still {EVIL} & be <b>good</b>"))
+    write(root / "requirements" / "GB-FGS-020.yaml", requirement("GB-FGS-020"))
+    write(root / "verification" / "VC-FGS-010-01.yaml",
+          sim_case("VC-FGS-010-01", "[GB-FGS-010]", runs=3,
+                   extra=f'assumptions: ["{EVIL}"]\n'))
+    write(root / "verification" / "VC-FGS-020-01.yaml",
+          sim_case("VC-FGS-020-01", "[GB-FGS-020]", sensors="ideal", runs=2))
+    sim = FakeSimulator(std_mas=lambda kw, s: 12.0 if kw["sensors"] == "ideal" else 45.0)
+    return run_verification(load_project(root), simulator=sim), root
+
+
+def test_user_strings_are_escaped_in_html(results):
+    res, _ = results
+    html = render_all(res, ["html"])["report.html"].decode()
+    assert "<script>alert" not in html and "<b>good</b>" not in html
+    assert "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;" in html
+    assert "&amp; be &lt;b&gt;good&lt;/b&gt;" in html
+    # self-contained: no external resources
+    assert "<link" not in html and 'src="http' not in html and "<script" not in html
+    assert "data:image/png;base64," in html
+
+
+def test_html_states_failures_and_why(results):
+    res, _ = results
+    html = render_all(res, ["html"])["report.html"].decode()
+    assert "Why requirements are not verified" in html
+    assert "VC-FGS-010-01 FAIL - los_residual_std = 45 mas (max), required &lt; 0.03 arcsec" in html
+
+
+def test_junit_has_one_testcase_per_case_with_values(results):
+    res, _ = results
+    root = ET.fromstring(render_junit(res))
+    cases = root.findall("./testsuite/testcase")
+    assert len(cases) == len(res["cases"]) == 2
+    assert root.get("tests") == "2" and root.get("failures") == "1"
+    failing = next(c for c in cases if c.get("name").startswith("VC-FGS-010-01"))
+    msg = failing.find("failure").get("message")
+    assert "= 45 mas" in msg and "threshold < 30 mas" in msg and "margin -15 mas" in msg
+    props = {p.get("name"): p.get("value") for p in failing.find("properties")}
+    assert props["requirement"] == "GB-FGS-010"
+    assert float(props["margin"]) == pytest.approx(-15.0)
+    passing = next(c for c in cases if c.get("name").startswith("VC-FGS-020-01"))
+    assert passing.find("failure") is None and passing.find("skipped") is None
+
+
+def test_csv_is_the_matrix(results):
+    res, _ = results
+    rows = list(csv.DictReader(io.StringIO(render_csv(res))))
+    assert len(rows) == len(res["matrix"]) == 2
+    row = next(r for r in rows if r["case"] == "VC-FGS-010-01")
+    assert row["verdict"] == "fail" and float(row["margin"]) == pytest.approx(-15.0)
+    assert row["requirement_status"] == "failed" and row["unit"] == "mas"
+
+
+def test_json_round_trip_and_required_keys(results):
+    res, _ = results
+    back = json.loads(render_json(res))
+    assert back == json.loads(json.dumps(res))
+    for r in back["requirements"]:
+        assert {"id", "status"} <= set(r)
+    for c in back["cases"]:
+        assert {"id", "verifies", "verdict", "value", "unit", "threshold", "operator",
+                "margin"} <= set(c)
+
+
+def test_failed_render_leaves_the_old_report_untouched(results, tmp_path, monkeypatch):
+    res, _ = results
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "report.html").write_text("old report")
+
+    def boom(html):
+        raise RuntimeError("renderer crashed")
+
+    monkeypatch.setattr("fgs_verify.report.pdf.render_pdf", boom)
+    with pytest.raises(RuntimeError, match="renderer crashed"):
+        write_reports(res, out)
+    assert sorted(p.name for p in out.iterdir()) == ["report.html"]
+    assert (out / "report.html").read_text() == "old report"
+
+
+def test_report_command_rerenders_and_flags_stale_inputs(results, tmp_path, capsys):
+    from fgs_verify.cli import main
+
+    res, root = results
+    out = tmp_path / "out"
+    write_reports(res, out, ["json"])
+    assert main(["--project", str(root), "report", str(out / "results.json")]) == 0
+    assert sorted(p.name for p in out.iterdir()) == sorted(
+        ["report.html", "report.pdf", "junit.xml", "results.json", "traceability.csv"])
+    assert "STALE" not in (out / "report.html").read_text()
+    pdf = (out / "report.pdf").read_bytes()
+    assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF")
+    assert len(pdf) > 20_000   # text and figures are embedded
+    req = root / "requirements" / "GB-FGS-020.yaml"
+    req.write_text(req.read_text().replace("Requirement GB-FGS-020", "Changed"))
+    assert main(["--project", str(root), "report", str(out / "results.json"),
+                 "--format", "html"]) == 0
+    assert "requirements/GB-FGS-020.yaml (changed)" in (out / "report.html").read_text()
+    assert "stale result" in capsys.readouterr().err
+
+
+def test_report_command_rejects_a_broken_results_file(tmp_path, capsys):
+    from fgs_verify.cli import main
+
+    bad = tmp_path / "results.json"
+    bad.write_text('{"schema": "fgs-verify/results",\n  "cases": [,]}')
+    assert main(["report", str(bad)]) == 2
+    assert f"{bad}:2:" in capsys.readouterr().err

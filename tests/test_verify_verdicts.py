@@ -1,0 +1,89 @@
+"""Margins, verdicts, statistics and roll-up against closed forms and invariants."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from fgs_verify.verify.links import threshold_in_unit
+from fgs_verify.verify.verdicts import (check_verdict, criterion_status, margin, meets,
+                                        requirement_status, statistic, worst_verdict)
+
+finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
+ops = st.sampled_from(["<", "<=", ">", ">="])
+
+
+def test_arcsec_and_mas_thresholds_compare_equal():
+    assert threshold_in_unit("0.03 arcsec", "mas") == pytest.approx(30.0, rel=1e-12)
+    assert threshold_in_unit("30 mas", "mas") == pytest.approx(30.0, rel=1e-12)
+    assert threshold_in_unit("30 mas", "arcsec") == pytest.approx(0.03, rel=1e-12)
+    # 1 deg2 = 3600^2 arcsec2, 0.18 deg2 = 2,332,800 arcsec2 (domain notes 5.4)
+    assert threshold_in_unit("0.18 deg2", "arcsec2") == pytest.approx(2_332_800.0, rel=1e-12)
+    assert threshold_in_unit("0.3 um", "nm") == pytest.approx(300.0, rel=1e-12)
+    assert threshold_in_unit(repr(0.85), "") == 0.85
+
+
+@pytest.mark.parametrize("text,unit", [("0.03 m", "mas"), ("310 s", "nm"), ("0.4", "mas"),
+                                       ("10 nm", "")])
+def test_threshold_unit_that_does_not_fit_raises(text, unit):
+    with pytest.raises(ValueError, match="does not convert"):
+        threshold_in_unit(text, unit)
+
+
+@given(finite, ops, finite)
+def test_margin_sign_agrees_with_the_comparison(value, op, threshold):
+    m, pct = margin(value, op, threshold)
+    assert meets(value, op, threshold) == (m > 0 or (m == 0 and op in ("<=", ">=")))
+    if threshold != 0:
+        assert pct == pytest.approx(100.0 * m / abs(threshold), rel=1e-12, abs=1e-12)
+        assert math.copysign(1.0, pct) == math.copysign(1.0, m) or m == 0
+    else:
+        assert pct is None
+
+
+def test_margin_closed_forms():
+    assert margin(18.0, "<", 30.0) == (12.0, 40.0)         # 12 mas of 30 mas = 40 %
+    assert margin(44.0, "<", 30.0)[0] == -14.0
+    assert margin(0.461, ">", 0.40)[0] == pytest.approx(0.061)
+    assert margin(0.1884, ">=", 0.18)[1] == pytest.approx(100 * 0.0084 / 0.18)
+
+
+@given(finite, ops, finite, st.floats(0.0, 1e3, allow_nan=False))
+def test_uncertainty_band_makes_verdict_inconclusive(value, op, threshold, unc):
+    v = check_verdict(value, op, threshold, unc)
+    m, _ = margin(value, op, threshold)
+    if unc > 0 and abs(m) <= unc:
+        assert v == "inconclusive"
+    else:
+        assert v == ("pass" if meets(value, op, threshold) else "fail")
+
+
+def test_statistics_closed_forms():
+    values = list(range(1, 101))
+    assert statistic(values, "p95") == pytest.approx(1 + 0.95 * 99)   # linear interpolation
+    assert statistic(values, "mean") == 50.5
+    assert statistic(values, "median") == 50.5
+    assert statistic(values, "max") == 100 and statistic(values, "min") == 1
+    assert statistic([3.5], "value") == 3.5
+    with pytest.raises(ValueError):
+        statistic([1.0, 2.0], "value")
+    with pytest.raises(ValueError):
+        statistic([], "mean")
+
+
+def test_roll_up():
+    assert criterion_status([]) == "not_verified"
+    assert criterion_status(["pass", "pass"]) == "verified"
+    assert criterion_status(["pass", "fail"]) == "failed"
+    assert criterion_status(["pass", "not_run"]) == "partial"
+    assert criterion_status(["error", "not_run", "inconclusive"]) == "not_verified"
+    assert requirement_status(["verified", "verified"]) == "verified"
+    assert requirement_status(["verified", "failed"]) == "failed"
+    assert requirement_status(["verified", "not_verified"]) == "partial"
+    assert requirement_status(["not_verified"]) == "not_verified"
+    assert requirement_status([]) == "not_verified"
+    assert worst_verdict(["pass", "inconclusive", "fail"]) == "fail"
+    assert worst_verdict(["pass", "not_run"]) == "not_run"
