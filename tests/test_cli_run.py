@@ -116,3 +116,10 @@ def test_list_and_trace(proj, tmp_path, capsys):
     capsys.readouterr()
     assert main(["--project", str(proj), "trace", "--results", str(out / "results.json")]) == 0
     assert "VC-OTA-020-01" in capsys.readouterr().out
+
+
+def test_project_option_after_the_subcommand(proj, capsys):
+    assert main(["list", "--project", str(proj)]) == 0
+    assert "GB-FGS-020" in capsys.readouterr().out
+    assert main(["validate", "--project", str(proj / "nowhere")]) == 2
+    assert "no requirements/ folder" in capsys.readouterr().err

@@ -132,3 +132,12 @@ def test_report_command_rejects_a_broken_results_file(tmp_path, capsys):
     bad.write_text('{"schema": "fgs-verify/results",\n  "cases": [,]}')
     assert main(["report", str(bad)]) == 2
     assert f"{bad}:2:" in capsys.readouterr().err
+
+
+def test_html_has_a_section_per_requirement_and_the_whole_matrix(results):
+    res, _ = results
+    html = render_all(res, ["html"])["report.html"].decode()
+    for r in res["requirements"]:
+        assert f'<section class="req" id="{r["id"]}">' in html
+    matrix = html.split('<section id="matrix">')[1].split("</section>")[0]
+    assert matrix.count("<tr>") == len(res["matrix"]) + 1     # + header row

@@ -105,3 +105,21 @@ def test_bad_scenarios_are_build_errors(superbit):
     with pytest.raises(BuildError, match="settle_s"):
         simulate_scenario(superbit, controller="p", sensors="ideal", duration_s=5.0, seed=1,
                           settle_s=6.0)
+
+
+def test_replayed_telemetry_drives_the_loop(superbit, tmp_path):
+    from fgs_verify.disturbance.synthetic import synthesize_flight
+    from fgs_verify.disturbance.telemetry import (
+        read_telemetry,
+        replay_focal_plane_arcsec,
+        write_telemetry,
+    )
+
+    path = tmp_path / "flight.csv"
+    write_telemetry(synthesize_flight(superbit.spec, duration_s=25.0, seed=2), path)
+    r = simulate_scenario(superbit, controller="lqr", sensors="fsc+gyro", duration_s=20.0,
+                          seed=1, disturbance=str(path), settle_s=5.0)
+    expected = replay_focal_plane_arcsec(read_telemetry(path).telemetry, r.time_s)
+    np.testing.assert_array_equal(r.signals["input_arcsec"].values, expected)
+    assert np.isnan(r.metrics["field_rotation_std_arcsec"])
+    assert r.metrics["residual_std_mas_y"] < r.metrics["input_std_mas_y"]

@@ -207,3 +207,9 @@ def test_results_identical_apart_from_timestamp(proj):
                           "requirements/_science_objectives.yaml", "models/superbit.yaml",
                           "verification/VC-FGS-010-01.yaml", "verification/VC-FGS-020-01.yaml"}
     assert all(len(s) == 64 for s in files.values())
+
+
+def test_progress_bar_reports_simulations(proj, capsys):
+    run_verification(load_project(proj), simulator=FakeSimulator(), progress=True)
+    err = capsys.readouterr().err
+    assert "simulating" in err and "/4 " in err      # total = 4 simulations

@@ -246,3 +246,37 @@ def test_shipped_project_is_valid():
     assert set(project.requirements) == {"GB-OTA-010", "GB-OTA-020", "GB-OTA-030", "GB-OTA-050",
                                          "GB-OTA-060", "GB-OTA-070", "GB-FGS-010", "GB-FGS-020"}
     assert len(project.requirements["GB-OTA-050"].spec.criteria) == 4
+
+
+BAD_INPUTS = {
+    "duplicate id": ("requirements/GB-FGS-011.yaml", requirement("GB-FGS-010"),
+                     "duplicate requirement id"),
+    "unknown link": ("verification/VC-FGS-010-02.yaml", sim_case("VC-FGS-010-02", "[GB-X-1]"),
+                     "link to unknown requirement"),
+    "parent cycle": ("requirements/GB-FGS-020.yaml",
+                     requirement("GB-FGS-020", parents="[GB-FGS-020]"), "parent cycle"),
+    "unknown field": ("requirements/GB-FGS-020.yaml", requirement("GB-FGS-020", extra="x: 1\n"),
+                      "unknown field 'x'"),
+    "bad id": ("requirements/GB_FGS.yaml", requirement("GB_FGS"), "field 'id'"),
+    "unknown metric": ("requirements/GB-FGS-020.yaml",
+                       requirement("GB-FGS-020", metric="strehl"), "unknown metric 'strehl'"),
+    "bad unit": ("requirements/GB-FGS-020.yaml", requirement("GB-FGS-020", threshold="2 K"),
+                 "does not convert"),
+    "yaml syntax": ("requirements/GB-FGS-020.yaml", "id: GB-FGS-020\n  title: x\n",
+                    "YAML syntax error"),
+    "unsafe tag": ("verification/VC-FGS-010-02.yaml", "id: !!python/name:os.system\n",
+                   "unsafe or unknown YAML tag"),
+}
+
+
+@pytest.mark.parametrize("rule", sorted(BAD_INPUTS))
+def test_each_rule_exits_2_with_location_and_writes_nothing(proj, tmp_path, capsys, rule):
+    rel, text, message = BAD_INPUTS[rule]
+    write(proj / rel, text)
+    out = tmp_path / "out"
+    assert main(["--project", str(proj), "run", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert re.search(rf"{re.escape(str(proj / rel))}:\d+:\d+: error: .*{re.escape(message)}",
+                     err), err
+    assert not out.exists()
+    assert "Traceback" not in err

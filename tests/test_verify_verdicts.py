@@ -87,3 +87,11 @@ def test_roll_up():
     assert requirement_status([]) == "not_verified"
     assert worst_verdict(["pass", "inconclusive", "fail"]) == "fail"
     assert worst_verdict(["pass", "not_run"]) == "not_run"
+
+
+@given(st.floats(1e-6, 1e6, allow_nan=False))
+def test_unit_round_trip_arcsec_mas(value_mas):
+    assert threshold_in_unit(f"{value_mas / 1000.0!r} arcsec", "mas") == pytest.approx(
+        value_mas, rel=1e-12)
+    assert threshold_in_unit(f"{value_mas!r} mas", "arcsec") == pytest.approx(
+        value_mas / 1000.0, rel=1e-12)

@@ -32,11 +32,14 @@ def _trace(args: argparse.Namespace) -> int:
             print_json(rows)
             return 0
         print(f"{'requirement':<11} {'status':<12} {'criterion':<14} {'case':<15} "
-              f"{'verdict':<12} {'value':>12} {'threshold':>16} {'margin':>10} {'%':>8}")
+              f"{'role':<11} {'verdict':<12} {'value':>14} {'threshold':>16} {'margin':>10} "
+              f"{'%':>8}")
         for m in rows:
-            value = f"{fmt(m['value'])} {m['unit'] or ''}".strip()
+            value = (f"{fmt(m['value'])} {m['unit'] or ''}".strip() if m["value"] is not None
+                     else "—")
             print(f"{m['requirement']:<11} {m['requirement_status']:<12} {m['criterion']:<14} "
-                  f"{m['case'] or '—':<15} {m['verdict'] or 'no case':<12} {value:>12} "
+                  f"{m['case'] or '—':<15} {m.get('role') or '':<11} "
+                  f"{m['verdict'] or 'no case':<12} {value:>14} "
                   f"{m['operator'] + ' ' + m['threshold']:>16} {fmt_signed(m['margin']):>10} "
                   f"{fmt_signed(m['margin_pct']):>8}")
         return 0

@@ -32,8 +32,8 @@ spline evaluation, no Python per-sample loops.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from functools import lru_cache
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numba import njit
@@ -66,7 +66,8 @@ class JitterSeries:
             arcsec, columns (x, y).
         rate_arcsec_per_s: (N, 2) time derivative of ``focal_plane_arcsec``.
         field_rotation_arcsec: (N,) rotation about the boresight (not correctable by the FSM).
-        gondola_arcsec: (N, 3) the source, columns (yaw, pitch, roll).
+        gondola_arcsec: (N, 3) the source, columns (yaw, pitch, roll); evaluated on first
+            access (the simulator does not need it).
         elevation_deg: the elevation used for the projection.
         rate_hz: sample rate.
         gains: (pitch gain, yaw/roll gain) that scaled the unit-weight components, arcsec.
@@ -76,10 +77,14 @@ class JitterSeries:
     focal_plane_arcsec: np.ndarray
     rate_arcsec_per_s: np.ndarray
     field_rotation_arcsec: np.ndarray
-    gondola_arcsec: np.ndarray
     elevation_deg: float
     rate_hz: float
     gains: tuple[float, float]
+    _source: _Spline = field(repr=False, compare=False)
+
+    @cached_property
+    def gondola_arcsec(self) -> np.ndarray:
+        return _frozen(self._source.evaluate(self.t_s.shape[0])[0])
 
 
 def n_samples(duration_s: float, rate_hz: float) -> int:
@@ -188,36 +193,43 @@ class _Spline:
         coef = (self.coef.reshape(-1, nch) @ matrix.T).reshape(n_int, order, -1)
         return _Spline(coef, matrix @ self.last, matrix @ self.last_der, self.base_hz, self.m)
 
-    def evaluate(self, n: int, derivative: bool = False) -> np.ndarray:
-        """(n, c) values (or time derivatives) at k / (m base_hz), k = 0..n-1."""
+    def evaluate(self, n: int, derivative: bool = False
+                 ) -> tuple[np.ndarray, np.ndarray | None]:
+        """(n, c) values at k / (m base_hz), k = 0..n-1, and their time derivatives (or None)."""
         u = np.arange(self.m) / self.m / self.base_hz
-        last = self.last_der if derivative else self.last
-        return _eval_spline(self.coef, u, last, n, derivative)
+        val, der = _eval_spline(self.coef, u, self.last, self.last_der, n, derivative)
+        return val, (der if derivative else None)
 
 
 @njit(cache=True)
-def _eval_spline(coef, u, last, n, derivative):  # pragma: no cover - compiled
+def _eval_spline(coef, u, last, last_der, n, derivative):  # pragma: no cover - compiled
     """Horner evaluation of per-interval cubics; row k = i m + j uses interval i, offset u[j]."""
     n_int, _, nch = coef.shape
     m = u.shape[0]
-    out = np.empty((n, nch))
+    val = np.empty((n, nch))
+    der = np.empty((n if derivative else 0, nch))
     for i in range(n_int):
-        for j in range(m):
-            k = i * m + j
-            if k >= n:
-                return out
-            uu = u[j]
-            for c in range(nch):
-                a3, a2, a1, a0 = coef[i, 0, c], coef[i, 1, c], coef[i, 2, c], coef[i, 3, c]
-                if derivative:
-                    out[k, c] = (3.0 * a3 * uu + 2.0 * a2) * uu + a1
-                else:
-                    out[k, c] = ((a3 * uu + a2) * uu + a1) * uu + a0
+        k0 = i * m
+        j_end = min(m, n - k0)
+        if j_end <= 0:
+            break
+        for c in range(nch):
+            a3, a2, a1, a0 = coef[i, 0, c], coef[i, 1, c], coef[i, 2, c], coef[i, 3, c]
+            for j in range(j_end):
+                uu = u[j]
+                val[k0 + j, c] = ((a3 * uu + a2) * uu + a1) * uu + a0
+            if derivative:
+                b2, b1 = 3.0 * a3, 2.0 * a2
+                for j in range(j_end):
+                    uu = u[j]
+                    der[k0 + j, c] = (b2 * uu + b1) * uu + a1
     k = n_int * m
     if k < n:
         for c in range(nch):
-            out[k, c] = last[c]
-    return out
+            val[k, c] = last[c]
+            if derivative:
+                der[k, c] = last_der[c]
+    return val, der
 
 
 def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
@@ -252,26 +264,20 @@ def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
         raw += y.T * np.asarray(w.as_tuple())
     if spec.rms_normalisation == "exact":
         spline = _Spline.fit(raw, base_hz, m)
-        gondola = spline.evaluate(n)
         cal = projection_matrix(spec.calibration_elevation, "x_el_y_xel")[:2]
-        s_el, s_xel = np.std(gondola @ cal.T, axis=0)
+        s_el, s_xel = np.std(spline.mapped(cal).evaluate(n)[0], axis=0)
         t_el, t_xel = _targets_el_xel(spec)
         gains = (t_el / s_el, t_xel / s_xel)
-        scale3 = np.array([gains[1], gains[0], gains[1]])
-        gondola *= scale3
-        spline = spline.mapped(np.diag(scale3))
+        spline = spline.mapped(np.diag([gains[1], gains[0], gains[1]]))
     else:
         gains = expected_gains(spec, base_hz)
         raw *= np.array([gains[1], gains[0], gains[1]])
         spline = _Spline.fit(raw, base_hz, m)
-        gondola = spline.evaluate(n)
     proj = projection_matrix(elev, spec.focal_plane_axes)
-    fp_spline = spline.mapped(proj[:2])
-    fp = fp_spline.evaluate(n)
-    rate = fp_spline.evaluate(n, derivative=True)
-    rot = spline.mapped(proj[2:]).evaluate(n)[:, 0]
+    fp, rate = spline.mapped(proj[:2]).evaluate(n, derivative=True)
+    rot = spline.mapped(proj[2:]).evaluate(n)[0][:, 0]
     t = np.arange(n, dtype=float) / rate_hz
     return JitterSeries(t_s=_frozen(t), focal_plane_arcsec=_frozen(fp),
                         rate_arcsec_per_s=_frozen(rate), field_rotation_arcsec=_frozen(rot),
-                        gondola_arcsec=_frozen(gondola), elevation_deg=elev,
-                        rate_hz=float(rate_hz), gains=(float(gains[0]), float(gains[1])))
+                        elevation_deg=elev, rate_hz=float(rate_hz),
+                        gains=(float(gains[0]), float(gains[1])), _source=spline)

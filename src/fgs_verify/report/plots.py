@@ -57,7 +57,7 @@ def margin_chart(cases: Sequence[dict]) -> str | None:
                 va="center", ha="left" if v >= 0 else "right", fontsize=7)
     ax.set_yticks(range(len(rows)), labels)
     ax.axvline(0.0, color="black", lw=0.8)
-    ax.set_xlim(-130, 130)
+    ax.set_xlim(-185, 160)   # room for the labels of clipped bars
     ax.set_xlabel("margin to threshold, % (positive: meets; bars clipped at ±100 %; "
                   "info: informative case)")
     ax.set_title("Margin of every judged verification case")

@@ -10,14 +10,17 @@ Time is ``t_k = k * dt`` (never a running float sum). Per tick ``k``, in this or
 4. FSC frames delivered at ``k``: exposure mean of ``c`` + noise per camera, quantised
    ``floor(v/q + 0.5) q``, averaged over cameras; the FSM's mean shift is removed, giving a
    measurement of the FGS-off star position; Kalman update (fsc+gyro) or hold (fsc).
-5. Centroid-error estimate ``e``: ideal -> ``c``; fsc -> last frame + ``y``; fsc+gyro ->
-   ``d^ + (g_last - b^)(t - t_gyro) + y``. The FSM angle is taken as known (strain gauges).
+5. Centroid-error estimate ``e = ed + y`` with ``ed`` the FGS-off star position: ideal ->
+   the true ``d_k``; fsc -> the last frame (held); fsc+gyro -> ``d^ + (g_last - b^)(t -
+   t_gyro)``. The FSM angle is taken as known (strain gauges / its model).
 6. Controller update every ``n_ctrl`` ticks: ``u = Cc xc + Dc w``, saturation, ``xc`` update
    with anti-windup (see :mod:`fgs_verify.control.discrete`); the command is held between.
-7. Record; plant update ``x <- Ad x + Bd u`` (exact ZOH).
+7. Online window statistics, optional recording; plant update ``x <- Ad x + Bd u`` (exact
+   ZOH).
 
-A plain Python loop doing the same is ~1000x slower; :func:`run_kernel_py` is not provided on
-purpose: the tests check this kernel against python-control, filterpy and closed forms.
+The Kalman filter is written out here rather than calling filterpy: a per-step Python
+filter costs ~5 µs per step, seconds per run. filterpy is the tests' oracle of the same
+filter on the same inputs; python-control (``forced_response``) is the oracle of the loop.
 """
 
 from __future__ import annotations
@@ -31,33 +34,6 @@ MODE_IDEAL, MODE_FSC, MODE_FSC_GYRO = 0, 1, 2
 SENSOR_MODES = {"ideal": MODE_IDEAL, "fsc": MODE_FSC, "fsc+gyro": MODE_FSC_GYRO}
 
 
-#: Controller states the kernel holds (controllers with fewer are zero-padded).
-MAX_CONTROLLER_STATES = 4
-
-
-def padded_controller(ac, bc, cc, dc, aw):
-    """``(gm (6, 10), aw (4, 2), flags (3,))`` for the kernel.
-
-    ``gm = [[Cc, Dc], [Ac, Bc]]`` acts on ``[xc; e; x]``; the controller state is
-    zero-padded to :data:`MAX_CONTROLLER_STATES` (exact: padded states stay 0).
-    ``flags = [n_states, Dc has FSM-state columns, Bc has FSM-state columns]`` let the
-    kernel skip blocks that are zero (same result: they would add exact zeros)."""
-    n = ac.shape[0]
-    if n > MAX_CONTROLLER_STATES:
-        raise ValueError(f"controller has {n} states; the kernel holds at most "
-                         f"{MAX_CONTROLLER_STATES}")
-    m = MAX_CONTROLLER_STATES
-    gm = np.zeros((2 + m, m + 6))
-    gm[:2, :n] = cc
-    gm[:2, m:] = dc
-    gm[2:2 + n, :n] = ac
-    gm[2:2 + n, m:] = bc
-    awp = np.zeros((m, 2))
-    awp[:n] = aw
-    flags = np.array([n, bool(np.any(dc[:, 2:])), bool(np.any(bc[:, 2:]))], dtype=np.int64)
-    return gm, awp, flags
-
-
 @njit(cache=True, error_model="numpy")
 def _quantize(v, q):
     if q > 0.0:
@@ -69,8 +45,7 @@ def _quantize(v, q):
 def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                g_tick, g_time, g_rate, g_dt, f_start, f_end, f_deliv, f_noise, quantum,
                kf, weighting, delay_mode, dt, est_rec, store, k0):
-    """Run the loop. Shapes: ``ad`` (4,4), ``bd`` (4,2), ``cm`` (2,4); controller arrays as in
-    :class:`~fgs_verify.control.discrete.DiscreteController` (n >= 1); ``d`` (N,2) arcsec;
+    """Run the loop. Shapes: ``ad`` (4,4), ``bd`` (4,2), ``cm`` (2,4); ``d`` (N,2) arcsec;
     gyro ``g_tick`` (K,) int64 increasing (first tick at or after the sample time),
     ``g_time`` (K,) sample times s, ``g_rate`` (K,2) arcsec/s, ``g_dt`` (K,) s;
     frames ``f_start``/``f_end`` (M,) exposure ticks [start, end), ``f_deliv`` (M,) >= end,
@@ -191,6 +166,8 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     k_gyro_last = -1
     t_gyro_last = 0.0
     hold = np.zeros(2)          # fsc mode: last frame's star-position measurement
+    changed = False             # a sensor event changed the estimate this tick
+    base0 = base1 = slope0 = slope1 = 0.0
     # per-frame accumulators
     sum_c = np.zeros((n_fr, 2))
     sum_y = np.zeros((n_fr, 2))
@@ -212,8 +189,10 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
         # 1. outputs
         y0 = c00 * x0 + c01 * x1 + c02 * x2 + c03 * x3
         y1 = c10 * x0 + c11 * x1 + c12 * x2 + c13 * x3
-        c0 = d[k, 0] + y0
-        c1 = d[k, 1] + y1
+        dk0 = d[k, 0]
+        dk1 = d[k, 1]
+        c0 = dk0 + y0
+        c1 = dk1 + y1
         # exposure bookkeeping with running sums: sum over [start, end) = S(end) - S(start)
         while i_end < n_fr and f_end[i_end] <= k:
             sum_c[i_end, 0] += cs0
@@ -264,6 +243,7 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                         est_rec[j, a, 4] = p22[a]
                 k_gyro_last = k
                 t_gyro_last = g_time[j]
+                changed = True
                 j += 1
         # 3. exposures
         # 4. deliveries
@@ -310,6 +290,7 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                     updated = True
             n_used += 1
             i_first += 1
+            changed = True
         if updated and rec and j > 0 and k_gyro_last == k:
             for a in range(2):
                 est_rec[j - 1, a, 0] = kd[a]
@@ -317,17 +298,29 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                 est_rec[j - 1, a, 2] = p11[a]
                 est_rec[j - 1, a, 3] = p12[a]
                 est_rec[j - 1, a, 4] = p22[a]
-        # 5. estimate of the FGS-off star position (the residual estimate is e = ed + y)
+        # 5. estimate of the FGS-off star position (the residual estimate is e = ed + y);
+        # scalars refreshed only when a sensor event changed them (keeps the tick loop in
+        # registers)
+        if changed:
+            changed = False
+            if mode == MODE_FSC:
+                base0 = hold[0]
+                base1 = hold[1]
+            else:
+                base0 = kd[0]
+                base1 = kd[1]
+                slope0 = g_last[0]
+                slope1 = g_last[1]
         if mode == MODE_IDEAL:
-            ed0 = d[k, 0]
-            ed1 = d[k, 1]
+            ed0 = dk0
+            ed1 = dk1
         elif mode == MODE_FSC:
-            ed0 = hold[0]
-            ed1 = hold[1]
+            ed0 = base0
+            ed1 = base1
         else:
             lag = k * dt - t_gyro_last
-            ed0 = kd[0] + g_last[0] * lag
-            ed1 = kd[1] + g_last[1] * lag
+            ed0 = base0 + slope0 * lag
+            ed1 = base1 + slope1 * lag
         e0 = ed0 + y0
         e1 = ed1 + y1
         # 6. controller
@@ -336,8 +329,8 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
             countdown = n_ctrl
             # G [xc; e; x] block by block; blocks that are zero for this controller are
             # skipped (flags fixed for the run: the branches are always predicted)
-            v0 = (g00 * z0 + g01 * z1) + (g04 * e0 + g05 * e1)
-            v1 = (g10 * z0 + g11 * z1) + (g14 * e0 + g15 * e1)
+            v0 = (g00 * z0 + g01 * z1) + (g04 * ed0 + g05 * ed1)
+            v1 = (g10 * z0 + g11 * z1) + (g14 * ed0 + g15 * ed1)
             zn0 = (g20 * z0 + g21 * z1) + (g24 * e0 + g25 * e1)
             zn1 = (g30 * z0 + g31 * z1) + (g34 * e0 + g35 * e1)
             zn2 = 0.0
@@ -384,10 +377,10 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
             if k == k0:
                 ref0 = c0
                 ref1 = c1
-                dref0 = d[k, 0]
-                dref1 = d[k, 1]
-            t0 = d[k, 0] - dref0
-            t1 = d[k, 1] - dref1
+                dref0 = dk0
+                dref1 = dk1
+            t0 = dk0 - dref0
+            t1 = dk1 - dref1
             ds0 += t0
             ds1 += t1
             dq0 += t0 * t0

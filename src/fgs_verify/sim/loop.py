@@ -14,7 +14,40 @@ from ..control.discrete import DiscreteController
 from ..errors import SimulationError
 from ..estimation.design import EstimatorDesign
 from ..plant.fsm import DiscreteFsm
-from .kernel import SENSOR_MODES, padded_controller, run_kernel
+from .kernel import SENSOR_MODES, run_kernel
+
+
+#: Controller states the kernel holds (controllers with fewer are zero-padded).
+MAX_CONTROLLER_STATES = 4
+
+
+def padded_controller(ac, bc, cc, dc, aw, cm):
+    """``(gm (6, 10), aw (4, 2), flags (3,))`` for the kernel.
+
+    With ``D = [De, Dx]``, ``B = [Be, Bx]`` split into error and FSM-state columns and the
+    error ``e = ed + C x`` (``ed`` the estimated FGS-off star position, ``cm`` = C (2, 4)),
+    ``gm = [[Cc, De, Dx + De C], [Ac, Be, Bx]]``: the command rows act on ``[xc; ed; x]``
+    (folding C into them keeps the tick-to-tick dependency chain x -> u -> x short), the
+    state rows on ``[xc; e; x]``. The controller state is zero-padded to
+    :data:`MAX_CONTROLLER_STATES` (exact: padded states stay 0). ``flags = [n_states,
+    command rows use x, state rows use x]`` let the kernel skip zero blocks."""
+    n = ac.shape[0]
+    dc = np.array(dc, dtype=np.float64)
+    dc[:, 2:] += dc[:, :2] @ cm
+    if n > MAX_CONTROLLER_STATES:
+        raise ValueError(f"controller has {n} states; the kernel holds at most "
+                         f"{MAX_CONTROLLER_STATES}")
+    m = MAX_CONTROLLER_STATES
+    gm = np.zeros((2 + m, m + 6))
+    gm[:2, :n] = cc
+    gm[:2, m:] = dc
+    gm[2:2 + n, :n] = ac
+    gm[2:2 + n, m:] = bc
+    awp = np.zeros((m, 2))
+    awp[:n] = aw
+    flags = np.array([n, bool(np.any(dc[:, 2:])), bool(np.any(bc[:, 2:]))], dtype=np.int64)
+    return gm, awp, flags
+
 
 
 def _i64(a) -> np.ndarray:
@@ -159,7 +192,7 @@ def run_loop(dfsm: DiscreteFsm, controller: DiscreteController, disturbance_arcs
     rec = np.zeros((k_gyro if (record_estimator and mode == 2) else 0, 2, 5))
     ac, bc, cc, dc, aw = controller.kernel_arrays()
     res, cmd, est, frames, stats, win = run_kernel(
-        _f64(dfsm.ad), _f64(dfsm.bd), _f64(dfsm.c), *padded_controller(ac, bc, cc, dc, aw),
+        _f64(dfsm.ad), _f64(dfsm.bd), _f64(dfsm.c), *padded_controller(ac, bc, cc, dc, aw, dfsm.c),
         int(ticks_per_control), float(controller.u_limit_rad), d, mode,
         _i64(inputs.gyro_tick), _f64(inputs.gyro_time_s), _f64(inputs.gyro_rate_arcsec_per_s),
         _f64(inputs.gyro_dt_s),

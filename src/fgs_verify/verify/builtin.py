@@ -39,6 +39,12 @@ class LosConditions(StrictModel):
     min_window_s: PositiveFloat | None = None
 
 
+class AxisConditions(StrictModel):
+    """``axis``: x, y, or both-max (the larger of the two axes)."""
+
+    axis: Axis = "both-max"
+
+
 class JitterSource(StrictModel):
     """Where the LOS jitter (per-axis Gaussian sigma) comes from.
 
@@ -309,7 +315,7 @@ def default_registry() -> MetricRegistry:
                lambda inp: _sim_metric(inp, "exposure_window_s"), NoConditions, _sim_always),
         Metric("max_command", "mrad",
                "Largest |FSM command| over the run, per axis. " + sim_std,
-               _max_command, LosConditions, _sim_always),
+               _max_command, AxisConditions, _sim_always),
         Metric("saturated_fraction", "",
                "Fraction (0..1) of controller updates with any axis saturated. " + sim_std,
                lambda inp: _sim_metric(inp, "saturated_fraction"), NoConditions, _sim_always),

@@ -76,8 +76,9 @@ class Metric:
 
     @property
     def summary(self) -> str:
-        """First line of the docstring."""
-        return self.doc.strip().splitlines()[0] if self.doc.strip() else ""
+        """First sentence of the docstring."""
+        text = " ".join(self.doc.split())
+        return text.split(". ")[0].rstrip(".") if text else ""
 
 
 class MetricRegistry:

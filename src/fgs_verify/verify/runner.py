@@ -207,8 +207,12 @@ def select_cases(project: Project, only: Sequence[str] | None) -> list[LoadedCas
 def _progress(total: int, enabled: bool):
     if not enabled or total == 0:
         return None
+    import shutil
+
     from tqdm import tqdm
-    return tqdm(total=total, unit="sim", desc="simulating", file=sys.stderr, leave=False)
+    size = shutil.get_terminal_size((80, 20))   # a 0x0 pty (e.g. `script`) would hide the bar
+    return tqdm(total=total, unit="sim", desc="simulating", file=sys.stderr, leave=False,
+                ncols=size.columns or 80, nrows=size.lines or 20)
 
 
 def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[LoadedCase], *,
