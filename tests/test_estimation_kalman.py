@@ -177,3 +177,23 @@ def test_inflate_weighting_is_overconfident():
     _, centroid = _nees("inflate")
     m = centroid.size
     assert centroid.mean() > chi2.ppf(0.995, m) / m
+
+
+def test_accounting_for_the_delay_beats_ignoring_it():
+    """Treating late frames as current (delay_handling: ignore) gives a larger centroid
+    error than the pseudo-measurement on the same inputs (SuperBIT sensors, ~85 ms delay)."""
+    spec = load_model("superbit").spec
+    plan = prepare_scenario(spec, controller="p", sensors="fsc+gyro", duration_s=40.0)
+    d = draw_disturbance(plan, 3).focal_plane_arcsec
+    inp = draw_sensor_inputs(spec.sensors, d, base_rate_hz=RATE, streams=random_streams(3),
+                             with_gyro=True)
+    t_ticks = np.arange(d.shape[0]) * DT
+    sel = inp.gyro_time_s > 5.0
+    errs = {}
+    for handling in ("pseudo_measurement", "ignore"):
+        est = EstimatorDesign(plan.estimator.q_d_arcsec2_per_s, plan.estimator.q_b_arcsec2_per_s3,
+                              plan.estimator.r_arcsec2, plan.estimator.p0, "exact", handling)
+        tr = _open_loop(spec, d, inp, est).estimator_trace
+        truth = np.interp(inp.gyro_time_s[sel], t_ticks, d[:, 1])
+        errs[handling] = np.sqrt(np.mean((truth - tr[sel, 1, 0]) ** 2))
+    assert errs["pseudo_measurement"] < 0.8 * errs["ignore"]

@@ -123,3 +123,14 @@ def test_replayed_telemetry_drives_the_loop(superbit, tmp_path):
     np.testing.assert_array_equal(r.signals["input_arcsec"].values, expected)
     assert np.isnan(r.metrics["field_rotation_std_arcsec"])
     assert r.metrics["residual_std_mas_y"] < r.metrics["input_std_mas_y"]
+
+
+def test_elevation_changes_the_projected_jitter(superbit):
+    kw = dict(controller="lqr", sensors="ideal", duration_s=30.0, seed=2, settle_s=5.0,
+              store_signals=False)
+    low = simulate_scenario(superbit, elevation_deg=20.0, **kw)
+    high = simulate_scenario(superbit, elevation_deg=60.0, **kw)
+    assert low.elevation_deg == 20.0 and high.elevation_deg == 60.0
+    assert low.metrics["input_std_mas_y"] != high.metrics["input_std_mas_y"]
+    # field rotation grows with elevation (yaw couples sin E into it, domain-notes §7.3)
+    assert high.metrics["field_rotation_std_arcsec"] > low.metrics["field_rotation_std_arcsec"]

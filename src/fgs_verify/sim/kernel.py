@@ -181,6 +181,7 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     i_next = 0                    # first frame whose exposure has not started
     i_end = 0                     # first frame whose exposure has not ended
     cs0 = cs1 = cy0 = cy1 = 0.0   # running sums of c and y over ticks < k
+    next_event = 0                # next tick with a sensor event
     j = 0                         # next gyro sample
     sat_count = 0
     n_updates = 0
@@ -193,111 +194,127 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
         dk1 = d[k, 1]
         c0 = dk0 + y0
         c1 = dk1 + y1
-        # exposure bookkeeping with running sums: sum over [start, end) = S(end) - S(start)
-        while i_end < n_fr and f_end[i_end] <= k:
-            sum_c[i_end, 0] += cs0
-            sum_c[i_end, 1] += cs1
-            sum_y[i_end, 0] += cy0
-            sum_y[i_end, 1] += cy1
-            i_end += 1
-        while i_next < n_fr and f_start[i_next] <= k:
-            sum_c[i_next, 0] = -cs0
-            sum_c[i_next, 1] = -cs1
-            sum_y[i_next, 0] = -cy0
-            sum_y[i_next, 1] = -cy1
-            i_next += 1
+        # sensor events (2-4) only on ticks where one is due
+        if k >= next_event:
+            # exposure bookkeeping with running sums: sum over [start, end) = S(end) - S(start)
+            while i_end < n_fr and f_end[i_end] <= k:
+                sum_c[i_end, 0] += cs0
+                sum_c[i_end, 1] += cs1
+                sum_y[i_end, 0] += cy0
+                sum_y[i_end, 1] += cy1
+                i_end += 1
+            while i_next < n_fr and f_start[i_next] <= k:
+                sum_c[i_next, 0] = -cs0
+                sum_c[i_next, 1] = -cs1
+                sum_y[i_next, 0] = -cy0
+                sum_y[i_next, 1] = -cy1
+                i_next += 1
+            # 2. gyro
+            if mode == MODE_FSC_GYRO:
+                while j < n_gyro and g_tick[j] == k:
+                    h = g_dt[j]
+                    if delay_mode == 0:
+                        for i in range(i_first, i_next):  # pseudo-measurement terms
+                            frac = (k - f_start[i]) / (f_end[i] - f_start[i])
+                            if frac <= 0.0:
+                                continue
+                            if frac > 1.0:
+                                frac = 1.0
+                            for a in range(2):
+                                g = g_rate[j, a]
+                                if weighting == 0:
+                                    qh = kf[a] * h
+                                    dg[i, a] += frac * g * h
+                                    varw[i, a] += frac * frac * qh
+                                    m1[i, a] = m1[i, a] - h * m2[i, a] - frac * qh
+                                else:
+                                    db[i, a] += frac * (g - kb[a]) * h
+                            tau[i] += frac * h
+                    for a in range(2):                    # propagate
+                        g = g_rate[j, a]
+                        kd[a] += (g - kb[a]) * h
+                        p11[a] = p11[a] - 2.0 * h * p12[a] + h * h * p22[a] + kf[a] * h
+                        p12[a] = p12[a] - h * p22[a]
+                        p22[a] = p22[a] + kf[2 + a] * h
+                        g_last[a] = g - kb[a]
+                    if rec:
+                        for a in range(2):
+                            est_rec[j, a, 0] = kd[a]
+                            est_rec[j, a, 1] = kb[a]
+                            est_rec[j, a, 2] = p11[a]
+                            est_rec[j, a, 3] = p12[a]
+                            est_rec[j, a, 4] = p22[a]
+                    k_gyro_last = k
+                    t_gyro_last = g_time[j]
+                    changed = True
+                    j += 1
+            # 3. exposures
+            # 4. deliveries
+            updated = False
+            while i_first < i_end and f_deliv[i_first] <= k:
+                i = i_first
+                ne = f_end[i] - f_start[i]
+                for a in range(2):
+                    zsum = 0.0
+                    cbar = sum_c[i, a] / ne
+                    for cam in range(n_cam):
+                        zsum += _quantize(cbar + f_noise[cam, i, a], quantum)
+                    z = zsum / n_cam
+                    frames_z[i, a] = z
+                    zd = z - sum_y[i, a] / ne       # FGS-off star position, exposure mean
+                    if mode == MODE_FSC:
+                        hold[a] = zd
+                    elif mode == MODE_FSC_GYRO:
+                        r = kf[4 + a]
+                        if delay_mode == 1:        # ignore the delay
+                            zt, h2, mm1, mm2 = zd, 0.0, 0.0, 0.0
+                        elif weighting == 0:       # exact pseudo-measurement
+                            zt, h2, mm1, mm2 = zd + dg[i, a], tau[i], m1[i, a], m2[i, a]
+                            r += varw[i, a]
+                        else:                      # inflate (paper's literal weighting)
+                            t_mid = 0.5 * (f_start[i] + f_end[i] - 1)
+                            zt, h2, mm1, mm2 = zd + db[i, a], 0.0, 0.0, 0.0
+                            r += kf[a] * (k - t_mid) * dt
+                        n1 = p11[a] + h2 * p12[a] + mm1
+                        n2 = p12[a] + h2 * p22[a] + mm2
+                        s = (p11[a] + 2.0 * h2 * p12[a] + h2 * h2 * p22[a] + r
+                             + 2.0 * (mm1 + h2 * mm2))
+                        g1 = n1 / s
+                        g2 = n2 / s
+                        innov = zt - kd[a] - h2 * kb[a]
+                        kd[a] += g1 * innov
+                        kb[a] += g2 * innov
+                        p11[a] -= g1 * n1
+                        p12[a] -= g1 * n2
+                        p22[a] -= g2 * n2
+                        for i2 in range(i + 1, i_next):   # other pending frames: (I - K H) M
+                            hm = m1[i2, a] + h2 * m2[i2, a]
+                            m1[i2, a] -= g1 * hm
+                            m2[i2, a] -= g2 * hm
+                        updated = True
+                n_used += 1
+                i_first += 1
+                changed = True
+            if updated and rec and j > 0 and k_gyro_last == k:
+                for a in range(2):
+                    est_rec[j - 1, a, 0] = kd[a]
+                    est_rec[j - 1, a, 1] = kb[a]
+                    est_rec[j - 1, a, 2] = p11[a]
+                    est_rec[j - 1, a, 3] = p12[a]
+                    est_rec[j - 1, a, 4] = p22[a]
+            next_event = n
+            if i_end < n_fr:
+                next_event = min(next_event, f_end[i_end])
+            if i_next < n_fr:
+                next_event = min(next_event, f_start[i_next])
+            if i_first < n_fr:
+                next_event = min(next_event, f_deliv[i_first])
+            if mode == MODE_FSC_GYRO and j < n_gyro:
+                next_event = min(next_event, g_tick[j])
         cs0 += c0
         cs1 += c1
         cy0 += y0
         cy1 += y1
-        # 2. gyro
-        if mode == MODE_FSC_GYRO:
-            while j < n_gyro and g_tick[j] == k:
-                h = g_dt[j]
-                for i in range(i_first, i_next):      # pseudo-measurement terms
-                    frac = (k - f_start[i]) / (f_end[i] - f_start[i])
-                    if frac <= 0.0:
-                        continue
-                    if frac > 1.0:
-                        frac = 1.0
-                    tau[i] += frac * h
-                    for a in range(2):
-                        g = g_rate[j, a]
-                        dg[i, a] += frac * g * h
-                        db[i, a] += frac * (g - kb[a]) * h
-                        varw[i, a] += frac * frac * kf[a] * h
-                        m1[i, a] = m1[i, a] - h * m2[i, a] - frac * kf[a] * h
-                for a in range(2):                    # propagate
-                    g = g_rate[j, a]
-                    kd[a] += (g - kb[a]) * h
-                    p11[a] = p11[a] - 2.0 * h * p12[a] + h * h * p22[a] + kf[a] * h
-                    p12[a] = p12[a] - h * p22[a]
-                    p22[a] = p22[a] + kf[2 + a] * h
-                    g_last[a] = g - kb[a]
-                if rec:
-                    for a in range(2):
-                        est_rec[j, a, 0] = kd[a]
-                        est_rec[j, a, 1] = kb[a]
-                        est_rec[j, a, 2] = p11[a]
-                        est_rec[j, a, 3] = p12[a]
-                        est_rec[j, a, 4] = p22[a]
-                k_gyro_last = k
-                t_gyro_last = g_time[j]
-                changed = True
-                j += 1
-        # 3. exposures
-        # 4. deliveries
-        updated = False
-        while i_first < i_end and f_deliv[i_first] <= k:
-            i = i_first
-            ne = f_end[i] - f_start[i]
-            for a in range(2):
-                zsum = 0.0
-                cbar = sum_c[i, a] / ne
-                for cam in range(n_cam):
-                    zsum += _quantize(cbar + f_noise[cam, i, a], quantum)
-                z = zsum / n_cam
-                frames_z[i, a] = z
-                zd = z - sum_y[i, a] / ne       # FGS-off star position, exposure mean
-                if mode == MODE_FSC:
-                    hold[a] = zd
-                elif mode == MODE_FSC_GYRO:
-                    r = kf[4 + a]
-                    if delay_mode == 1:        # ignore the delay
-                        zt, h2, mm1, mm2 = zd, 0.0, 0.0, 0.0
-                    elif weighting == 0:       # exact pseudo-measurement
-                        zt, h2, mm1, mm2 = zd + dg[i, a], tau[i], m1[i, a], m2[i, a]
-                        r += varw[i, a]
-                    else:                      # inflate (paper's literal weighting)
-                        t_mid = 0.5 * (f_start[i] + f_end[i] - 1)
-                        zt, h2, mm1, mm2 = zd + db[i, a], 0.0, 0.0, 0.0
-                        r += kf[a] * (k - t_mid) * dt
-                    n1 = p11[a] + h2 * p12[a] + mm1
-                    n2 = p12[a] + h2 * p22[a] + mm2
-                    s = p11[a] + 2.0 * h2 * p12[a] + h2 * h2 * p22[a] + r + 2.0 * (mm1 + h2 * mm2)
-                    g1 = n1 / s
-                    g2 = n2 / s
-                    innov = zt - kd[a] - h2 * kb[a]
-                    kd[a] += g1 * innov
-                    kb[a] += g2 * innov
-                    p11[a] -= g1 * n1
-                    p12[a] -= g1 * n2
-                    p22[a] -= g2 * n2
-                    for i2 in range(i + 1, i_next):   # other pending frames: (I - K H) M
-                        hm = m1[i2, a] + h2 * m2[i2, a]
-                        m1[i2, a] -= g1 * hm
-                        m2[i2, a] -= g2 * hm
-                    updated = True
-            n_used += 1
-            i_first += 1
-            changed = True
-        if updated and rec and j > 0 and k_gyro_last == k:
-            for a in range(2):
-                est_rec[j - 1, a, 0] = kd[a]
-                est_rec[j - 1, a, 1] = kb[a]
-                est_rec[j - 1, a, 2] = p11[a]
-                est_rec[j - 1, a, 3] = p12[a]
-                est_rec[j - 1, a, 4] = p22[a]
         # 5. estimate of the FGS-off star position (the residual estimate is e = ed + y);
         # scalars refreshed only when a sensor event changed them (keeps the tick loop in
         # registers)
