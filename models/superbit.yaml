@@ -70,7 +70,9 @@ disturbance:
   # expected: gains give the target in EXPECTATION (each seed scatters, as real flights do;
   #   honest for Monte Carlo statistics). exact: every realisation is rescaled to hit the
   #   target exactly at the calibration elevation (the paper's single-case reading).
-  rms_normalisation: expected
+  # SuperBIT reproduces the paper's single 300 s case, so every realisation is rescaled to
+  # its measured input jitter (exact); GigaBIT's verification keeps seed-to-seed scatter.
+  rms_normalisation: exact
   # Which focal-plane axis is elevation. The paper: y carries the pendulation "due to
   # alignment with the yaw direction", so y = cross-elevation (yaw), x = elevation (pitch).
   focal_plane_axes: x_el_y_xel

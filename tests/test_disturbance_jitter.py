@@ -224,7 +224,7 @@ def test_spec_without_pitch_weight_is_a_located_error():
 
 
 def test_spec_rejects_bad_values_with_location():
-    text = _model_text("rms_normalisation: expected", "rms_normalisation: sometimes")
+    text = _model_text("rms_normalisation: exact", "rms_normalisation: sometimes")
     with pytest.raises(SpecError) as exc:
         validate_document(parse_yaml_text(text, "m.yaml"), ModelSpec)
     issue = exc.value.issues[0]

@@ -13,7 +13,9 @@ from .spec.loader import LoadedModel
 def model_warnings(loaded: LoadedModel) -> list[str]:
     """Traceability warnings about paper inconsistencies the model's settings resolve."""
     spec = loaded.spec
-    out = []
+    from .control.lqr import SIGN_NOTE
+
+    out = [SIGN_NOTE]
     scale = spec.fsm.natural_frequency_scale
     if scale.factor != 1.0:
         out.append(

@@ -34,6 +34,10 @@ def _with_unit(value: float | None, unit: str | None) -> str:
     return f"{fmt(value)} {unit or ''}".strip() if value is not None else "—"
 
 
+def _signed_with_unit(value: float | None, unit: str | None) -> str:
+    return f"{fmt_signed(value)} {unit or ''}".strip() if value is not None else "—"
+
+
 def _why(r: dict, cases: dict[str, dict]) -> list[str]:
     """Why a requirement is not verified: its verdict-role cases that did not pass."""
     out = []
@@ -43,16 +47,24 @@ def _why(r: dict, cases: dict[str, dict]) -> list[str]:
         if not judged:
             out.append(f"{r['id']}#{cr['id']}: no verdict case")
         for c in judged:
-            if c["verdict"] == "pass":
+            # A case may check several criteria: quote the check of THIS criterion (its
+            # threshold, margin and verdict), not the case's binding one.
+            ch = next((x for x in c.get("checks", []) if x["requirement"] == r["id"]
+                       and x["criterion"] == cr["id"]), None)
+            verdict = c["verdict"]
+            if ch is not None and not (verdict == "inconclusive" and ch["verdict"] in
+                                       ("pass", "fail")):
+                verdict = ch["verdict"]
+            if verdict == "pass":
                 continue
-            if c["value"] is not None and c["threshold"] is not None:
-                out.append(f"{r['id']}#{cr['id']}: {c['id']} {VERDICT_TEXT[c['verdict']]} - "
+            if c["value"] is not None and ch is not None:
+                out.append(f"{r['id']}#{cr['id']}: {c['id']} {VERDICT_TEXT[verdict]} - "
                            f"{c['metric']} = {_with_unit(c['value'], c['unit'])} "
-                           f"({c['statistic']}), required {c['operator']} "
-                           f"{c['threshold_text']}, margin {fmt_signed(c['margin_pct'])} %"
+                           f"({c['statistic']}), required {ch['operator']} "
+                           f"{ch['threshold_text']}, margin {fmt_signed(ch['margin_pct'])} %"
                            + (f"; {c['reason']}" if c["reason"] else ""))
             else:
-                out.append(f"{r['id']}#{cr['id']}: {c['id']} {VERDICT_TEXT[c['verdict']]} - "
+                out.append(f"{r['id']}#{cr['id']}: {c['id']} {VERDICT_TEXT[verdict]} - "
                            f"{c['reason']}")
     return out
 
@@ -186,10 +198,13 @@ def _case_view(c: dict, req_id: str, scen_figs: dict[str, Figure | None]) -> Cas
         f"{statuses.count(s)} {s}" for s in ("ok", "not_run", "inconclusive", "error")
         if statuses.count(s))
     figs = []
+    band_stat = (c.get("conditions") or {}).get("statistic")
+    curve_caption = ("Evidence across the band (sub-bands of the criterion's band; the value "
+                     + ("is the flux-weighted band average, not a sub-band value)"
+                        if band_stat == "band_average" else "is the worst sub-band)"))
     for maker, caption in ((plots.runs_chart, "Per-run values"),
                            (plots.elevation_chart, "Elevation sweep"),
-                           (plots.curve_chart, "Evidence across the band (sub-bands of the "
-                                               "criterion's band; the value is the worst)")):
+                           (plots.curve_chart, curve_caption)):
         uri = maker(c)
         if uri:
             figs.append(Figure(caption, uri))
@@ -238,7 +253,8 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
     matrix = [MatrixRow(m["requirement"], m["requirement_status"], m["criterion"],
                         m["case"] or "—", m.get("role") or "", m["verdict"] or "none",
                         _with_unit(m["value"], m["unit"]),
-                        f"{m['operator']} {m['threshold']}", fmt_signed(m["margin"]),
+                        f"{m['operator']} {m['threshold']}",
+                        _signed_with_unit(m["margin"], m["unit"]),
                         fmt_signed(m["margin_pct"])) for m in results["matrix"]]
     summ = results["summary"]
     rc, cc = summ["requirements"], summ["cases"]

@@ -1,7 +1,6 @@
 """Top-level schema of a model file (``models/*.yaml``).
 
-Each section has its own module; sections added by later work are optional until every
-shipped model carries them.
+Each section has its own schema module; every section is required.
 """
 
 from __future__ import annotations
@@ -20,14 +19,15 @@ from .telescope import TelescopeSpec
 
 
 class ModelSpec(StrictModel):
-    """One telescope's FGS model: plant, optics layout and (later) sensors, control, optics."""
+    """One telescope's FGS model: FSM plant, LOS layout, balloon disturbance, sensors,
+    estimator and controllers, and the telescope's optical design."""
 
     schema_version: Literal[1] = 1
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
     description: str = ""
     fsm: FsmSpec
     los: LosSpec
-    disturbance: DisturbanceSpec | None = None   # issue 3
-    sensors: SensorsSpec | None = None           # issue 3
-    control: ControlSpec | None = None           # issue 4 (estimator, controllers, rates)
-    telescope: TelescopeSpec | None = None       # issue 6 (optical design)
+    disturbance: DisturbanceSpec
+    sensors: SensorsSpec
+    control: ControlSpec
+    telescope: TelescopeSpec

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import difflib
+import math
 from pathlib import Path
 from typing import Any
 
@@ -17,15 +18,29 @@ from .metrics import Metric, MetricRegistry
 from .schema import CaseSpec, split_link
 
 
+#: Significant digits kept after a unit conversion. Scale factors such as arcsec -> mas
+#: leave binary round-off (0.03 arcsec -> 29.999999999999996 mas); rounding it away makes
+#: ``"0.03 arcsec"`` and ``"30 mas"`` the same threshold, so a verdict never depends on the
+#: unit a requirement was written in.
+CONVERTED_DIGITS = 12
+
+
 def threshold_in_unit(text: str, unit: str) -> float:
-    """``"0.03 arcsec"`` in ``unit`` (``"mas"`` -> 30.0); ``ValueError`` if it does not fit."""
+    """``"0.03 arcsec"`` in ``unit`` (``"mas"`` -> 30.0); ``ValueError`` if it does not fit.
+
+    The result is rounded to :data:`CONVERTED_DIGITS` significant digits; a non-finite
+    threshold (``nan``, ``inf``) is a ``ValueError``.
+    """
     q = units.parse_quantity(text)
     try:
-        return units.convert(q, unit)
+        value = units.convert(q, unit)
     except ValueError:
         target = unit or "dimensionless"
         raise ValueError(f"threshold {text!r} ({q.unit.physical_type}) does not convert to "
                          f"the metric's unit {target!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"threshold {text!r} is not a finite number")
+    return float(f"{value:.{CONVERTED_DIGITS}g}")
 
 
 def _resolve_links(spec: CaseSpec, doc: YamlDocument, reqs, metric: Metric | None,
