@@ -139,3 +139,18 @@ def test_model_without_telescope_section(capsys, tmp_path, gigabit_path):
     code, _, err = _run(capsys, ["optics", "psf", "--model", str(path), "--wavelength-nm", "500"])
     assert code == 2
     assert "telescope" in err
+
+
+def test_psf_reports_both_band_readings(capsys, repo_root):
+    d = _json(capsys, repo_root, ["optics", "psf", "--model", "gigabit", "--band-nm", "400",
+                                  "600", "--jitter-rms-arcsec", "0.02"])
+    tel = load_model("gigabit", repo_root).spec.telescope
+    assert d["fwhm_worst_arcsec"] == perf.band_fwhm_arcsec(tel, (400.0, 600.0), 0.02, "worst")
+    assert d["fwhm_band_average_arcsec"] == perf.band_fwhm_arcsec(tel, (400.0, 600.0), 0.02,
+                                                                  "band_average")
+    assert d["fwhm_arcsec"] == d["fwhm_worst_arcsec"]  # --statistic worst (default)
+    assert d["fwhm_band_average_arcsec"] < d["fwhm_worst_arcsec"]
+    one = _json(capsys, repo_root, ["optics", "psf", "--model", "gigabit", "--wavelength-nm",
+                                    "500"])
+    assert one["fwhm_worst_arcsec"] == pytest.approx(one["fwhm_band_average_arcsec"],
+                                                     rel=1e-12)

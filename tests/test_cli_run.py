@@ -123,3 +123,46 @@ def test_project_option_after_the_subcommand(proj, capsys):
     assert "GB-FGS-020" in capsys.readouterr().out
     assert main(["validate", "--project", str(proj / "nowhere")]) == 2
     assert "no requirements/ folder" in capsys.readouterr().err
+
+
+def test_out_that_is_a_file_is_invalid_input_before_running(proj, tmp_path, capsys):
+    target = tmp_path / "a-file"
+    target.write_text("not a folder")
+    for out in (target, target / "sub"):
+        assert run(proj, out, "--only", "GB-OTA-020") == 2
+        err = capsys.readouterr().err
+        assert f"--out:1:1: error: output folder '{out}'" in err and "nothing was run" in err
+    assert target.read_text() == "not a folder"
+    res = tmp_path / "res"
+    assert run(proj, res, "--only", "GB-OTA-020", "--format", "json") == 0
+    assert main(["report", str(res / "results.json"), "--out", str(target)]) == 2
+
+
+def test_new_templates_validate_in_a_fresh_project(tmp_path, capsys):
+    """No GB-FGS-010, no gigabit model, no science objectives: the templates must still
+    validate (warnings only), then link up end to end."""
+    from verify_builders import REPO
+
+    root = tmp_path / "fresh"
+    (root / "models").mkdir(parents=True)
+    (root / "models" / "superbit.yaml").write_text(
+        (REPO / "models" / "superbit.yaml").read_text())
+    p = ["--project", str(root)]
+    assert main([*p, "new", "requirement", "GB-ABC-010"]) == 0
+    assert main([*p, "new", "case", "VC-ABC-010-01"]) == 0
+    assert main([*p, "validate"]) == 0
+    err = capsys.readouterr().err
+    assert "0 error(s), 2 warning(s)" in err and "linked to no requirement" in err
+    case = (root / "verification" / "VC-ABC-010-01.yaml").read_text()
+    assert "model: superbit" in case
+    assert main([*p, "new", "case", "VC-ABC-010-02", "--verifies", "GB-ABC-010#main"]) == 0
+    assert main([*p, "validate"]) == 0
+    assert "0 error(s), 1 warning(s)" in capsys.readouterr().err
+
+
+def test_new_requirement_flows_from_the_project_objectives(proj, capsys):
+    assert main(["--project", str(proj), "new", "requirement", "GB-FGS-031"]) == 0
+    text = (proj / "requirements" / "GB-FGS-031.yaml").read_text()
+    ids = [o["id"] for o in __import__("yaml").safe_load(
+        (proj / "requirements" / "_science_objectives.yaml").read_text())["objectives"]]
+    assert f"parents: [{ids[0]}]" in text

@@ -240,3 +240,25 @@ def test_both_shipped_models_load_their_sections():
         spec = load_model(ROOT / "models" / f"{name}.yaml").spec
         assert spec.disturbance.target_rms_arcsec.y == 0.4
         assert spec.sensors.fsc.mean_rate_hz == 12.0 and spec.sensors.gyro.rate_hz == 300.0
+
+
+@pytest.mark.parametrize("quality_factor", [5.0, 20.0])
+def test_resonator_line_shape_matches_the_driven_resonator_closed_form(quality_factor):
+    # continuous band-pass resonator driven by white noise (f0 << fs, so warping is small):
+    # one-sided PSD S(f) = a / (1 + Q^2 (f/f0 - f0/f)^2), unit variance <=> a = 2 Q / (pi f0)
+    from scipy.optimize import curve_fit
+
+    fs, f0 = 10.0, 1.0
+    y = draw_stationary(resonator(f0, quality_factor, fs), 100_000, 4,
+                        np.random.default_rng(5))
+    f, p = scipy.signal.welch(y, fs=fs, nperseg=4000, axis=-1)
+    p = p.mean(axis=0)
+    band = (f > f0 * (1 - 4 / quality_factor)) & (f < f0 * (1 + 4 / quality_factor))
+
+    def lorentz(f, a, fc, q):
+        return a / (1.0 + q**2 * (f / fc - fc / f) ** 2)
+
+    (a, fc, q), _ = curve_fit(lorentz, f[band], p[band], p0=[p.max(), 0.95, 2.0])
+    assert fc == pytest.approx(f0, abs=0.005)
+    assert q == pytest.approx(quality_factor, rel=0.08)  # -3 dB width f0/Q
+    assert a == pytest.approx(2 * quality_factor / (math.pi * f0), rel=0.10)

@@ -138,6 +138,8 @@ def test_non_monotonic_and_duplicate_time_stamps(tmp_path):
     rows[4] = "GYRO,0.00,0.5,0.7"
     msg = _error(tmp_path, rows=rows)
     assert f"t.csv:{FIRST_ROW_LINE + 4}: column 't_s':" in msg and "duplicate" in msg
+    # plain numbers in the message, not numpy reprs
+    assert "t_s = 0.0 after 0.0 at line" in msg and "np.float64" not in msg
 
 
 def test_nan_rows_are_dropped_and_reported(tmp_path):
@@ -200,6 +202,10 @@ def test_npz_errors_and_repair(tmp_path, synth):
     np.savez(tmp_path / "unit.npz", **bad)
     with pytest.raises(TelemetryError, match="wrong unit 'parsec'"):
         read_telemetry(tmp_path / "unit.npz")
+    (tmp_path / "garbage.npz").write_text("sensor,t_s,x,y\n")
+    with pytest.raises(TelemetryError) as exc:
+        read_telemetry(tmp_path / "garbage.npz")
+    assert "garbage.npz: not an NPZ file" in str(exc.value) and "pickle" not in str(exc.value)
     (tmp_path / "x.txt").write_text("")
     with pytest.raises(TelemetryError, match="unknown telemetry file type"):
         read_telemetry(tmp_path / "x.txt")

@@ -150,3 +150,36 @@ def test_analysis_without_gyro_and_without_fsc(model):
     with pytest.raises(TelemetryError, match="no FSC"):
         analyze_telemetry(only_gyro)
     assert isinstance(tel.sensors[0], SensorSeries)
+
+
+def test_scatter_zoom_window_sits_on_the_grid():
+    from fgs_verify.disturbance.plots import zoom_window_px
+
+    rng = np.random.default_rng(0)
+    xy = np.round(rng.normal([3.04, -1.27], 1.0, (500, 2)) * 10) / 10
+    x0, x1, y0, y1 = zoom_window_px(xy, 0.1, half_cells=6)
+    assert x1 - x0 == pytest.approx(1.3) and y1 - y0 == pytest.approx(1.3)  # 13 cells
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    assert cx * 10 == pytest.approx(round(cx * 10), abs=1e-9)  # centred on a grid point
+    med = np.median(xy, axis=0)
+    assert abs(cx - med[0]) <= 0.05 + 1e-9 and abs(cy - med[1]) <= 0.05 + 1e-9
+
+
+def test_spectrum_axis_ignores_drift_leakage_below_the_peak_band():
+    from fgs_verify.disturbance.analysis import FlightAnalysis, SensorAnalysis, Spectrum
+    from fgs_verify.disturbance.plots import spectrum_ylim_arcsec
+
+    f = np.linspace(0.0, 2.0, 201)
+    amp = np.zeros((f.size, 2))
+    amp[np.argmin(np.abs(f - 0.41))] = 0.2  # the line
+    leak = amp.copy()
+    leak[f < 0.03] = 5.0                  # integrated-gyro drift leakage near 0 Hz
+    empty = np.zeros((0, 2))
+
+    def sensor(name, a):
+        return SensorAnalysis(name, "fsc", 10, 1.0, 1.0, (0.0, 0.0), {"x": [], "y": []},
+                              Spectrum(f, a), np.zeros(0), empty)
+
+    an = FlightAnalysis(1.0, {"A": sensor("A", amp), "G": sensor("G", leak)},
+                        {"x": [], "y": []}, None)
+    assert spectrum_ylim_arcsec(an, 0, 0.05, 1.5) == pytest.approx(1.3 * 0.2)

@@ -107,3 +107,30 @@ def test_help_explains_options_with_units(action, capsys):
         assert "seconds" in out and "degrees" in out and "--seed" in out
     else:
         assert "Hz" in out and "--plot" in out and "--json" in out
+
+
+def test_synth_rejects_non_finite_duration_and_creates_the_output_folder(tmp_path, capsys):
+    assert main(["--project", str(ROOT), "flight", "synth", "--out", str(tmp_path / "a.csv"),
+                 "--duration", "inf"]) == 2
+    assert "finite" in capsys.readouterr().err
+    out = _synth(tmp_path, "new/sub/f.csv", 1, 5)
+    assert out.is_file()
+
+
+def test_analyze_short_record_reports_lag_not_estimated(tmp_path, capsys):
+    p = _synth(tmp_path, "short.csv", 2, 4)
+    capsys.readouterr()
+    assert main(["flight", "analyze", str(p), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["fsc_gyro_lag_s"] is None and "not estimated" in d["fsc_gyro_lag_note"]
+    assert d["sensors"]["FSC1"]["samples"] > 16
+
+
+def test_analyze_too_few_samples_is_an_input_error(tmp_path, capsys):
+    p = tmp_path / "tiny.csv"
+    p.write_text("# fgs-verify telemetry v1\n# synthetic: false\n"
+                 "# pixel_scale_arcsec_per_px: 0.1703\n# sensor FSC1: kind=fsc, unit=px\n"
+                 "sensor,t_s,x,y\nFSC1,0.1,1.0,2.0\nFSC1,0.2,1.1,2.1\nFSC1,0.3,1.2,2.2\n")
+    assert main(["flight", "analyze", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "FSC1 has 3 samples" in err and "at least 16" in err and "Traceback" not in err

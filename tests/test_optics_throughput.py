@@ -139,6 +139,10 @@ BROKEN = [
     ("transmission: [0.98, 0.98]", "transmission: [0.98, 1.2]",
      "telescope.filter.transmission[1]", "transmission: [0.98, 1.2]"),
     ("qe: [0.009, 0.120,", "qe: [0.120,", "telescope.detector_qe", "name: kai_ccd"),
+    # a GB-OTA-050 band the tables (checked against design_band_nm) do not cover
+    ("- {band_nm: [300, 350], fwhm_max_arcsec: 0.075}",
+     "- {band_nm: [250, 350], fwhm_max_arcsec: 0.075}",
+     "telescope.fwhm_benchmarks", "- {band_nm: [250, 350]"),
 ]
 
 
@@ -179,6 +183,13 @@ def test_messages_say_what_would_be_valid(tmp_path, gigabit_path):
         load_model(str(path))
     msgs = [i.message for i in info.value.issues]
     assert any("covers 300-800 nm" in m and "design_band_nm is 250-800" in m for m in msgs)
+    bench = text.replace("- {band_nm: [600, 800], fwhm_max_arcsec: 0.13}",
+                         "- {band_nm: [600, 850], fwhm_max_arcsec: 0.13}")
+    path.write_text(bench, encoding="utf-8")
+    with pytest.raises(SpecError) as info:
+        load_model(str(path))
+    msg = info.value.issues[0].message
+    assert "fwhm_benchmarks[3] band 600-850 nm" in msg and "design_band_nm 300-800" in msg
 
 
 @pytest.mark.parametrize("name", ["gigabit", "superbit"])

@@ -141,3 +141,94 @@ def test_html_has_a_section_per_requirement_and_the_whole_matrix(results):
         assert f'<section class="req" id="{r["id"]}">' in html
     matrix = html.split('<section id="matrix">')[1].split("</section>")[0]
     assert matrix.count("<tr>") == len(res["matrix"]) + 1     # + header row
+
+
+@pytest.fixture(scope="module")
+def shared_case(tmp_path_factory):
+    """One case checking two criteria with different thresholds: 45 mas fails < 0.03 arcsec
+    (GB-FGS-010, margin -50 %, the binding check) and < 40 mas (GB-FGS-020, -12.5 %);
+    plus an informative failing case."""
+    root = empty_project(tmp_path_factory.mktemp("shared"))
+    write(root / "requirements" / "GB-FGS-010.yaml", requirement("GB-FGS-010"))
+    write(root / "requirements" / "GB-FGS-020.yaml",
+          requirement("GB-FGS-020", threshold="40 mas"))
+    write(root / "verification" / "VC-FGS-010-01.yaml",
+          sim_case("VC-FGS-010-01", "[GB-FGS-010, GB-FGS-020]", runs=1, statistic="value"))
+    write(root / "verification" / "VC-FGS-010-02.yaml",
+          sim_case("VC-FGS-010-02", "[GB-FGS-010]", runs=1, statistic="value",
+                   sensors="ideal", extra="role: informative\n"))
+    sim = FakeSimulator(std_mas=lambda kw, s: 50.0 if kw["sensors"] == "ideal" else 45.0)
+    return run_verification(load_project(root), simulator=sim)
+
+
+def test_why_lines_quote_the_criterion_own_threshold_and_margin(shared_case):
+    from fgs_verify.report.view import build_view
+
+    res = shared_case
+    assert {r["id"]: r["status"] for r in res["requirements"]} == {
+        "GB-FGS-010": "failed", "GB-FGS-020": "failed"}
+    problems = {rid: lines for rid, _, lines in build_view(res).problems}
+    (line,) = problems["GB-FGS-020"]
+    # 45 mas against < 40 mas: margin -5 mas = -12.5 % (not the binding check of the case,
+    # GB-FGS-010's < 0.03 arcsec at -50 %)
+    assert "required < 40 mas, margin -12.5 %" in line and "0.03 arcsec" not in line
+    (line,) = problems["GB-FGS-010"]
+    assert "required < 0.03 arcsec, margin -50 %" in line
+
+
+def test_matrix_margin_carries_its_unit(shared_case):
+    from fgs_verify.report.view import build_view
+
+    rows = {(m.requirement, m.case): m for m in build_view(shared_case).matrix}
+    assert rows[("GB-FGS-020", "VC-FGS-010-01")].margin == "-5 mas"
+    assert rows[("GB-FGS-010", "VC-FGS-010-01")].margin == "-15 mas"
+
+
+def test_junit_marks_informative_cases(shared_case):
+    root = ET.fromstring(render_junit(shared_case))
+    by_name = {c.get("name").split(":")[0]: c for c in root.findall("./testsuite/testcase")}
+    info = by_name["VC-FGS-010-02"]
+    props = {p.get("name"): p.get("value") for p in info.find("properties")}
+    assert props["role"] == "informative"
+    assert info.find("failure").get("message").startswith("[informative")
+    verdict = by_name["VC-FGS-010-01"]
+    assert {p.get("name"): p.get("value") for p in verdict.find("properties")}["role"] == \
+        "verdict"
+
+
+def test_junit_message_of_a_dimensionless_metric_has_no_empty_unit(shared_case):
+    res = json.loads(json.dumps(shared_case))
+    c = res["cases"][0]
+    c.update(metric="strehl_ratio", unit="", value=0.25, threshold=0.85, operator=">",
+             threshold_text="0.85", margin=-0.6, margin_pct=-70.6, verdict="fail", reason="")
+    msg = ET.fromstring(render_junit(res)).find("./testsuite/testcase/failure").get("message")
+    assert "strehl_ratio = 0.25 (value); threshold > 0.85 (0.85); margin -0.6 (-70.6 %)" in msg
+    assert "  " not in msg
+
+
+def test_report_elsewhere_without_the_inputs_is_not_stamped_stale(results, tmp_path, capsys):
+    from fgs_verify.cli import main
+
+    res, _ = results
+    out = tmp_path / "artifact"
+    write_reports(res, out, ["json"])
+    elsewhere = tmp_path / "laptop"
+    elsewhere.mkdir()
+    assert main(["--project", str(elsewhere), "report", str(out / "results.json"),
+                 "--format", "html"]) == 0
+    assert "STALE" not in (out / "report.html").read_text()
+    assert "staleness not checked" in capsys.readouterr().err
+
+
+def test_stale_check_never_reads_the_current_directory(tmp_path, monkeypatch):
+    from fgs_verify.verify.project import sha256_file
+    from fgs_verify.verify.provenance import stale_files
+
+    here = tmp_path / "cwd"
+    write(here / "requirements" / "GB-X-01.yaml", "id: GB-X-01\n")
+    files = {"requirements/GB-X-01.yaml": sha256_file(here / "requirements" / "GB-X-01.yaml")}
+    monkeypatch.chdir(here)
+    project = tmp_path / "project"
+    project.mkdir()
+    assert stale_files(project, files) == ["requirements/GB-X-01.yaml (missing)"]
+    assert stale_files(here, files) == []

@@ -76,16 +76,20 @@ def test_missing_simulation_api_is_not_run_with_reason(proj):
 
 
 def test_model_without_control_section_is_not_run(proj):
-    text = (proj / "models" / "superbit.yaml").read_text()
-    write(proj / "models" / "bare.yaml",
-          text.split("\ndisturbance:")[0].replace("name: superbit", "name: bare") + "\n")
-    write(proj / "verification" / "VC-FGS-010-01.yaml",
-          sim_case("VC-FGS-010-01", "[GB-FGS-010]", model="bare"))
+    # Every model file now carries every section (spec.model); the runner still guards a
+    # model object without one (e.g. built in Python) and reports not_run, never a crash.
+    import dataclasses
+
+    project = load_project(proj)
+    key = project.cases["VC-FGS-010-01"].model_path
+    loaded = project.models[key]
+    project.models[key] = dataclasses.replace(
+        loaded, spec=loaded.spec.model_copy(update={"control": None}))
     sim = FakeSimulator()
-    res = run_verification(load_project(proj), simulator=sim)
+    res = run_verification(project, simulator=sim)
     c = case(res, "VC-FGS-010-01")
-    assert c["verdict"] == "not_run" and "has no 'disturbance', 'sensors', 'control'" in c["reason"]
-    assert all(call["controller"] for call in sim.calls)   # only the superbit scenario ran
+    assert c["verdict"] == "not_run" and "has no 'control' section" in c["reason"]
+    assert sim.calls == []          # nothing was simulated for that scenario
 
 
 def test_crash_and_nan_are_errors_and_the_run_goes_on(proj):

@@ -280,3 +280,66 @@ def test_each_rule_exits_2_with_location_and_writes_nothing(proj, tmp_path, caps
                      err), err
     assert not out.exists()
     assert "Traceback" not in err
+
+
+# --- review fixes: one problem, one message (no knock-on errors on valid files) ---------------
+
+def _throughput_project(proj):
+    write(proj / "requirements" / "GB-OTA-070.yaml", requirement(
+        "GB-OTA-070", metric="throughput_min", op=">", threshold="0.4",
+        conditions="{band_nm: [300, 800], include_detector_qe: false}"))
+    write(proj / "verification" / "VC-OTA-070-01.yaml", """
+        id: VC-OTA-070-01
+        title: throughput
+        verifies: [GB-OTA-070]
+        scenario: {model: superbit}
+        metric: throughput_min
+        """)
+    assert errors_of(proj) == []
+    return proj
+
+
+@pytest.mark.parametrize("breakage", ["broken requirement", "unknown link", "unknown criterion"])
+def test_an_unresolved_link_does_not_also_flag_the_case_conditions(proj, breakage):
+    _throughput_project(proj)
+    req = proj / "requirements" / "GB-OTA-070.yaml"
+    case = proj / "verification" / "VC-OTA-070-01.yaml"
+    if breakage == "broken requirement":
+        req.write_text(req.read_text() + "colour: red\n")
+    elif breakage == "unknown link":
+        case.write_text(case.read_text().replace("[GB-OTA-070]", "[GB-OTA-07]"))
+    else:
+        case.write_text(case.read_text().replace("[GB-OTA-070]", "[GB-OTA-070#nope]"))
+    errs = errors_of(proj)
+    assert len(errs) == 1, errs
+    assert "missing required field" not in errs[0]
+    if breakage == "broken requirement":
+        assert "GB-OTA-070.yaml" in errs[0] and "unknown field 'colour'" in errs[0]
+    else:
+        assert "VC-OTA-070-01.yaml:3:" in errs[0]
+
+
+@pytest.mark.parametrize("threshold", ["0.4 kg", "0.4 furlongs"])
+def test_a_bad_threshold_is_one_error_not_also_a_missing_case_warning(proj, threshold):
+    _throughput_project(proj)
+    req = proj / "requirements" / "GB-OTA-070.yaml"
+    req.write_text(req.read_text().replace("threshold: 0.4", f"threshold: {threshold}"))
+    project = load_project(proj)
+    assert len(project.errors) == 1 and "GB-OTA-070.yaml:10:16" in project.errors[0].format()
+    assert [w.format() for w in project.warnings] == []
+
+
+def test_unknown_metric_in_a_case_is_not_also_a_missing_case_warning(proj):
+    write(proj / "verification" / "VC-FGS-010-01.yaml",
+          sim_case("VC-FGS-010-01", "[GB-FGS-010]", metric="los_residual_sdt"))
+    project = load_project(proj)
+    assert len(project.errors) == 1 and "unknown metric" in project.errors[0].message
+    assert project.warnings == []
+
+
+def test_unparseable_threshold_message_says_what_is_valid(proj):
+    write(proj / "requirements" / "GB-FGS-010.yaml",
+          requirement("GB-FGS-010", threshold="30 furlongs"))
+    (err,) = errors_of(proj)
+    assert "'furlongs' did not parse as unit" in err and "e.g. '0.03 arcsec'" in err
+    assert "def_unit" not in err      # astropy's advice on Python custom units is cut

@@ -95,3 +95,31 @@ def test_unit_round_trip_arcsec_mas(value_mas):
         value_mas, rel=1e-12)
     assert threshold_in_unit(f"{value_mas!r} mas", "arcsec") == pytest.approx(
         value_mas / 1000.0, rel=1e-12)
+
+
+def test_equal_thresholds_in_different_units_are_the_same_number():
+    # Review fix: 0.03 arcsec used to become 29.999999999999996 mas, so a value of exactly
+    # 30 mas passed "<= 30 mas" but failed "<= 0.03 arcsec".
+    assert threshold_in_unit("0.03 arcsec", "mas") == threshold_in_unit("30 mas", "mas") == 30.0
+    assert threshold_in_unit("0.075 arcsec", "mas") == 75.0
+    for text in ("0.03 arcsec", "30 mas", "3e-2 arcsec"):
+        assert check_verdict(30.0, "<=", threshold_in_unit(text, "mas")) == "pass"
+        assert check_verdict(30.0, "<", threshold_in_unit(text, "mas")) == "fail"
+
+
+@given(st.decimals(min_value="0.001", max_value="1000", places=6, allow_nan=False,
+                   allow_infinity=False),
+       st.sampled_from([("arcsec", "mas", 1000), ("deg2", "arcsec2", 3600 ** 2),
+                        ("um", "nm", 1000), ("mas", "arcsec", "0.001")]))
+def test_decimal_thresholds_convert_to_the_exact_decimal(value, conversion):
+    from decimal import Decimal
+
+    src, dst, factor = conversion
+    exact = float(value.normalize() * Decimal(factor))      # exact decimal arithmetic oracle
+    assert threshold_in_unit(f"{value} {src}", dst) == exact
+
+
+@pytest.mark.parametrize("text", ["nan mas", "inf mas", "1e400 mas"])
+def test_non_finite_threshold_is_rejected(text):
+    with pytest.raises(ValueError, match="not a finite number"):
+        threshold_in_unit(text, "mas")

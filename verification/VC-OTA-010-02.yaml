@@ -19,6 +19,7 @@ conditions:
   jitter: {source: simulation, axis: both-max}
 statistic: max
 assumptions:
+  - Field dependence not modelled - the static WFE is the worst field point and the PSF is taken as uniform over the science camera FOV (models/gigabit.yaml assumption A-OTA-09), so "across the FOV" rests on that allocation.
   - Jitter per run = the larger axis's residual std (isotropic Gaussian, conservative).
   - Gravity-sag WFE versus elevation is the telescope model's placeholder (no structural model in Phase A).
 tags: [ota, elevation, psf]

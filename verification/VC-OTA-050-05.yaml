@@ -12,6 +12,7 @@ conditions:
   jitter: {source: allocation, value: 30 mas}
 role: informative
 assumptions:
+  - Field dependence not modelled - the static WFE is the worst field point and the PSF is taken as uniform over the science camera FOV (models/gigabit.yaml assumption A-OTA-09), so "across the FOV" rests on that allocation.
   - Flat photon spectrum across the band (telescope.psf.spectral_weighting in the model).
   - Jitter = 30 mas RMS per axis (GB-FGS-010 allocation).
 tags: [ota, psf, paper-reading]

@@ -11,5 +11,6 @@ conditions:
   statistic: worst
   include_jitter: false
 assumptions:
+  - Field dependence not modelled - the static WFE is the worst field point and the PSF is taken as uniform over the science camera FOV (models/gigabit.yaml assumption A-OTA-09), so "across the FOV" rests on that allocation.
   - Static WFE budget of the telescope model (Phase-A allocation, not a design value).
 tags: [ota, strehl]

@@ -79,6 +79,7 @@ def _synth(args: argparse.Namespace) -> int:
     model = load_model(args.model, args.project).spec
     tel = synthesize_flight(model, duration_s=args.duration, seed=args.seed,
                             elevation_deg=args.elevation)
+    out.parent.mkdir(parents=True, exist_ok=True)
     write_telemetry(tel, out)
     counts = ", ".join(f"{s.name} {s.samples}" for s in tel.sensors)
     print(f"wrote {out} (synthetic, FGS off, model {model.name}, seed {args.seed}, "
@@ -136,7 +137,7 @@ def format_analysis(result, path) -> str:
                        for p in result.peaks[ax])
         lines.append(f"  peaks {ax} (FSC mean, strongest first): {pk or 'none'}")
     if result.fsc_gyro_lag_s is None:
-        lines.append("  FSC-gyro lag: no gyro in the file")
+        lines.append("  FSC-gyro lag: " + (result.fsc_gyro_lag_note or "no gyro in the file"))
     else:
         lines.append(f"  FSC-gyro lag: {result.fsc_gyro_lag_s * 1e3:.1f} ms (FSC behind gyro; "
                      f"x {result.fsc_gyro_lag_axis_s['x'] * 1e3:.1f} ms, "

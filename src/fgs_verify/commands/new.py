@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .verify_args import add_project_argument
 from pathlib import Path
+
+from .verify_args import add_project_argument
 
 
 def register(sub) -> None:
@@ -20,7 +21,8 @@ def register(sub) -> None:
                                             "(also the file name)")
     p.add_argument("--verifies", metavar="REQ", nargs="+", default=None,
                    help="(case) requirement links, REQ-ID or REQ-ID#criterion "
-                        "(default: a placeholder REQ-ID to edit)")
+                        "(default: GB-FGS-010 if the project has it, else none: the case "
+                        "then validates with a 'linked to no requirement' warning)")
     add_project_argument(p)
     p.set_defaults(func=_new)
 
@@ -34,12 +36,17 @@ def _new(args: argparse.Namespace) -> int:
     if problem:
         raise SpecError(Issue("<command line>", 1, 1, problem))
     registry = default_registry()
+    root = Path(args.project)
     if args.kind == "requirement":
-        path = Path(args.project) / "requirements" / f"{args.id}.yaml"
-        text = requirement_template(args.id, registry)
+        path = root / "requirements" / f"{args.id}.yaml"
+        text = requirement_template(args.id, registry, parents=_objective_ids(root)[:1])
     else:
-        path = Path(args.project) / "verification" / f"{args.id}.yaml"
-        text = case_template(args.id, args.verifies or ["GB-FGS-010"], registry)
+        path = root / "verification" / f"{args.id}.yaml"
+        verifies = args.verifies
+        if verifies is None:   # a placeholder link only where it resolves; else link later
+            verifies = (["GB-FGS-010"] if (root / "requirements" / "GB-FGS-010.yaml").is_file()
+                        else [])
+        text = case_template(args.id, verifies, registry, model=_model_name(root))
     if path.exists():
         raise SpecError(Issue(str(path), 1, 1, "file exists; not overwritten (choose another "
                                                "id or edit the file)"))
@@ -48,3 +55,26 @@ def _new(args: argparse.Namespace) -> int:
         fh.write(text)
     print(f"fgs-verify: wrote {path}; edit it, then run 'fgs-verify validate'", file=sys.stderr)
     return 0
+
+
+def _objective_ids(root: Path) -> list[str]:
+    """Science-objective ids of the project (``requirements/_*.yaml``), in file order."""
+    from ..errors import SpecError
+    from ..spec.yaml_source import load_yaml
+
+    ids: list[str] = []
+    for path in sorted((root / "requirements").glob("_*.yaml")):
+        try:
+            data = load_yaml(path).data
+        except SpecError:
+            continue
+        for obj in (data.get("objectives") or []) if isinstance(data, dict) else []:
+            if isinstance(obj, dict) and isinstance(obj.get("id"), str):
+                ids.append(obj["id"])
+    return ids
+
+
+def _model_name(root: Path) -> str:
+    """``gigabit`` when the project has it, else its first model, else ``gigabit``."""
+    names = sorted(p.stem for p in (root / "models").glob("*.yaml"))
+    return "gigabit" if "gigabit" in names or not names else names[0]

@@ -152,6 +152,8 @@ def format_psf(d: dict) -> str:
         f"  fwhm_arcsec                {d['fwhm_arcsec']:.5f}",
         f"  fwhm_static_arcsec         {d['fwhm_static_arcsec']:.5f} (no jitter)",
         f"  fwhm_diffraction_arcsec    {d['fwhm_diffraction_arcsec']:.5f} (no WFE, no jitter)",
+        f"  fwhm_worst_arcsec          {d['fwhm_worst_arcsec']:.5f} (worst wavelength)",
+        f"  fwhm_band_average_arcsec   {d['fwhm_band_average_arcsec']:.5f} (band PSF)",
         f"  strehl                     {d['strehl']:.4f} (WFE + jitter)",
         f"  strehl_static              {d['strehl_static']:.4f} (WFE only)",
         f"  strehl_extended_marechal   {d['strehl_extended_marechal']:.4f} (cross-check, "

@@ -7,7 +7,8 @@ import json
 import sys
 from pathlib import Path
 
-from .verify_args import add_format_argument, add_project_argument
+from .verify_args import add_format_argument, add_project_argument, check_out_dir
+
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -52,10 +53,18 @@ def _report(args: argparse.Namespace) -> int:
     from ..verify.provenance import stale_files
 
     results = load_results(args.results)
-    stale = stale_files(args.project, results.get("provenance", {}).get("files", {}))
+    out = args.out or str(Path(args.results).parent)
+    check_out_dir(out)
+    files = results.get("provenance", {}).get("files", {})
+    stale = stale_files(args.project, files)
+    if files and len(stale) == len(files) and all(s.endswith("(missing)") for s in stale):
+        # None of the inputs is here (e.g. re-rendering a CI artifact elsewhere): that says
+        # nothing about staleness, so the report is not stamped STALE.
+        print(f"fgs-verify: warning: none of the run's input files is under --project "
+              f"{args.project!r}; staleness not checked", file=sys.stderr)
+        stale = []
     for s in stale:
         print(f"fgs-verify: warning: stale result, input {s} since the run", file=sys.stderr)
-    out = args.out or str(Path(args.results).parent)
     written = write_reports(results, out, args.formats, stale)
     print(f"fgs-verify: wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
     return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from .verify_args import add_format_argument, add_project_argument
+from .verify_args import add_format_argument, add_project_argument, check_out_dir
 
 
 def register(sub) -> None:
@@ -45,8 +45,9 @@ def print_summary(results: dict, file=None) -> None:
     from ..report.view import STATUS_TEXT, VERDICT_TEXT, fmt, fmt_signed
 
     for c in results["cases"]:
-        value = f"{fmt(c['value'])} {c['unit']}" if c["value"] is not None else "—"
-        margin = (f"margin {fmt_signed(c['margin'])} {c['unit']} "
+        value = f"{fmt(c['value'])} {c['unit']}".strip() if c["value"] is not None else "—"
+        unit = f" {c['unit']}" if c["unit"] else ""
+        margin = (f"margin {fmt_signed(c['margin'])}{unit} "
                   f"({fmt_signed(c['margin_pct'])} %)" if c["margin"] is not None else "")
         role = " [informative]" if c["role"] == "informative" else ""
         print(f"  {VERDICT_TEXT[c['verdict']]:<13} {c['id']:<15} {value:<16} {margin}{role}",
@@ -64,6 +65,7 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.jobs < 1 or (args.max_runs is not None and args.max_runs < 1):
         raise SpecError(Issue("<command line>", 1, 1, "--jobs and --max-runs must be >= 1"))
+    check_out_dir(args.out)
     project = load_project(args.project)
     project.raise_for_errors()
     for issue in project.warnings:

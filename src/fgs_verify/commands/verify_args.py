@@ -21,3 +21,25 @@ def add_format_argument(p) -> None:
                    help="outputs to write: html (report.html), pdf (report.pdf), junit "
                         "(junit.xml), json (results.json), csv (traceability.csv); "
                         "default: all five")
+
+
+def check_out_dir(out: str) -> None:
+    """Raise a located ``SpecError`` (exit 2) when ``out`` cannot be an output folder: it, or
+    the nearest existing folder above it, is a file or not writable. Checked BEFORE running,
+    so a long run never ends in an error for want of a place to write."""
+    import os
+    from pathlib import Path
+
+    from ..errors import Issue, SpecError
+
+    p = Path(out)
+    probe = p
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        what = "is a file" if probe == p else f"cannot be created: {probe} is a file"
+        raise SpecError(Issue("--out", 1, 1, f"output folder {str(p)!r} {what}; name a "
+                                             "folder (it is created if needed)"))
+    if probe.exists() and not os.access(probe, os.W_OK | os.X_OK):
+        raise SpecError(Issue("--out", 1, 1, f"output folder {str(p)!r}: {probe} is not "
+                                             "writable"))

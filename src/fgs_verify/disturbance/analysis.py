@@ -38,6 +38,8 @@ from ..errors import TelemetryError
 from .telemetry import SensorSeries, Telemetry
 
 AXES = ("x", "y")
+#: Fewest samples per sensor the analysis accepts (spectrum, zero-phase gyro high-pass).
+MIN_SAMPLES = 16
 
 
 @dataclass(frozen=True)
@@ -76,6 +78,7 @@ class FlightAnalysis:
     fsc_gyro_lag_s: float | None
     fsc_gyro_lag_axis_s: dict[str, float] = field(default_factory=dict)
     fsc_gyro_correlation: float | None = None
+    fsc_gyro_lag_note: str | None = None   # why the lag is None although a gyro exists
     synthetic: bool = False
     metadata: dict[str, str] = field(default_factory=dict)
 
@@ -97,6 +100,7 @@ class FlightAnalysis:
             "fsc_gyro_lag_s": self.fsc_gyro_lag_s,
             "fsc_gyro_lag_axis_s": self.fsc_gyro_lag_axis_s,
             "fsc_gyro_correlation": self.fsc_gyro_correlation,
+            "fsc_gyro_lag_note": self.fsc_gyro_lag_note,
             "metadata": self.metadata,
         }
 
@@ -113,7 +117,7 @@ def sensor_angle_arcsec(tel: Telemetry, s: SensorSeries) -> np.ndarray:
 
 def amplitude_spectrum(t_s: np.ndarray, xy: np.ndarray, rate_hz: float) -> Spectrum:
     """One-sided Hann-windowed amplitude spectrum of (K, 2) samples resampled at rate_hz."""
-    n = int(np.floor((t_s[-1] - t_s[0]) * rate_hz)) + 1
+    n = int(np.floor((t_s[-1] - t_s[0]) * rate_hz * (1.0 + 1e-12))) + 1  # (K-1)/T * T = K-1
     grid = t_s[0] + np.arange(n) / rate_hz
     y = np.stack([np.interp(grid, t_s, xy[:, i]) for i in range(2)], axis=1)
     y = scipy.signal.detrend(y, axis=0, type="linear")
@@ -208,6 +212,12 @@ def analyze_telemetry(tel: Telemetry, *, min_peak_hz: float = 0.05, max_peak_hz:
     """The paper's flight-data analysis of ``tel`` (needs at least one FSC)."""
     if not tel.fsc:
         raise TelemetryError("telemetry has no FSC sensor; the analysis needs at least one")
+    for s in tel.sensors:
+        if s.samples < MIN_SAMPLES:
+            raise TelemetryError(f"sensor {s.name} has {s.samples} samples over "
+                                 f"{float(s.t_s[-1] - s.t_s[0]):.3g} s; the analysis needs at "
+                                 f"least {MIN_SAMPLES} per sensor (a record of several "
+                                 "pendulation periods, ideally minutes)")
     t_all0 = min(s.t_s[0] for s in tel.sensors)
     t_all1 = max(s.t_s[-1] for s in tel.sensors)
     out = {}
@@ -231,13 +241,17 @@ def analyze_telemetry(tel: Telemetry, *, min_peak_hz: float = 0.05, max_peak_hz:
     spec_f = amplitude_spectrum(t_f, fsc_mean, rate_f)
     peaks = {ax: find_peaks(spec_f, i, min_hz=min_peak_hz, max_hz=max_peak_hz,
                             smooth_hz=smooth_hz, n_max=n_peaks) for i, ax in enumerate(AXES)}
-    lag = corr = None
+    lag = corr = note = None
     lag_axis: dict[str, float] = {}
     if tel.gyros:
         g = out[tel.gyros[0].name]
-        lag, lag_axis, corr = fsc_gyro_lag(t_f, fsc_mean, g.angle_t_s, g.angle_arcsec,
-                                           band_hz=lag_band_hz)
+        try:
+            lag, lag_axis, corr = fsc_gyro_lag(t_f, fsc_mean, g.angle_t_s, g.angle_arcsec,
+                                               band_hz=lag_band_hz)
+        except TelemetryError as exc:  # too short a record: report, keep the other results
+            note = f"not estimated: {exc}"
     return FlightAnalysis(duration_s=float(t_all1 - t_all0), sensors=out, peaks=peaks,
                           fsc_gyro_lag_s=lag, fsc_gyro_lag_axis_s=lag_axis,
-                          fsc_gyro_correlation=corr, synthetic=tel.synthetic,
+                          fsc_gyro_correlation=corr, fsc_gyro_lag_note=note,
+                          synthetic=tel.synthetic,
                           metadata=dict(tel.metadata))

@@ -42,18 +42,47 @@ def _grid(ax, xy: np.ndarray, quantum_px: float) -> None:
     ax.set_ylim(gy[0], gy[-1])
 
 
+def zoom_window_px(xy: np.ndarray, quantum_px: float, half_cells: int = 6
+                   ) -> tuple[float, float, float, float]:
+    """(x0, x1, y0, y1) px: a window of 2 ``half_cells`` grid cells per side, on grid lines,
+    around the median centroid, where the 1/10-px grid is visible point by point."""
+    centre = np.round(np.median(xy, axis=0) / quantum_px) * quantum_px
+    h = (half_cells + 0.5) * quantum_px
+    return (float(centre[0] - h), float(centre[0] + h), float(centre[1] - h),
+            float(centre[1] + h))
+
+
 def plot_scatter(tel: Telemetry, out_dir: Path, *, quantum_px: float = 0.1) -> list[Path]:
-    """Centroid scatter of each FSC in px with the quantisation grid drawn."""
+    """Centroid scatter of each FSC in px with the quantisation grid drawn, each beside a
+    zoom of a few grid cells around the median, where the discrete 1/10-px positions are
+    visible point by point."""
     plt = _plt()
     cams = tel.fsc
-    fig, axes = plt.subplots(1, len(cams), figsize=(4.6 * len(cams), 4.4), squeeze=False)
-    for ax, cam in zip(axes[0], cams, strict=True):
+    fig, axes = plt.subplots(1, 2 * len(cams), figsize=(4.2 * 2 * len(cams), 4.6),
+                             squeeze=False)
+    for k, cam in enumerate(cams):
+        ax, zax = axes[0, 2 * k], axes[0, 2 * k + 1]
         ax.plot(cam.xy[:, 0], cam.xy[:, 1], ".", ms=2, alpha=0.4)
         ax.set_title(f"{cam.name}: {cam.samples} centroids")
         ax.set_xlabel("x centroid [px]")
         ax.set_ylabel("y centroid [px]")
         _grid(ax, cam.xy, quantum_px)
         ax.set_aspect("equal", adjustable="box")
+        x0, x1, y0, y1 = zoom_window_px(cam.xy, quantum_px)
+        ax.add_patch(plt.Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, color="C3", lw=1))
+        gx = np.arange(round(x0 / quantum_px), round(x1 / quantum_px) + 1) * quantum_px
+        gy = np.arange(round(y0 / quantum_px), round(y1 / quantum_px) + 1) * quantum_px
+        zax.vlines(gx, y0, y1, lw=0.4, color="0.75", zorder=0)
+        zax.hlines(gy, x0, x1, lw=0.4, color="0.75", zorder=0)
+        sel = ((cam.xy[:, 0] >= x0) & (cam.xy[:, 0] <= x1)
+               & (cam.xy[:, 1] >= y0) & (cam.xy[:, 1] <= y1))
+        zax.plot(cam.xy[sel, 0], cam.xy[sel, 1], "o", ms=4, alpha=0.12, color="C3")
+        zax.set_xlim(x0, x1)
+        zax.set_ylim(y0, y1)
+        zax.set_aspect("equal", adjustable="box")
+        zax.set_title(f"{cam.name} zoom (red box): {int(sel.sum())} centroids on the "
+                      f"{quantum_px:g}-px grid", fontsize=8)
+        zax.set_xlabel("x centroid [px]")
     fig.suptitle(f"FSC centroids (grid: {quantum_px:g} px)"
                  + (" — SYNTHETIC" if tel.synthetic else ""))
     paths = _save(fig, out_dir, "centroid_scatter")
@@ -91,16 +120,37 @@ def plot_time_series(analysis: FlightAnalysis, out_dir: Path, *, window_s: float
     return paths
 
 
-def plot_spectrum(analysis: FlightAnalysis, out_dir: Path, *, max_hz: float = 1.5
-                  ) -> list[Path]:
-    """FFT amplitude spectrum per sensor and axis, with the detected peaks marked."""
+def spectrum_ylim_arcsec(analysis: FlightAnalysis, axis: int, min_hz: float,
+                         max_hz: float) -> float:
+    """Upper amplitude limit (arcsec) of the spectrum panel: 1.3 x the largest amplitude of
+    any sensor within [min_hz, max_hz], so the near-0-Hz drift leakage (large for the
+    integrated gyro) does not flatten the lines."""
+    top = 0.0
+    for s in analysis.sensors.values():
+        f = s.spectrum.frequency_hz
+        band = (f >= min_hz) & (f <= max_hz)
+        if band.any():
+            top = max(top, float(np.max(s.spectrum.amplitude_arcsec[band, axis])))
+    return 1.3 * top if top > 0.0 else 1.0
+
+
+def plot_spectrum(analysis: FlightAnalysis, out_dir: Path, *, max_hz: float = 1.5,
+                  min_peak_hz: float = 0.05) -> list[Path]:
+    """FFT amplitude spectrum per sensor and axis, with the detected peaks marked (the
+    amplitude axis is scaled to the band above ``min_peak_hz``; drift leakage below it is
+    clipped)."""
     plt = _plt()
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    # gyro first and thinner, so the FSC curves (the paper's figure) stay visible on top
+    order = sorted(analysis.sensors.values(), key=lambda s: s.kind != "gyro")
     for i, (ax, name) in enumerate(zip(axes, AXES, strict=True)):
-        for s in analysis.sensors.values():
+        for s in order:
             f, a = s.spectrum.frequency_hz, s.spectrum.amplitude_arcsec[:, i]
             sel = f <= max_hz
-            ax.plot(f[sel], a[sel], lw=0.8, label=s.name)
+            ax.plot(f[sel], a[sel], lw=0.6 if s.kind == "gyro" else 0.9, label=s.name,
+                    alpha=0.6 if s.kind == "gyro" else 1.0)
+        ax.set_xlim(0.0, max_hz)
+        ax.set_ylim(0.0, spectrum_ylim_arcsec(analysis, i, min_peak_hz, max_hz))
         for p in analysis.peaks[name]:
             ax.axvline(p.frequency_hz, color="k", lw=0.5, ls=":")
             ax.annotate(f"{p.frequency_hz:.4f} Hz", (p.frequency_hz, p.amplitude_arcsec),

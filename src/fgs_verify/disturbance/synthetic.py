@@ -9,6 +9,8 @@ The header carries the injected truth (``meta truth_*``) so an analysis can be c
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..errors import BuildError
@@ -29,8 +31,8 @@ def synthesize_flight(model: ModelSpec, *, duration_s: float, seed: int,
     if model.disturbance is None or model.sensors is None:
         raise BuildError(f"model {model.name!r} has no 'disturbance' and 'sensors' sections; "
                          "both are needed to synthesise telemetry")
-    if not duration_s > 1.0:
-        raise BuildError(f"duration must be > 1 s, got {duration_s}")
+    if not (math.isfinite(duration_s) and duration_s > 1.0):
+        raise BuildError(f"duration must be a finite number of seconds > 1, got {duration_s}")
     fsc, gyro = model.sensors.fsc, model.sensors.gyro
     streams = random_streams(seed)
     jit = generate_jitter(model.disturbance, duration_s=duration_s, rate_hz=gyro.rate_hz,

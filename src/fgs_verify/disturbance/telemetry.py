@@ -44,6 +44,7 @@ from __future__ import annotations
 import csv
 import json
 import math
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -192,7 +193,7 @@ def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, li
         rows = np.asarray(rows)
         if np.any(np.isinf(t)) or np.any(np.isnan(t)):
             i = int(np.flatnonzero(~np.isfinite(t))[0])
-            raise _err(path, int(rows[i]), "t_s", f"sensor {name}: time stamp {t[i]} is not "
+            raise _err(path, int(rows[i]), "t_s", f"sensor {name}: time stamp {float(t[i])} is not "
                                                   "finite (only NaN in x/y is repaired)")
         if np.any(np.isinf(xy)):
             i, j = (int(v[0]) for v in np.nonzero(np.isinf(xy)))
@@ -212,7 +213,8 @@ def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, li
             i = int(np.flatnonzero(d <= 0)[0]) + 1
             what = "duplicate time stamp" if d[i - 1] == 0 else "time stamp goes backwards"
             raise _err(path, int(rows[i]), "t_s",
-                       f"sensor {name}: {what}: t_s = {t[i]!r} after {t[i - 1]!r} at "
+                       f"sensor {name}: {what}: t_s = {float(t[i])!r} after "
+                       f"{float(t[i - 1])!r} at "
                        f"{row_word} {int(rows[i - 1])} (each sensor's time stamps must "
                        "strictly increase)")
         if kind == "fsc":
@@ -306,6 +308,11 @@ def _read_npz(path: Path) -> TelemetryLoad:
     except FileNotFoundError:
         raise _err(path, None, None, "file not found") from None
     except (OSError, ValueError, EOFError) as exc:
+        if path.is_file() and not zipfile.is_zipfile(path):
+            # np.load falls back to pickle for non-zip input and then blames pickling
+            raise _err(path, None, None, "not an NPZ file (not a zip archive written by "
+                                         "numpy.savez); write .npz with fgs-verify flight "
+                                         "synth or numpy.savez, or use .csv") from None
         raise _err(path, None, None, f"cannot read NPZ file: {exc}") from None
     if not arrays:
         raise _err(path, None, None, "empty telemetry file (no arrays)")

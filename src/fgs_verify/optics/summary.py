@@ -19,7 +19,9 @@ def psf_summary(telescope: TelescopeSpec, band_nm: tuple[float, float],
     """PSF figures for one band (or one wavelength when low == high).
 
     Keys (angles in arcsec): ``fwhm_arcsec`` (with WFE and jitter), ``fwhm_static_arcsec``
-    (no jitter), ``fwhm_diffraction_arcsec``, ``strehl`` (with jitter), ``strehl_static``,
+    (no jitter), ``fwhm_diffraction_arcsec``, ``fwhm_worst_arcsec`` and
+    ``fwhm_band_average_arcsec`` (both band readings, with jitter), ``strehl`` (with
+    jitter), ``strehl_static``,
     the cross-checks ``strehl_extended_marechal`` (WFE only, shortest wavelength) and
     ``strehl_approx_product`` (extended Marechal x the jitter approximation), and
     ``fwhm_quadrature_approx_arcsec`` (sqrt(FWHM_d^2 + (2.3548 sigma)^2), for reference only),
@@ -47,6 +49,13 @@ def psf_summary(telescope: TelescopeSpec, band_nm: tuple[float, float],
         "fwhm_static_arcsec": perf.band_fwhm_arcsec(telescope, (lo, hi), 0.0, statistic,
                                                     elevation_deg=elevation_deg),
         "fwhm_diffraction_arcsec": fwhm_d,
+        # both band readings of GB-OTA-050, whatever ``statistic`` selects (equal at one
+        # wavelength): the worst monochromatic FWHM and the band PSF's FWHM
+        "fwhm_worst_arcsec": perf.band_fwhm_arcsec(telescope, (lo, hi), j, "worst",
+                                                   elevation_deg=elevation_deg),
+        "fwhm_band_average_arcsec": perf.band_fwhm_arcsec(telescope, (lo, hi), j,
+                                                          "band_average",
+                                                          elevation_deg=elevation_deg),
         "fwhm_quadrature_approx_arcsec": math.hypot(fwhm_d, GAUSS_FWHM_PER_SIGMA * j),
         "strehl": perf.strehl_ratio(telescope, (lo, hi), j, True, statistic,
                                     elevation_deg=elevation_deg),

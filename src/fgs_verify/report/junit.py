@@ -2,8 +2,9 @@
 
 ``fail`` -> ``<failure>``, ``error`` -> ``<error>``, ``not_run`` and ``inconclusive`` ->
 ``<skipped>``, each with value, threshold and margin in the message; ``<properties>`` carry
-the requirement ids, metric, value, threshold, margin and seeds, so CI servers (GitLab,
-Jenkins, GitHub) show them.
+the requirement ids, role, metric, value, threshold, margin and seeds, so CI servers (GitLab,
+Jenkins, GitHub) show them. Informative cases keep their verdict; their message says they do
+not decide the requirement.
 """
 
 from __future__ import annotations
@@ -14,13 +15,19 @@ from .view import fmt, fmt_signed
 
 
 def _message(c: dict) -> str:
-    unit = c.get("unit") or ""
+    prefix = ("[informative: reported, does not decide the requirement] "
+              if c.get("role") == "informative" else "")
+    return prefix + _value_text(c)
+
+
+def _value_text(c: dict) -> str:
+    unit = f" {c['unit']}" if c.get("unit") else ""    # dimensionless: no unit, no gap
     if c.get("value") is None:
         return f"{c['verdict']}: {c.get('reason') or 'no value'}"
-    text = f"{c['metric']} = {fmt(c['value'])} {unit} ({c['statistic']})"
+    text = f"{c['metric']} = {fmt(c['value'])}{unit} ({c['statistic']})"
     if c.get("threshold") is not None:
-        text += (f"; threshold {c['operator']} {fmt(c['threshold'])} {unit} "
-                 f"({c['threshold_text']}); margin {fmt_signed(c['margin'])} {unit} "
+        text += (f"; threshold {c['operator']} {fmt(c['threshold'])}{unit} "
+                 f"({c['threshold_text']}); margin {fmt_signed(c['margin'])}{unit} "
                  f"({fmt_signed(c['margin_pct'])} %)")
     if c.get("reason"):
         text += f"; {c['reason']}"
@@ -46,7 +53,8 @@ def render_junit(results: dict) -> bytes:
         props = ET.SubElement(tc, "properties")
         for rid in c["verifies"]:
             ET.SubElement(props, "property", name="requirement", value=rid)
-        for key in ("metric", "unit", "statistic", "verdict", "operator", "threshold_text"):
+        for key in ("role", "metric", "unit", "statistic", "verdict", "operator",
+                    "threshold_text"):
             if c.get(key) is not None:
                 ET.SubElement(props, "property", name=key, value=str(c[key]))
         for key in ("value", "threshold", "margin", "margin_pct"):

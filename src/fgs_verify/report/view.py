@@ -201,7 +201,7 @@ def _case_view(c: dict, req_id: str, scen_figs: dict[str, Figure | None]) -> Cas
     band_stat = (c.get("conditions") or {}).get("statistic")
     curve_caption = ("Evidence across the band (sub-bands of the criterion's band; the value "
                      + ("is the flux-weighted band average, not a sub-band value)"
-                        if band_stat == "band_average" else "is the worst sub-band)"))
+                        if band_stat == "band_average" else "is the worst)"))
     for maker, caption in ((plots.runs_chart, "Per-run values"),
                            (plots.elevation_chart, "Elevation sweep"),
                            (plots.curve_chart, curve_caption)):
@@ -271,7 +271,8 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
         git=f"{git.get('commit', 'unknown')}" + (" (uncommitted changes)" if git.get("dirty")
                                                  else ""),
         version=str(prov.get("package_version", "")),
-        options=", ".join(f"{k} = {v}" for k, v in opts.items()) or "defaults",
+        options=", ".join(f"{k} = {'none' if v is None else v}" for k, v in opts.items())
+        or "defaults",
         stale=list(stale or []),
         requirement_counts=[(s, STATUS_TEXT[s], rc.get(s, 0)) for s in STATUS_TEXT],
         case_counts=[(v, VERDICT_TEXT[v], cc.get(v, 0)) for v in

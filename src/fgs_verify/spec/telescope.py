@@ -186,6 +186,22 @@ class FwhmBenchmark(StrictModel):
     fwhm_max_arcsec: PositiveFloat
 
 
+def _benchmarks_in_design_band(benches: list[FwhmBenchmark], info: ValidationInfo
+                               ) -> list[FwhmBenchmark]:
+    """Each GB-OTA-050 band must lie inside ``design_band_nm`` (which the tables cover)."""
+    band = info.data.get("design_band_nm")
+    if band is None:  # design_band_nm itself was invalid; that error is reported already
+        return benches
+    for i, b in enumerate(benches):
+        lo, hi = b.band_nm
+        if lo < band[0] or hi > band[1]:
+            raise ValueError(
+                f"fwhm_benchmarks[{i}] band {lo:g}-{hi:g} nm lies outside design_band_nm "
+                f"{band[0]:g}-{band[1]:g} nm, which the coating/filter/QE tables are checked "
+                f"to cover; narrow the band or widen design_band_nm (and the tables)")
+    return benches
+
+
 class PsfSettings(StrictModel):
     """Numerical choices of the band PSF.
 
@@ -229,7 +245,9 @@ class TelescopeSpec(StrictModel):
     filter: CoveringTransmission | None = None
     detector_qe: CoveringQe | None = None
     psf: PsfSettings = PsfSettings()
-    fwhm_benchmarks: list[FwhmBenchmark] = Field(default_factory=list)
+    fwhm_benchmarks: Annotated[list[FwhmBenchmark],
+                               AfterValidator(_benchmarks_in_design_band)] = Field(
+        default_factory=list)
     strehl_min: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.85
     assumptions: list[Assumption] = Field(default_factory=list)
 

@@ -22,7 +22,7 @@ from .schema import CaseSpec, split_link
 #: leave binary round-off (0.03 arcsec -> 29.999999999999996 mas); rounding it away makes
 #: ``"0.03 arcsec"`` and ``"30 mas"`` the same threshold, so a verdict never depends on the
 #: unit a requirement was written in.
-CONVERTED_DIGITS = 12
+CONVERTED_DIGITS = 15
 
 
 def threshold_in_unit(text: str, unit: str) -> float:
@@ -31,7 +31,14 @@ def threshold_in_unit(text: str, unit: str) -> float:
     The result is rounded to :data:`CONVERTED_DIGITS` significant digits; a non-finite
     threshold (``nan``, ``inf``) is a ``ValueError``.
     """
-    q = units.parse_quantity(text)
+    try:
+        q = units.parse_quantity(text)
+    except ValueError as exc:
+        # astropy's text goes on about defining custom units in Python: keep its first part.
+        why = str(exc).split(".  ")[0].split(": ", 1)[-1].rstrip(".")
+        raise ValueError(f"cannot parse quantity {text!r}: {why}; write a number and a unit, "
+                         "e.g. '0.03 arcsec', '30 mas', '0.18 deg2', '310 s' or a bare "
+                         "number (dimensionless)") from None
     try:
         value = units.convert(q, unit)
     except ValueError:
@@ -90,8 +97,38 @@ def _check_criterion(req, ci: int, crit, metric: Metric, issues: list[Issue]) ->
         return None
 
 
+def claimed_links(spec: CaseSpec, reqs) -> tuple[tuple[str, str], ...]:
+    """(requirement id, criterion id) of every link that names an existing criterion.
+
+    Independent of the metric, units and conditions, so a case whose threshold or metric is
+    broken (an error reported on its own) still counts as covering what it links to.
+    """
+    out: list[tuple[str, str]] = []
+    for link in spec.verifies:
+        rid, cid = split_link(link)
+        req = reqs.get(rid)
+        if req is None:
+            continue
+        crits = req.spec.criteria
+        if cid is None:
+            match = [c for c in crits if c.metric == spec.metric] if len(crits) > 1 else crits
+            if len(match) != 1:
+                continue
+            cid = match[0].id
+        elif not any(c.id == cid for c in crits):
+            continue
+        out.append((rid, cid))
+    return tuple(dict.fromkeys(out))
+
+
 def _merge_conditions(spec: CaseSpec, doc: YamlDocument, linked, metric: Metric,
-                      issues: list[Issue]):
+                      issues: list[Issue], complete: bool = True):
+    """Merge the linked criteria's conditions with the case's and validate them.
+
+    ``complete`` False (a link did not resolve): conditions a criterion would have supplied
+    may be missing, so "missing field" errors are not reported (they would only repeat the
+    link error on a valid file).
+    """
     merged: dict[str, Any] = {}
     origin: dict[str, tuple[YamlDocument, tuple]] = {}
     for req, crit, _ in linked:
@@ -121,6 +158,8 @@ def _merge_conditions(spec: CaseSpec, doc: YamlDocument, linked, metric: Metric,
                 doc, ("conditions",))
             if err.get("type") == "extra_forbidden" and src_doc is not doc:
                 continue   # an unknown key in a requirement is reported with the requirement
+            if err.get("type") == "missing" and not complete:
+                continue   # follows from an unresolved link, reported already
             rest = loc[1:] if loc and loc[0] in origin else loc
             msg = _describe({**err, "loc": ("conditions",) + tuple(loc)})
             allowed = ", ".join(metric.conditions.model_fields) or "none"
@@ -184,7 +223,8 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
         if value is not None:
             links.append(ResolvedLink(req.spec.id, crit.id, crit.operator, value,
                                       crit.threshold))
-    conditions = _merge_conditions(spec, doc, linked, metric, issues)
+    conditions = _merge_conditions(spec, doc, linked, metric, issues,
+                                   complete=len(linked) == len(spec.verifies))
     if conditions is not None:
         _check_scenario(spec, doc, metric.needs_simulation(conditions), issues)
     uncertainty = 0.0

@@ -18,7 +18,7 @@ from typing import Any
 from ..errors import Issue, SpecError
 from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
-from .links import resolve_case
+from .links import claimed_links, resolve_case
 from .metrics import MetricRegistry
 from .schema import CaseSpec, ObjectivesFile, RequirementSpec
 
@@ -71,6 +71,9 @@ class LoadedCase:
     conditions: Any = None          # the metric's condition model instance (None if invalid)
     model_path: str | None = None   # resolved model file
     uncertainty: float = 0.0        # in the metric's unit
+    #: (requirement, criterion) pairs the case links to, even when a link could not be
+    #: resolved further (bad threshold unit, unknown metric): the coverage warnings use it.
+    claimed: tuple[tuple[str, str], ...] = ()
 
     @property
     def path(self) -> str:
@@ -290,7 +293,7 @@ def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
         resolved = resolve_case(root, spec, doc, reqs, registry, issues, models, model_hashes,
                                 broken)
         cases[spec.id] = LoadedCase(spec=spec, document=doc, sha256=sha256_file(path),
-                                    **resolved)
+                                    claimed=claimed_links(spec, reqs), **resolved)
     return cases
 
 
@@ -300,8 +303,8 @@ def _coverage_warnings(reqs, cases, issues: list[Issue]) -> None:
         if not c.spec.verifies:
             issues.append(c.document.issue(("verifies",), f"case {c.spec.id} is linked to no "
                                                           "requirement", "warning"))
-        for link in c.links:
-            covered.setdefault(link.requirement_id, set()).add(link.criterion_id)
+        for rid, cid in c.claimed:
+            covered.setdefault(rid, set()).add(cid)
     for rid, r in sorted(reqs.items()):
         if rid not in covered:
             issues.append(r.document.issue(("id",), f"requirement {rid} has no verification "

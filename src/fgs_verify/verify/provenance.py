@@ -67,9 +67,10 @@ def stale_files(root: str | Path, files: dict[str, str]) -> list[str]:
 
     out = []
     for rel, sha in sorted(files.items()):
-        p = Path(root) / rel
-        if not p.is_file():
-            p = Path(rel)
+        # Project-relative paths are looked up under root only (never in the current
+        # directory, which may hold another project's files); paths outside the project
+        # were recorded absolute and are read as such.
+        p = Path(rel) if Path(rel).is_absolute() else Path(root) / rel
         if not p.is_file():
             out.append(f"{rel} (missing)")
         elif sha256_file(p) != sha:

@@ -1,7 +1,8 @@
 """Commented templates for ``fgs-verify new requirement ID`` and ``new case ID``.
 
-The templates validate as written (they use registered metrics), so a user edits a file
-that already passes ``fgs-verify validate`` and changes it step by step.
+The templates validate as written (they use registered metrics and, through the CLI, the
+target project's own science objectives and models), so a user edits a file that already
+passes ``fgs-verify validate`` and changes it step by step.
 """
 
 from __future__ import annotations
@@ -25,8 +26,11 @@ def _metric_lines(registry: MetricRegistry) -> str:
                      sorted(registry, key=lambda m: m.name))
 
 
-def requirement_template(ident: str, registry: MetricRegistry) -> str:
-    """YAML text of a new requirement ``ident``."""
+def requirement_template(ident: str, registry: MetricRegistry,
+                         parents: list[str] | None = None) -> str:
+    """YAML text of a new requirement ``ident`` flowing down from ``parents`` (default: the
+    shipped science objective SCI-WL-01; pass the target project's own ids)."""
+    parent_text = ", ".join(["SCI-WL-01"] if parents is None else parents)
     return f"""\
 # Requirement {ident}. The file name must equal the id. Check with: fgs-verify validate
 id: {ident}
@@ -37,7 +41,7 @@ statement: >-
 rationale: Why this requirement exists and where its number comes from.
 source: Document, table or analysis the statement is taken from
 # Parents: science objectives (requirements/_science_objectives.yaml) or other requirements.
-parents: [SCI-WL-01]
+parents: [{parent_text}]
 method: analysis        # analysis | test | inspection | demonstration
 status: draft           # draft | proposed | approved | deprecated
 tags: [fgs]
@@ -56,8 +60,10 @@ criteria:
 """
 
 
-def case_template(ident: str, verifies: list[str], registry: MetricRegistry) -> str:
-    """YAML text of a new verification case ``ident`` linked to ``verifies``."""
+def case_template(ident: str, verifies: list[str], registry: MetricRegistry,
+                  model: str = "gigabit") -> str:
+    """YAML text of a new verification case ``ident`` linked to ``verifies`` (may be empty:
+    a warning until it is linked), simulating ``model`` (a name in the project's models/)."""
     links = ", ".join(verifies)
     return f"""\
 # Verification case {ident}. The file name must equal the id. Check: fgs-verify validate
@@ -68,7 +74,7 @@ description: How the case verifies the linked criteria.
 verifies: [{links}]
 # The scenario to simulate. Optics-only metrics need just `model`.
 scenario:
-  model: gigabit              # a name in models/ or a path to a model file
+  model: {model:<20} # a name in models/ or a path to a model file
   controller: lqr             # p | pid | lqr
   sensors: fsc+gyro           # ideal | fsc | fsc+gyro
   disturbance: synthetic      # synthetic, or a telemetry file (.csv/.npz) to replay
