@@ -81,3 +81,18 @@ def test_unknown_subcommand_exits_2(capsys):
 def test_no_command_prints_help_and_exits_2(capsys):
     assert main([]) == 2
     assert "COMMAND" in capsys.readouterr().out
+
+
+def test_model_show_lists_the_named_readings(capsys, repo_root, gigabit_path, tmp_path):
+    data = _json(capsys, ["--project", str(repo_root), "model", "show", "gigabit", "--json"])
+    settings = {c["setting"]: c["value"] for c in data["choices"]}
+    assert settings["fsm.natural_frequency_scale"] == "multiply 1.5"
+    assert settings["fsm.range_reading"].startswith("plus_minus")
+    # the other reading of the frequency scaling is reported as such
+    text = gigabit_path.read_text().replace("direction: multiply", "direction: divide", 1)
+    other = tmp_path / "gigabit_divide.yaml"
+    other.write_text(text)
+    data = _json(capsys, ["model", "show", str(other), "--json"])
+    settings = {c["setting"]: c["value"] for c in data["choices"]}
+    assert settings["fsm.natural_frequency_scale"] == "divide 1.5"
+    assert data["natural_frequency_rad_s"][0] == pytest.approx(700.0 / 1.5)

@@ -217,3 +217,18 @@ def test_progress_bar_reports_simulations(proj, capsys):
     run_verification(load_project(proj), simulator=FakeSimulator(), progress=True)
     err = capsys.readouterr().err
     assert "simulating" in err and "/4 " in err      # total = 4 simulations
+
+
+def test_replayed_telemetry_must_exist_and_is_stamped(proj):
+    from fgs_verify.verify.project import sha256_file
+
+    write(proj / "verification" / "VC-FGS-010-01.yaml",
+          sim_case("VC-FGS-010-01", "[GB-FGS-010]").replace(
+              "  duration_s:", "  disturbance: flights/night1.csv\n  duration_s:"))
+    (err,) = [i.format() for i in load_project(proj).errors]
+    assert "VC-FGS-010-01.yaml:8:16: error: disturbance 'flights/night1.csv' is neither" in err
+    tele = write(proj / "flights" / "night1.csv", "t_s,x\n0,0\n")
+    sim = FakeSimulator()
+    res = run_verification(load_project(proj), simulator=sim)
+    assert {c["disturbance"] for c in sim.calls} >= {str(proj / "flights" / "night1.csv")}
+    assert res["provenance"]["files"]["flights/night1.csv"] == sha256_file(tele)

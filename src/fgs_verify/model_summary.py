@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .model_assumptions import model_choices, model_record
 from .optics.los import build_los_model
 from .plant.fsm import build_fsm
 from .plant.step_response import step_figures
@@ -12,17 +13,7 @@ from .spec.loader import LoadedModel
 
 def model_warnings(loaded: LoadedModel) -> list[str]:
     """Traceability warnings about paper inconsistencies the model's settings resolve."""
-    spec = loaded.spec
-    from .control.lqr import SIGN_NOTE
-
-    out = [SIGN_NOTE]
-    scale = spec.fsm.natural_frequency_scale
-    if scale.factor != 1.0:
-        out.append(
-            f"FSM natural frequency scaled by {scale.direction} {scale.factor:g}: the paper says "
-            "'multiplied by a factor of 1.5, resulting in a slightly slower response', which "
-            "contradicts itself (x1.5 is faster); natural_frequency_scale.direction decides")
-    return out
+    return model_record(loaded.spec)["warnings"]
 
 
 def summarize_model(loaded: LoadedModel) -> dict:
@@ -57,4 +48,5 @@ def summarize_model(loaded: LoadedModel) -> dict:
         "nonlinearity_at_rad": list(nl.at_rad),
         "jacobian_offdiag_max_m_per_rad": float(np.max(np.abs(jac_m - np.diag(np.diag(jac_m))))),
         "warnings": model_warnings(loaded),
+        "choices": [c.as_dict() for c in model_choices(spec)],
     }

@@ -60,6 +60,10 @@ def format_summary(s: dict) -> str:
         f"{s['nonlinearity_max_um']:.3f} µm max |c - J q| "
         f"(x {s['nonlinearity_axis_um']['x']:.3f} µm, y {s['nonlinearity_axis_um']['y']:.3f} µm)",
     ]
+    if s.get("choices"):
+        lines.append("  readings of ambiguous points (model settings):")
+        for c in s["choices"]:
+            lines.append(f"    {c['setting']:<40} {c['value']}")
     for w in s.get("warnings", []):
         lines.append(f"  warning: {w}")
     return "\n".join(lines)

@@ -188,6 +188,21 @@ def _check_scenario(spec: CaseSpec, doc: YamlDocument, needs_sim: bool,
                                                 "elevations); use mean, median, p95, max or min"))
 
 
+def _check_disturbance(root: Path, spec: CaseSpec, doc: YamlDocument,
+                       issues: list[Issue]) -> None:
+    """A replayed disturbance must name an existing telemetry file (project-relative or
+    absolute), found now rather than as a case error after the other simulations ran."""
+    dist = spec.scenario.disturbance
+    if dist == "synthetic":
+        return
+    path = Path(dist) if Path(dist).is_absolute() else root / dist
+    if not path.is_file():
+        issues.append(doc.issue(("scenario", "disturbance"),
+                                f"disturbance {dist!r} is neither 'synthetic' nor a telemetry "
+                                f"file (looked for {path}; paths are relative to the project "
+                                "folder)"))
+
+
 def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list[Issue],
                      models: dict, model_hashes: dict) -> str | None:
     from .project import sha256_file
@@ -226,7 +241,10 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
     conditions = _merge_conditions(spec, doc, linked, metric, issues,
                                    complete=len(linked) == len(spec.verifies))
     if conditions is not None:
-        _check_scenario(spec, doc, metric.needs_simulation(conditions), issues)
+        needs_sim = metric.needs_simulation(conditions)
+        _check_scenario(spec, doc, needs_sim, issues)
+        if needs_sim:
+            _check_disturbance(root, spec, doc, issues)
     uncertainty = 0.0
     if spec.uncertainty is not None:
         try:

@@ -10,10 +10,11 @@ repeats the margin in the unit the requirement wrote its threshold in.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 from .. import units
 from .provenance import relative_path, stamp, utc_timestamp
-from .project import Project
+from .project import Project, sha256_file
 from .runner import CaseOutcome, ScenarioKey
 from .verdicts import STATUSES, VERDICTS, criterion_status, requirement_status
 
@@ -163,6 +164,11 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
         files[relative_path(c.path, root)] = c.sha256
     for path, sha in project.model_hashes.items():
         files[relative_path(path, root)] = sha
+    for c in project.cases.values():   # replayed telemetry is an input too
+        dist = c.spec.scenario.disturbance
+        tele = Path(dist) if Path(dist).is_absolute() else Path(root) / dist
+        if dist != "synthetic" and tele.is_file():
+            files[relative_path(tele, root)] = sha256_file(tele)
     doc = {
         "schema": SCHEMA, "schema_version": SCHEMA_VERSION, "generated_at": utc_timestamp(),
         "provenance": stamp(root, files, options),

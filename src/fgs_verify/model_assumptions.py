@@ -1,0 +1,87 @@
+"""The modelling choices and Phase-A assumptions a model file carries, for the report.
+
+Where the paper is ambiguous or inconsistent (domain-notes §10) each reading is a named
+setting in the model YAML; :func:`model_choices` lists the setting, the value in force and
+the alternative, so the verification report can state the assumptions behind each verdict.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+from .spec.model import ModelSpec
+
+
+@dataclass(frozen=True)
+class ModelChoice:
+    """One named reading of an ambiguous point: the YAML setting, its value, the alternative."""
+
+    setting: str
+    value: str
+    alternatives: str
+    issue: str
+
+    def as_dict(self) -> dict[str, str]:
+        return asdict(self)
+
+
+def model_choices(spec: ModelSpec) -> list[ModelChoice]:
+    """Every named reading the model resolves, in the order of the model file."""
+    fsm, los, dist = spec.fsm, spec.los, spec.disturbance
+    scale = fsm.natural_frequency_scale
+    out = [
+        ModelChoice("fsm.natural_frequency_scale",
+                    f"{scale.direction} {scale.factor:g}",
+                    "multiply (paper's literal x1.5, faster) | divide (the 'slower response' "
+                    "the same sentence claims)",
+                    "the paper scales omega by 1.5 and calls the result slower"),
+        ModelChoice("fsm.range_reading", f"{fsm.range_reading} (±{fsm.command_limit_mrad:g} mrad)",
+                    "plus_minus (Table: ±2 mrad) | total_throw (text: '2 mrad throw', ±1 mrad)",
+                    "FSM range: Table vs text"),
+        ModelChoice("los.plate_scale.reading", los.plate_scale.reading,
+                    "paper_table (13141/0.337915 = 38 888 \"/m, f_eff 5.304 m) | focal_length "
+                    f"({los.plate_scale.focal_length_m:g} m)",
+                    "the paper's two forms of J imply f = 5.304 m, the collaboration uses 5.5 m"),
+        ModelChoice("disturbance.rms_normalisation", dist.rms_normalisation,
+                    "expected (0.2\"/0.4\" in expectation; seeds scatter) | exact (every "
+                    "realisation rescaled)",
+                    "how the paper's single 300 s input jitter level carries to Monte Carlo"),
+        ModelChoice("disturbance.focal_plane_axes", dist.focal_plane_axes,
+                    "x_el_y_xel (y = cross-elevation, 'aligned with yaw') | x_xel_y_el",
+                    "which focal-plane axis carries the yaw pendulation"),
+        ModelChoice("control.p.law", spec.control.p.law,
+                    "accumulate (integrates the residual seen downstream of the FSM) | direct "
+                    "(phi = K e literally, leaves 1/(1+K) of the jitter)",
+                    "the paper's P law on a residual measurement"),
+        ModelChoice("control.estimator.gyro_weighting", spec.control.estimator.gyro_weighting,
+                    "exact (gyro noise over the frame delay with its cross-covariance) | "
+                    "inflate (R~ = sigma^2 + N^2 dt, the literal reading)",
+                    "Romualdez's pseudo-measurement weighting (thesis not available)"),
+        ModelChoice("telescope.central_obscuration.reading",
+                    f"{spec.telescope.central_obscuration.reading} "
+                    f"(eps = {spec.telescope.obscuration_ratio:.3f})",
+                    "linear (d/D) | area (fraction of the pupil area)",
+                    "GigaBIT's obscuration is not given; the collaboration quotes 0.3 unqualified"),
+    ]
+    return out
+
+
+def model_assumptions(spec: ModelSpec) -> list[dict[str, str]]:
+    """The telescope section's Phase-A assumptions (id, text, source)."""
+    return [a.model_dump() for a in spec.telescope.assumptions]
+
+
+def model_record(spec: ModelSpec) -> dict:
+    """JSON-ready summary of a model's readings, assumptions and warnings."""
+    from .control.lqr import SIGN_NOTE
+
+    warnings = [SIGN_NOTE]
+    scale = spec.fsm.natural_frequency_scale
+    if scale.factor != 1.0:
+        warnings.append(
+            f"FSM natural frequency scaled ({scale.direction} {scale.factor:g}); the paper's "
+            "'x1.5 ... slightly slower' contradicts itself")
+    return {"name": spec.name,
+            "choices": [c.as_dict() for c in model_choices(spec)],
+            "assumptions": model_assumptions(spec),
+            "warnings": warnings}
