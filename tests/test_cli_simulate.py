@@ -74,3 +74,14 @@ def test_bad_input_exit_codes(capsys, tmp_path):
     with pytest.raises(SystemExit) as exc:
         main(["simulate", "--model", "superbit", "--controller", "lqg"])
     assert exc.value.code == 2
+
+
+def test_bad_elevation_and_unwritable_plot_folder_exit_2(capsys, tmp_path):
+    code, _, err = run(capsys, "simulate", "--model", "superbit", "--duration", "12",
+                       "--elevation", "95")
+    assert code == 2 and "elevation_deg" in err and "internal" not in err
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code, _, err = run(capsys, "simulate", "--model", "superbit", "--sensors", "ideal",
+                       "--duration", "12", "--plot", str(blocker / "figs"))
+    assert code == 2 and "cannot write the figures" in err

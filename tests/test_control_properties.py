@@ -62,3 +62,25 @@ def test_unsaturated_loop_is_linear(parts, name, s1, s2, a, b):
     lhs = run(a * d1 + b * d2)
     rhs = a * run(d1) + b * run(d2)
     np.testing.assert_allclose(lhs, rhs, rtol=0, atol=1e-12 * (1 + abs(a) + abs(b)))
+
+
+@pytest.mark.parametrize("name", ["p", "pid", "lqr"])
+def test_anti_windup_speeds_recovery_after_saturation(parts, name):
+    """A step larger than the FSM range saturates the command; when it ends, the loop with
+    anti-windup returns the residual to < 0.1" much sooner than the same controller with its
+    anti-windup gain zeroed (a wound-up integrator overshoots)."""
+    import dataclasses
+
+    dfsm, ctrls = parts
+    n, k_off = 4000, 1000
+    d = np.zeros((n, 2))
+    d[:k_off] = [40.0, -25.0]                      # arcsec: beyond +-2 mrad x J on both axes
+    recovery = {}
+    for with_aw in (True, False):
+        c = ctrls[name] if with_aw else dataclasses.replace(
+            ctrls[name], aw=np.zeros_like(ctrls[name].aw))
+        out = run_loop(dfsm, c, d, sensors="ideal", ticks_per_control=1)
+        assert out.saturated_updates > 0
+        late = np.nonzero(np.any(np.abs(out.residual_arcsec[k_off:]) > 0.1, axis=1))[0]
+        recovery[with_aw] = late[-1] + 1
+    assert recovery[True] < 0.7 * recovery[False], recovery

@@ -134,3 +134,31 @@ def test_elevation_changes_the_projected_jitter(superbit):
     assert low.metrics["input_std_mas_y"] != high.metrics["input_std_mas_y"]
     # field rotation grows with elevation (yaw couples sin E into it, domain-notes §7.3)
     assert high.metrics["field_rotation_std_arcsec"] > low.metrics["field_rotation_std_arcsec"]
+
+
+def test_fused_run_online_metrics_match_its_stored_signals(superbit):
+    """fsc+gyro (segmented kernel): the online window statistics equal those of the stored
+    residual, and storing the signals changes nothing."""
+    kw = dict(controller="pid", sensors="fsc+gyro", duration_s=12.0, seed=8, settle_s=2.3)
+    r = simulate_scenario(superbit, **kw)
+    bare = simulate_scenario(superbit, store_signals=False, **kw)
+    assert r.metrics == bare.metrics
+    res = r.signals["residual_arcsec"].values[2300:]
+    np.testing.assert_allclose(res.std(axis=0) * 1e3, [r.metrics["residual_std_mas_x"],
+                               r.metrics["residual_std_mas_y"]], rtol=1e-9)
+    np.testing.assert_allclose(np.ptp(res, axis=0) * 1e3, [r.metrics["residual_p2v_mas_x"],
+                               r.metrics["residual_p2v_mas_y"]], rtol=1e-12)
+    d = r.signals["input_arcsec"].values[2300:]
+    np.testing.assert_allclose(d.std(axis=0) * 1e3, [r.metrics["input_std_mas_x"],
+                               r.metrics["input_std_mas_y"]], rtol=1e-9)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(elevation_deg=95.0), "elevation_deg"),
+    (dict(elevation_deg=float("nan")), "elevation_deg"),
+    (dict(duration_s=1e9), "limit"),
+])
+def test_out_of_range_scenarios_are_build_errors(superbit, kwargs, match):
+    base = dict(controller="p", sensors="ideal", duration_s=20.0, seed=1)
+    with pytest.raises(BuildError, match=match):
+        simulate_scenario(superbit, **{**base, **kwargs})

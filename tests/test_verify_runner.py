@@ -214,9 +214,16 @@ def test_results_identical_apart_from_timestamp(proj):
 
 
 def test_progress_bar_reports_simulations(proj, capsys):
-    run_verification(load_project(proj), simulator=FakeSimulator(), progress=True)
+    quiet = run_verification(load_project(proj), simulator=FakeSimulator())
+    sim = FakeSimulator()
+    shown = run_verification(load_project(proj), simulator=sim, progress=True)
     err = capsys.readouterr().err
     assert "simulating" in err and "/4 " in err      # total = 4 simulations
+    # the bar advances per simulation: one batch per seed with jobs=1 (was 1, then 3)
+    assert [c["seeds"] for c in sim.calls] == [[1], [2], [3], [4]]
+    for doc in (quiet, shown):
+        doc.pop("generated_at")
+    assert quiet == shown                            # batching never changes a result
 
 
 def test_replayed_telemetry_must_exist_and_is_stamped(proj):

@@ -32,6 +32,10 @@ from .loop import run_loop
 from .result import Signal, SimResult
 
 
+#: Longest run accepted (s): at 1 kHz one hour is 3.6 M ticks, ~0.5 GB with signals stored.
+MAX_DURATION_S = 3600.0
+
+
 @dataclass(frozen=True)
 class ScenarioPlan:
     """Everything about a scenario that does not depend on the seed."""
@@ -87,6 +91,13 @@ def prepare_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors
                          f"{', '.join(SENSOR_MODES)}")
     if not (np.isfinite(duration_s) and duration_s > 0):
         raise BuildError(f"duration_s must be > 0, got {duration_s!r}")
+    if duration_s > MAX_DURATION_S:
+        raise BuildError(f"duration_s = {duration_s:g} s is longer than the simulator's limit of "
+                         f"{MAX_DURATION_S:g} s (memory grows with duration x base rate); "
+                         "split the run or use a shorter window")
+    if elevation_deg is not None and not (np.isfinite(elevation_deg)
+                                          and 0.0 <= elevation_deg <= 90.0):
+        raise BuildError(f"elevation_deg must be within [0, 90] deg, got {elevation_deg!r}")
     ctl = spec.control
     settle = ctl.settle_s if settle_s is None else float(settle_s)
     if not 0.0 <= settle < duration_s:

@@ -175,7 +175,7 @@ def run_loop(dfsm: DiscreteFsm, controller: DiscreteController, disturbance_arcs
     d = _f64(disturbance_arcsec)
     if d.ndim != 2 or d.shape[1] != 2:
         raise SimulationError(f"disturbance must have shape (N, 2), got {d.shape}")
-    if not np.all(np.isfinite(d)):
+    if not np.isfinite(d.sum()) and not np.all(np.isfinite(d)):  # sum: a cheap first test
         raise SimulationError("disturbance contains non-finite values")
     if abs(controller.ts_s - ticks_per_control * dfsm.dt_s) > 1e-12 * controller.ts_s:
         raise SimulationError(f"controller period {controller.ts_s} s != {ticks_per_control} "

@@ -33,12 +33,18 @@ def amplitude_spectrum(values: np.ndarray, rate_hz: float) -> tuple[np.ndarray, 
 
 
 def _save(fig, folder: Path, stem: str) -> list[Path]:
-    folder.mkdir(parents=True, exist_ok=True)
+    from ..errors import BuildError
+
     out = []
-    for ext in ("png", "svg"):
-        p = folder / f"{stem}.{ext}"
-        fig.savefig(p, dpi=120, bbox_inches="tight")
-        out.append(p)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        for ext in ("png", "svg"):
+            p = folder / f"{stem}.{ext}"
+            fig.savefig(p, dpi=120, bbox_inches="tight")
+            out.append(p)
+    except OSError as exc:
+        raise BuildError(f"{folder}: cannot write the figures there "
+                         f"({exc.strerror or exc}); give --plot a writable folder") from None
     return out
 
 

@@ -256,7 +256,13 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
                 bar.update(len(seeds))
             continue
         # The first seed keeps its signals (evidence plots); the others only their metrics.
-        for part, store in ((seeds[:1], True), (seeds[1:], False)):
+        # With a progress bar the rest goes in batches of ``jobs`` seeds so the bar moves
+        # per simulation, not once per scenario (results do not depend on the batching).
+        rest = seeds[1:]
+        step = max(1, jobs) if bar else max(1, len(rest))
+        parts = [(seeds[:1], True)] + [(rest[i:i + step], False)
+                                       for i in range(0, len(rest), step)]
+        for part, store in parts:
             if not part:
                 continue
             try:
