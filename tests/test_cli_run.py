@@ -166,3 +166,37 @@ def test_new_requirement_flows_from_the_project_objectives(proj, capsys):
     ids = [o["id"] for o in __import__("yaml").safe_load(
         (proj / "requirements" / "_science_objectives.yaml").read_text())["objectives"]]
     assert f"parents: [{ids[0]}]" in text
+
+
+def test_report_states_model_readings_and_requirement_conflicts(proj, tmp_path):
+    """The report lists each model's named readings and the jitter-budget conflicts, with the
+    allocation taken from the stability requirement's own threshold."""
+    out = tmp_path / "out"
+    run(proj, out, "--only", "GB-OTA-020", "--format", "json", "html")
+    res = json.loads((out / "results.json").read_text())
+    models = {m["name"]: m for m in res["models"]}
+    settings = {c["setting"]: c["value"] for c in models["gigabit"]["choices"]}
+    assert settings["fsm.natural_frequency_scale"] == "multiply 1.5"
+    assert any(a["id"].startswith("A-OTA") for a in models["gigabit"]["assumptions"])
+    (cons,) = [c for c in res["consistency"] if c["model"] == "gigabit"]
+    assert cons["allocation_arcsec"] == pytest.approx(0.03)
+    assert "GB-FGS-010" in cons["allocation_source"]
+    # a band whose FWHM at the allocation exceeds its limit must be listed as a conflict
+    over = [b for b in cons["bands"] if b["fwhm_at_allocation_arcsec"] > b["limit_arcsec"]]
+    fwhm_conflicts = [c for c in cons["conflicts"] if c["kind"] == "allocation_exceeds_fwhm_budget"]
+    assert len(fwhm_conflicts) == len(over) > 0
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert "Requirement consistency" in html and "cannot both hold" in html
+    assert "fsm.natural_frequency_scale" in html
+
+
+def test_tighter_stability_allocation_removes_the_fwhm_conflicts(
+        proj, tmp_path):
+    req = proj / "requirements" / "GB-FGS-010.yaml"
+    req.write_text(req.read_text().replace("threshold: 0.03 arcsec", "threshold: 0.1 mas"))
+    out = tmp_path / "out"
+    run(proj, out, "--only", "GB-OTA-020", "--format", "json")
+    res = json.loads((out / "results.json").read_text())
+    (cons,) = [c for c in res["consistency"] if c["model"] == "gigabit"]
+    assert cons["allocation_arcsec"] == pytest.approx(1e-4)
+    assert not [c for c in cons["conflicts"] if c["kind"] == "allocation_exceeds_fwhm_budget"]

@@ -162,6 +162,54 @@ class ReportView:
     files: list[tuple[str, str]]
     objectives: list[tuple[str, str, str]] = field(default_factory=list)
     problems: list[tuple[str, str, list[str]]] = field(default_factory=list)
+    models: list[ModelView] = field(default_factory=list)
+    consistency: list[ConsistencyView] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class ModelView:
+    """A model's readings of ambiguous points, Phase-A assumptions and warnings."""
+
+    name: str
+    file: str
+    choices: list[tuple[str, str, str, str]]      # setting, value, alternatives, issue
+    assumptions: list[tuple[str, str, str]]       # id, text, source
+    warnings: list[str]
+
+
+@dataclass(frozen=True)
+class ConsistencyView:
+    """Jitter budget of one model at the stability allocation, and the conflicts found."""
+
+    model: str
+    allocation: str
+    rows: list[tuple[str, str, str, str, str, str, str]]
+    conflicts: list[str]
+    error: str
+
+
+def _models_view(results: dict) -> list[ModelView]:
+    return [ModelView(m["name"], m.get("file", ""),
+                      [(c["setting"], c["value"], c["alternatives"], c["issue"])
+                       for c in m.get("choices", [])],
+                      [(a["id"], a["text"], a["source"]) for a in m.get("assumptions", [])],
+                      list(m.get("warnings", []))) for m in results.get("models", [])]
+
+
+def _consistency_view(results: dict) -> list[ConsistencyView]:
+    out = []
+    for c in results.get("consistency", []):
+        rows = [(f"{b['band_nm'][0]:g}–{b['band_nm'][1]:g}", fmt(b["limit_arcsec"]),
+                 fmt(b["fwhm_diffraction_arcsec"]), fmt(b["max_jitter_rms_arcsec"]),
+                 fmt(b.get("fwhm_at_allocation_arcsec")),
+                 fmt(b.get("max_jitter_rms_arcsec_strehl")), fmt(b.get("strehl_at_allocation")))
+                for b in c.get("bands", [])]
+        alloc = c.get("allocation_arcsec")
+        out.append(ConsistencyView(
+            c.get("model", ""), f"{fmt(alloc)} arcsec RMS per axis, from "
+                                f"{c.get('allocation_source', '?')}" if alloc is not None else "?",
+            rows, [k["message"] for k in c.get("conflicts", [])], c.get("error", "")))
+    return out
 
 
 def _case_view(c: dict, req_id: str, scen_figs: dict[str, Figure | None]) -> CaseView:
@@ -284,4 +332,5 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
         objectives=[(o["id"], o["title"], o.get("statement", "")) for o in
                     results.get("objectives", [])],
         problems=[(r["id"], r["status"], _why(r, cases)) for r in results["requirements"]
-                  if r["status"] != "verified"])
+                  if r["status"] != "verified"],
+        models=_models_view(results), consistency=_consistency_view(results))

@@ -3,7 +3,10 @@ scenarios with evidence, provenance. Every renderer reads only this document.
 
 Top-level keys: ``schema``, ``schema_version``, ``generated_at`` (the only timestamp),
 ``provenance``, ``summary``, ``objectives``, ``requirements``, ``cases``, ``scenarios``,
-``matrix``. Values of a case are in the metric's ``unit``; ``checks[].margin_in_threshold_unit``
+``matrix``, ``models`` (each model's named readings of the paper's ambiguities, Phase-A
+assumptions and warnings), ``consistency`` (the jitter budget per GB-OTA-050 band at the
+GB-FGS-010 allocation, with the requirement pairs that cannot both hold). Values of a case
+are in the metric's ``unit``; ``checks[].margin_in_threshold_unit``
 repeats the margin in the unit the requirement wrote its threshold in.
 """
 
@@ -13,6 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from .. import units
+from .consistency import model_sections, requirement_consistency
 from .provenance import relative_path, stamp, utc_timestamp
 from .project import Project, sha256_file
 from .runner import CaseOutcome, ScenarioKey
@@ -187,6 +191,8 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
             "disturbance": k.disturbance, "duration_s": k.duration_s, "settle_s": k.settle_s,
             "elevation_deg": k.elevation_deg, **v} for k, v in scenarios.items()],
         "matrix": _matrix(requirements, cases),
+        "models": model_sections(project),
+        "consistency": requirement_consistency(project),
     }
     doc["summary"]["exit_code"] = exit_code_for(doc)
     return doc
