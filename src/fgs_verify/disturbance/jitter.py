@@ -48,12 +48,9 @@ from .processes import (
     resonator,
 )
 from .projection import AXIS_MAPS, projection_matrix
+from ..arrays import frozen_array
 
 
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)
@@ -84,7 +81,7 @@ class JitterSeries:
 
     @cached_property
     def gondola_arcsec(self) -> np.ndarray:
-        return _frozen(self._source.evaluate(self.t_s.shape[0])[0])
+        return frozen_array(self._source.evaluate(self.t_s.shape[0])[0])
 
 
 def n_samples(duration_s: float, rate_hz: float) -> int:
@@ -277,7 +274,8 @@ def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
     fp, rate = spline.mapped(proj[:2]).evaluate(n, derivative=True)
     rot = spline.mapped(proj[2:]).evaluate(n)[0][:, 0]
     t = np.arange(n, dtype=float) / rate_hz
-    return JitterSeries(t_s=_frozen(t), focal_plane_arcsec=_frozen(fp),
-                        rate_arcsec_per_s=_frozen(rate), field_rotation_arcsec=_frozen(rot),
+    return JitterSeries(t_s=frozen_array(t), focal_plane_arcsec=frozen_array(fp),
+                        rate_arcsec_per_s=frozen_array(rate),
+                        field_rotation_arcsec=frozen_array(rot),
                         elevation_deg=elev, rate_hz=float(rate_hz),
                         gains=(float(gains[0]), float(gains[1])), _source=spline)

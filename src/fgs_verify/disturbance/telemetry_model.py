@@ -5,12 +5,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from ..arrays import frozen_array
 
 
 def _frozen(a) -> np.ndarray:
-    a = np.ascontiguousarray(a, dtype=float)
-    a.setflags(write=False)
-    return a
+    return frozen_array(a, dtype=float)
 
 
 @dataclass(frozen=True)

@@ -22,12 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..spec.sensors import FscSpec
+from ..arrays import frozen_array
 
 
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)
@@ -131,8 +128,8 @@ def draw_fsc_schedule_streams(spec: FscSpec, *, duration_s: float,
     sigma = np.array([c.centroid_noise_arcsec for c in spec.cameras])
     noise = noise_rng.standard_normal((spec.n_cameras, n_max + 1, 2))[:, :m, :]
     noise = noise * sigma[:, None, None]
-    return FscSchedule(exposure_start_s=_frozen(start), exposure_end_s=_frozen(end),
-                       delivery_s=_frozen(delivery), noise_arcsec=_frozen(noise),
+    return FscSchedule(exposure_start_s=frozen_array(start), exposure_end_s=frozen_array(end),
+                       delivery_s=frozen_array(delivery), noise_arcsec=frozen_array(noise),
                        camera_names=tuple(c.name for c in spec.cameras))
 
 
@@ -176,5 +173,5 @@ def measure_fsc(t_s: np.ndarray, centroid_arcsec: np.ndarray, schedule: FscSched
     true_mean = exposure_average(t_s, centroid_arcsec, schedule.exposure_start_s,
                                  schedule.exposure_end_s)
     values = quantize_arcsec(true_mean[None, :, :] + schedule.noise_arcsec, spec)
-    return FscFrames(schedule=schedule, true_mean_arcsec=_frozen(true_mean),
-                     values_arcsec=_frozen(values))
+    return FscFrames(schedule=schedule, true_mean_arcsec=frozen_array(true_mean),
+                     values_arcsec=frozen_array(values))

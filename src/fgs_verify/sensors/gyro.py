@@ -24,12 +24,9 @@ import numpy as np
 import scipy.signal
 
 from ..spec.sensors import GyroSpec
+from ..arrays import frozen_array
 
 
-def _frozen(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.setflags(write=False)
-    return a
 
 
 @dataclass(frozen=True)
@@ -81,5 +78,5 @@ def simulate_gyro(spec: GyroSpec, *, t_s: np.ndarray, true_rate_arcsec_per_s: np
                    axis=0)
     rw -= rw[0]
     bias = np.asarray(spec.initial_bias_arcsec_per_s)[None, :] + gm + rw
-    return GyroSamples(t_s=_frozen(t.copy()), rate_arcsec_per_s=_frozen(w + bias + white),
-                       bias_arcsec_per_s=_frozen(bias))
+    return GyroSamples(t_s=frozen_array(t.copy()), rate_arcsec_per_s=frozen_array(w + bias + white),
+                       bias_arcsec_per_s=frozen_array(bias))
