@@ -171,7 +171,10 @@ control:
     gyro_weighting: exact
     delay_handling: pseudo_measurement     # or: ignore (treat frames as current; baseline)
     arw_scale: 1.0                         # filter's noise figures / the sensor model's
-    bias_walk_scale: 1.0
+    # 2, not 1: the filter's bias walk is doubled to absorb the unmodelled ~1 ms timing of
+    # gyro samples on the 1 kHz tick grid (300 Hz samples land on the next tick); with 1.0
+    # the bias NEES is ~2 (overconfident) over 310 s runs. tests/test_estimation_kalman.py
+    bias_walk_scale: 2.0
     centroid_noise_scale: 1.0
     initial_centroid_sigma_arcsec: 1.0
     initial_bias_sigma_arcsec_per_s: 0.05  # covers the 0.01 "/s initial bias

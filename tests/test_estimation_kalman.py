@@ -137,13 +137,15 @@ def test_kernel_quantisation_matches_sensors_module():
 
 def _nees(weighting: str, n_seeds: int = 12):
     """NEES samples (2 states, per axis) every 2 s after 5 s on the SuperBIT sensors, with a
-    gyro bias that follows the filter's random-walk model (matched filter)."""
+    gyro bias that follows the filter's random-walk model (matched filter: bias_walk_scale 1;
+    this walk is large enough that the ~1 ms tick timing of the gyro samples is negligible)."""
     base = load_model("superbit").spec
     gyro = base.sensors.gyro.model_copy(update={"bias_instability_deg_per_h": 0.0,
                                                 "rate_random_walk_deg_per_h_per_sqrt_h": 0.5})
     spec = base.model_copy(update={"sensors": base.sensors.model_copy(update={"gyro": gyro})})
     spec = spec.model_copy(update={"control": spec.control.model_copy(update={
-        "estimator": spec.control.estimator.model_copy(update={"gyro_weighting": weighting})})})
+        "estimator": spec.control.estimator.model_copy(update={"gyro_weighting": weighting,
+                                                               "bias_walk_scale": 1.0})})})
     plan = prepare_scenario(spec, controller="p", sensors="fsc+gyro", duration_s=60.0)
     joint, centroid = [], []
     for seed in range(n_seeds):
@@ -197,3 +199,31 @@ def test_accounting_for_the_delay_beats_ignoring_it():
         truth = np.interp(inp.gyro_time_s[sel], t_ticks, d[:, 1])
         errs[handling] = np.sqrt(np.mean((truth - tr[sel, 1, 0]) ** 2))
     assert errs["pseudo_measurement"] < 0.8 * errs["ignore"]
+
+
+@pytest.mark.parametrize("model", ["superbit", "gigabit"])
+def test_shipped_filter_is_consistent_over_long_runs(model):
+    """The shipped models as they are (Gauss-Markov bias, gyro samples on the 1 kHz grid):
+    joint and bias NEES inside the 99 % chi-square bounds over 310 s runs."""
+    spec = load_model(model).spec
+    plan = prepare_scenario(spec, controller="p", sensors="fsc+gyro", duration_s=310.0)
+    joint, bias = [], []
+    for seed in range(4):
+        d = draw_disturbance(plan, seed).focal_plane_arcsec
+        inp = draw_sensor_inputs(spec.sensors, d, base_rate_hz=RATE,
+                                 streams=random_streams(seed), with_gyro=True)
+        tr = _open_loop(spec, d, inp, plan.estimator).estimator_trace
+        sel = np.arange(300 * 10, len(inp.gyro_time_s), 600)
+        t_ticks = np.arange(d.shape[0]) * DT
+        for a in range(2):
+            ed = np.interp(inp.gyro_time_s[sel], t_ticks, d[:, a]) - tr[sel, a, 0]
+            eb = inp.gyro_bias_arcsec_per_s[sel, a] - tr[sel, a, 1]
+            p11, p12, p22 = tr[sel, a, 2], tr[sel, a, 3], tr[sel, a, 4]
+            joint.append((p22 * ed**2 - 2 * p12 * ed * eb + p11 * eb**2) / (p11 * p22 - p12**2))
+            bias.append(eb**2 / p22)
+    joint, bias = np.concatenate(joint), np.concatenate(bias)
+    m = joint.size
+    lo, hi = chi2.ppf([0.005, 0.995], 2 * m) / m
+    assert lo < joint.mean() < hi, (joint.mean(), lo, hi)
+    lo1, hi1 = chi2.ppf([0.005, 0.995], m) / m
+    assert lo1 < bias.mean() < hi1, (bias.mean(), lo1, hi1)

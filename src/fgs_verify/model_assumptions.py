@@ -26,49 +26,60 @@ class ModelChoice:
 
 
 def model_choices(spec: ModelSpec) -> list[ModelChoice]:
-    """Every named reading the model resolves, in the order of the model file."""
-    fsm, los, dist = spec.fsm, spec.los, spec.disturbance
+    """Every named reading the model resolves, in the order of the model file (a section a
+    model was built without, e.g. in a test, contributes nothing)."""
+    out: list[ModelChoice] = []
+    fsm, los = spec.fsm, spec.los
     scale = fsm.natural_frequency_scale
-    out = [
-        ModelChoice("fsm.natural_frequency_scale",
-                    f"{scale.direction} {scale.factor:g}",
-                    "multiply (paper's literal x1.5, faster) | divide (the 'slower response' "
-                    "the same sentence claims)",
-                    "the paper scales omega by 1.5 and calls the result slower"),
-        ModelChoice("fsm.range_reading", f"{fsm.range_reading} (±{fsm.command_limit_mrad:g} mrad)",
-                    "plus_minus (Table: ±2 mrad) | total_throw (text: '2 mrad throw', ±1 mrad)",
-                    "FSM range: Table vs text"),
-        ModelChoice("los.plate_scale.reading", los.plate_scale.reading,
-                    "paper_table (13141/0.337915 = 38 888 \"/m, f_eff 5.304 m) | focal_length "
-                    f"({los.plate_scale.focal_length_m:g} m)",
-                    "the paper's two forms of J imply f = 5.304 m, the collaboration uses 5.5 m"),
-        ModelChoice("disturbance.rms_normalisation", dist.rms_normalisation,
-                    "expected (0.2\"/0.4\" in expectation; seeds scatter) | exact (every "
-                    "realisation rescaled)",
-                    "how the paper's single 300 s input jitter level carries to Monte Carlo"),
-        ModelChoice("disturbance.focal_plane_axes", dist.focal_plane_axes,
-                    "x_el_y_xel (y = cross-elevation, 'aligned with yaw') | x_xel_y_el",
-                    "which focal-plane axis carries the yaw pendulation"),
-        ModelChoice("control.p.law", spec.control.p.law,
-                    "accumulate (integrates the residual seen downstream of the FSM) | direct "
-                    "(phi = K e literally, leaves 1/(1+K) of the jitter)",
-                    "the paper's P law on a residual measurement"),
-        ModelChoice("control.estimator.gyro_weighting", spec.control.estimator.gyro_weighting,
-                    "exact (gyro noise over the frame delay with its cross-covariance) | "
-                    "inflate (R~ = sigma^2 + N^2 dt, the literal reading)",
-                    "Romualdez's pseudo-measurement weighting (thesis not available)"),
-        ModelChoice("telescope.central_obscuration.reading",
-                    f"{spec.telescope.central_obscuration.reading} "
-                    f"(eps = {spec.telescope.obscuration_ratio:.3f})",
-                    "linear (d/D) | area (fraction of the pupil area)",
-                    "GigaBIT's obscuration is not given; the collaboration quotes 0.3 unqualified"),
-    ]
+    out.append(ModelChoice(
+        "fsm.natural_frequency_scale", f"{scale.direction} {scale.factor:g}",
+        "multiply (paper's literal x1.5, faster) | divide (the 'slower response' the same "
+        "sentence claims)", "the paper scales omega by 1.5 and calls the result slower"))
+    out.append(ModelChoice(
+        "fsm.range_reading", f"{fsm.range_reading} (±{fsm.command_limit_mrad:g} mrad)",
+        "plus_minus (Table: ±2 mrad) | total_throw (text: '2 mrad throw', ±1 mrad)",
+        "FSM range: Table vs text"))
+    out.append(ModelChoice(
+        "los.plate_scale.reading", los.plate_scale.reading,
+        "paper_table (13141/0.337915 = 38 888 \"/m, f_eff 5.304 m) | focal_length "
+        f"({los.plate_scale.focal_length_m:g} m)",
+        "the paper's two forms of J imply f = 5.304 m, the collaboration uses 5.5 m"))
+    dist = getattr(spec, "disturbance", None)
+    if dist is not None:
+        out.append(ModelChoice(
+            "disturbance.rms_normalisation", dist.rms_normalisation,
+            "expected (0.2\"/0.4\" in expectation; seeds scatter) | exact (every realisation "
+            "rescaled)", "how the paper's single 300 s input jitter level carries to Monte Carlo"))
+        out.append(ModelChoice(
+            "disturbance.focal_plane_axes", dist.focal_plane_axes,
+            "x_el_y_xel (y = cross-elevation, 'aligned with yaw') | x_xel_y_el",
+            "which focal-plane axis carries the yaw pendulation"))
+    control = getattr(spec, "control", None)
+    if control is not None:
+        out.append(ModelChoice(
+            "control.p.law", control.p.law,
+            "accumulate (integrates the residual seen downstream of the FSM) | direct "
+            "(phi = K e literally, leaves 1/(1+K) of the jitter)",
+            "the paper's P law on a residual measurement"))
+        out.append(ModelChoice(
+            "control.estimator.gyro_weighting", control.estimator.gyro_weighting,
+            "exact (gyro noise over the frame delay with its cross-covariance) | inflate "
+            "(R~ = sigma^2 + N^2 dt, the literal reading)",
+            "Romualdez's pseudo-measurement weighting (thesis not available)"))
+    tel = getattr(spec, "telescope", None)
+    if tel is not None:
+        out.append(ModelChoice(
+            "telescope.central_obscuration.reading",
+            f"{tel.central_obscuration.reading} (eps = {tel.obscuration_ratio:.3f})",
+            "linear (d/D) | area (fraction of the pupil area)",
+            "GigaBIT's obscuration is not given; the collaboration quotes 0.3 unqualified"))
     return out
 
 
 def model_assumptions(spec: ModelSpec) -> list[dict[str, str]]:
     """The telescope section's Phase-A assumptions (id, text, source)."""
-    return [a.model_dump() for a in spec.telescope.assumptions]
+    tel = getattr(spec, "telescope", None)
+    return [a.model_dump() for a in tel.assumptions] if tel is not None else []
 
 
 def model_record(spec: ModelSpec) -> dict:

@@ -65,20 +65,21 @@ def _gyro_sample(j, k, g_rate, g_dt, f_start, f_end, i_first, i_next, kf, weight
     h = g_dt[j]
     if delay_mode == 0:
         for i in range(i_first, i_next):          # pseudo-measurement terms
-            frac = (k - f_start[i]) / (f_end[i] - f_start[i])
-            if frac <= 0.0:
-                continue
-            if frac > 1.0:
+            if k >= f_end[i]:                     # whole exposure before this sample
                 frac = 1.0
-            for a in range(2):
-                g = g_rate[j, a]
-                if weighting == 0:
+            else:
+                frac = (k - f_start[i]) / (f_end[i] - f_start[i])
+                if frac <= 0.0:
+                    continue
+            if weighting == 0:
+                for a in range(2):
                     qh = kf[a] * h
-                    dg[i, a] += frac * g * h
+                    dg[i, a] += frac * g_rate[j, a] * h
                     varw[i, a] += frac * frac * qh
                     m1[i, a] = m1[i, a] - h * m2[i, a] - frac * qh
-                else:
-                    db[i, a] += frac * (g - kb[a]) * h
+            else:
+                for a in range(2):
+                    db[i, a] += frac * (g_rate[j, a] - kb[a]) * h
             tau[i] += frac * h
     for a in range(2):                            # propagate
         g = g_rate[j, a]
