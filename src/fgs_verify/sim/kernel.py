@@ -25,7 +25,7 @@ the other gyro samples of the segment do not depend on the loop (the filter only
 loop through frames), so they are run ahead and leave ``ed`` per tick in a small buffer;
 the plant / controller loop of the segment then has no sensor branches. Work that only
 matters at some ticks is done only there (max |u| at controller updates, exposure sums only
-with FSC frames, the input jitter's statistics in a separate open-loop pass), and structural
+with FSC frames, the input jitter's statistics in an open-loop pass), and structural
 zeros (the FSM's C, the controller's error feed-through / axis coupling) are skipped, which
 leaves every sum unchanged.
 
@@ -214,6 +214,9 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     sat_count = 0
     n_updates = 0
     n_used = 0
+    if k0 < n:
+        dref0 = d[k0, 0]
+        dref1 = d[k0, 1]
     k_seg = 0
     # Segments [k_seg, k_stop) hold no FSC frame event after their first tick. Frame events
     # and the gyro sample(s) of the first tick are handled first (order within a tick: exposure
@@ -453,8 +456,6 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
         k_seg = k_stop
     # the input disturbance's window statistics (open loop: a separate pass, same order)
     if k0 < n:
-        dref0 = d[k0, 0]
-        dref1 = d[k0, 1]
         for k in range(k0, n):
             t0 = d[k, 0] - dref0
             t1 = d[k, 1] - dref1
