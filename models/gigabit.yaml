@@ -171,9 +171,12 @@ control:
     gyro_weighting: exact
     delay_handling: pseudo_measurement     # or: ignore (treat frames as current; baseline)
     arw_scale: 1.0                         # filter's noise figures / the sensor model's
-    # 2, not 1: the filter's bias walk is doubled to absorb the unmodelled ~1 ms timing of
-    # gyro samples on the 1 kHz tick grid (300 Hz samples land on the next tick); with 1.0
-    # the bias NEES is ~2 (overconfident) over 310 s runs. tests/test_estimation_kalman.py
+    # 2, not 1: the filter models the gyro bias as a random walk while the sensor model has
+    # Gauss-Markov bias instability + rate random walk, and 300 Hz samples land on the next
+    # 1 kHz tick. With 1.0 the joint NEES over 310 s is ~2.5-3 (overconfident) -- also at a
+    # 1200 Hz base rate where gyro samples align with ticks, so the bias-model mismatch
+    # dominates. Doubling the filter's bias walk makes it consistent (NEES ~2.0, inside the
+    # 99 % chi^2 bounds): tests/test_estimation_kalman.py.
     bias_walk_scale: 2.0
     centroid_noise_scale: 1.0
     initial_centroid_sigma_arcsec: 1.0
