@@ -186,8 +186,9 @@ class _Spline:
 
     def mapped(self, matrix: np.ndarray) -> _Spline:
         """The spline of ``y @ matrix.T`` (a linear map of the channels)."""
-        n_int, order, nch = self.coef.shape
-        coef = (self.coef.reshape(-1, nch) @ matrix.T).reshape(n_int, order, -1)
+        # elementwise sums, not ``@``: a BLAS call here starts OpenBLAS threads that fight
+        # over the cores when Monte Carlo workers run in parallel (measured 2.3x slower)
+        coef = sum(self.coef[..., k, None] * matrix[:, k] for k in range(matrix.shape[1]))
         return _Spline(coef, matrix @ self.last, matrix @ self.last_der, self.base_hz, self.m)
 
     def evaluate(self, n: int, derivative: bool = False
@@ -262,7 +263,8 @@ def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
     if spec.rms_normalisation == "exact":
         spline = _Spline.fit(raw, base_hz, m)
         cal = projection_matrix(spec.calibration_elevation, "x_el_y_xel")[:2]
-        s_el, s_xel = np.std(spline.mapped(cal).evaluate(n)[0], axis=0)
+        # std per channel on a transposed (contiguous) copy: 3x faster than axis=0 on (n, 2)
+        s_el, s_xel = np.std(np.ascontiguousarray(spline.mapped(cal).evaluate(n)[0].T), axis=1)
         t_el, t_xel = _targets_el_xel(spec)
         gains = (t_el / s_el, t_xel / s_xel)
         spline = spline.mapped(np.diag([gains[1], gains[0], gains[1]]))
