@@ -147,13 +147,20 @@ def _nees(weighting: str, n_seeds: int = 12):
         "estimator": spec.control.estimator.model_copy(update={"gyro_weighting": weighting,
                                                                "bias_walk_scale": 1.0})})})
     plan = prepare_scenario(spec, controller="p", sensors="fsc+gyro", duration_s=60.0)
-    joint, centroid = [], []
-    for seed in range(n_seeds):
+    joint, centroid, _ = _nees_samples(spec, plan, range(n_seeds), skip_samples=300 * 5)
+    return joint, centroid
+
+
+def _nees_samples(spec, plan, seeds, skip_samples: int):
+    """Normalised estimation errors of the open-loop filter, every 600th gyro sample after
+    ``skip_samples``: (joint [d, b] NEES, centroid NEES, bias NEES), pooled over axes/seeds."""
+    joint, centroid, bias = [], [], []
+    for seed in seeds:
         d = draw_disturbance(plan, seed).focal_plane_arcsec
         inp = draw_sensor_inputs(spec.sensors, d, base_rate_hz=RATE,
                                  streams=random_streams(seed), with_gyro=True)
         tr = _open_loop(spec, d, inp, plan.estimator).estimator_trace
-        sel = np.arange(300 * 5, len(inp.gyro_time_s), 600)
+        sel = np.arange(skip_samples, len(inp.gyro_time_s), 600)
         t_ticks = np.arange(d.shape[0]) * DT
         for a in range(2):
             ed = np.interp(inp.gyro_time_s[sel], t_ticks, d[:, a]) - tr[sel, a, 0]
@@ -161,7 +168,8 @@ def _nees(weighting: str, n_seeds: int = 12):
             p11, p12, p22 = tr[sel, a, 2], tr[sel, a, 3], tr[sel, a, 4]
             joint.append((p22 * ed**2 - 2 * p12 * ed * eb + p11 * eb**2) / (p11 * p22 - p12**2))
             centroid.append(ed**2 / p11)
-    return np.concatenate(joint), np.concatenate(centroid)
+            bias.append(eb**2 / p22)
+    return np.concatenate(joint), np.concatenate(centroid), np.concatenate(bias)
 
 
 def test_exact_weighting_is_consistent():
@@ -207,21 +215,7 @@ def test_shipped_filter_is_consistent_over_long_runs(model):
     joint and bias NEES inside the 99 % chi-square bounds over 310 s runs."""
     spec = load_model(model).spec
     plan = prepare_scenario(spec, controller="p", sensors="fsc+gyro", duration_s=310.0)
-    joint, bias = [], []
-    for seed in range(4):
-        d = draw_disturbance(plan, seed).focal_plane_arcsec
-        inp = draw_sensor_inputs(spec.sensors, d, base_rate_hz=RATE,
-                                 streams=random_streams(seed), with_gyro=True)
-        tr = _open_loop(spec, d, inp, plan.estimator).estimator_trace
-        sel = np.arange(300 * 10, len(inp.gyro_time_s), 600)
-        t_ticks = np.arange(d.shape[0]) * DT
-        for a in range(2):
-            ed = np.interp(inp.gyro_time_s[sel], t_ticks, d[:, a]) - tr[sel, a, 0]
-            eb = inp.gyro_bias_arcsec_per_s[sel, a] - tr[sel, a, 1]
-            p11, p12, p22 = tr[sel, a, 2], tr[sel, a, 3], tr[sel, a, 4]
-            joint.append((p22 * ed**2 - 2 * p12 * ed * eb + p11 * eb**2) / (p11 * p22 - p12**2))
-            bias.append(eb**2 / p22)
-    joint, bias = np.concatenate(joint), np.concatenate(bias)
+    joint, _, bias = _nees_samples(spec, plan, range(4), skip_samples=300 * 10)
     m = joint.size
     lo, hi = chi2.ppf([0.005, 0.995], 2 * m) / m
     assert lo < joint.mean() < hi, (joint.mean(), lo, hi)
