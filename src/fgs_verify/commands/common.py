@@ -34,6 +34,15 @@ def print_json(data: Any) -> None:
     sys.stdout.write("\n")
 
 
+def emit(args, data: dict, formatter) -> int:
+    """Print ``data`` as JSON when ``--json`` was given, else ``formatter(data)``; exit 0."""
+    if getattr(args, "json", False):
+        print_json(data)
+    else:
+        print(formatter(data))
+    return 0
+
+
 def add_model_argument(parser, *, positional: bool = False, default: str | None = None) -> None:
     """Add the model argument: a name in ``<project>/models/`` or a path to a YAML file."""
     help_text = "model name in <project>/models/ (e.g. gigabit, superbit) or a path to a YAML file"

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_model_argument, print_json
+from .common import add_model_argument, emit
 
 
 def register(sub) -> None:
@@ -29,11 +29,7 @@ def _show(args: argparse.Namespace) -> int:
 
     loaded = load_model(args.model, args.project)
     summary = summarize_model(loaded)
-    if args.json:
-        print_json(summary)
-    else:
-        print(format_summary(summary))
-    return 0
+    return emit(args, summary, format_summary)
 
 
 def format_summary(s: dict) -> str:

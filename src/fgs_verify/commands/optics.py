@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from .common import add_model_argument, print_json
+from .common import add_model_argument, emit, print_json
 
 
 def _positive(text: str) -> float:
@@ -131,11 +131,7 @@ def _psf(args: argparse.Namespace) -> int:
         data["plots"] = [str(p) for p in plot_psf(
             tel, band, args.jitter_rms_arcsec, args.plot, model_name=loaded.spec.name,
             elevation_deg=args.elevation_deg, limit_arcsec=limit)]
-    if args.json:
-        print_json(data)
-    else:
-        print(format_psf(data))
-    return 0
+    return emit(args, data, format_psf)
 
 
 def format_psf(d: dict) -> str:
@@ -176,11 +172,7 @@ def _budget(args: argparse.Namespace) -> int:
 
         data["plots"] = [str(p) for p in plot_budget(budget, args.plot,
                                                      model_name=loaded.spec.name)]
-    if args.json:
-        print_json(data)
-    else:
-        print(format_budget(data))
-    return 0
+    return emit(args, data, format_budget)
 
 
 def format_budget(d: dict) -> str:
