@@ -5,7 +5,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Callable, Sequence
 
-from ..errors import Issue, SpecError
+from ..errors import BuildError
 from .metrics import MetricRegistry
 from .project import Project
 from .results import build_results
@@ -15,7 +15,7 @@ from .runner import run_cases, select_cases
 def select_ids(project: Project, only: Sequence[str] | None) -> tuple[list[str], list[str]]:
     """(requirement ids, case ids) selected by ``--only`` (requirement or case ids).
 
-    Raises :class:`SpecError` for an id that is neither, naming close matches.
+    Raises :class:`BuildError` (exit 2) for an id that is neither, naming close matches.
     """
     if not only:
         return sorted(project.requirements), sorted(project.cases)
@@ -25,9 +25,10 @@ def select_ids(project: Project, only: Sequence[str] | None) -> tuple[list[str],
         if ident not in known:
             close = difflib.get_close_matches(ident, sorted(known), n=3, cutoff=0.6)
             hint = f"; did you mean {', '.join(close)}?" if close else ""
-            bad.append(Issue("--only", 1, 1, f"unknown requirement or case id {ident!r}{hint}"))
+            bad.append(f"{ident!r}{hint}")
     if bad:
-        raise SpecError(bad)
+        raise BuildError(f"--only: unknown requirement or case id {'; '.join(bad)} "
+                         "('fgs-verify list' and 'fgs-verify list cases' show the ids)")
     cases = [c.spec.id for c in select_cases(project, only)]
     reqs = {i for i in only if i in project.requirements}
     for cid in cases:
