@@ -125,3 +125,70 @@ def test_both_readings_of_the_p_law(setup, law, gain):
         assert amp / 0.2 == pytest.approx(1.0 / (1.0 + gain), rel=0.01)
     else:
         assert amp / 0.2 == pytest.approx(2 * np.pi * f_hz / (gain / DT), rel=0.05)
+
+
+# --- the kernel's fast paths against its plain readings ---------------------------------
+
+@pytest.mark.parametrize("name", ["p", "pid", "lqr"])
+@pytest.mark.parametrize("sensors", ["ideal", "fsc", "fsc+gyro"])
+def test_specialised_tick_loops_equal_the_general_loop(name, sensors):
+    """The loops specialised for the shipped controller shapes give the general loop's
+    results bit for bit (they only drop structurally zero terms)."""
+    from dataclasses import fields
+
+    from fgs_verify.seeds import random_streams
+    from fgs_verify.sim.api import draw_disturbance, prepare_scenario
+    from fgs_verify.sim.inputs import draw_sensor_inputs
+    plan = prepare_scenario(load_model("superbit"), controller=name, sensors=sensors,
+                            duration_s=8.0, settle_s=1.5)
+    d = draw_disturbance(plan, 3).focal_plane_arcsec
+    inp = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
+                             streams=random_streams(3), with_gyro=True)
+    runs = [run_loop(plan.dfsm, plan.controller, d, sensors=sensors, ticks_per_control=1,
+                     inputs=inp, estimator=plan.estimator,
+                     window_start_tick=plan.window_start_tick, specialise=flag)
+            for flag in (True, False)]
+    for field in ("residual_arcsec", "command_rad", "estimate_arcsec", "frames_arcsec"):
+        np.testing.assert_array_equal(getattr(runs[0], field), getattr(runs[1], field))
+    for f in fields(runs[0].window):
+        np.testing.assert_array_equal(getattr(runs[0].window, f.name),
+                                      getattr(runs[1].window, f.name))
+
+
+def test_frames_delivered_long_after_their_exposure(setup):
+    """Delivery lags beyond one kernel block (the ring of y must span them): each frame is
+    the exposure mean of the stored closed-loop residual + noise, quantised per camera."""
+    from fgs_verify.sim.kernel import SEGMENT_TICKS
+    from fgs_verify.sim.loop import SensorInputs
+    spec, jt, fsm = setup
+    ctrl = build_controller("pid", spec.control, fsm, jt)
+    n = 12_000
+    d = sines(n)
+    starts = np.arange(10, n - 3 * SEGMENT_TICKS, 97)
+    q = 0.01703
+    noise = np.random.default_rng(5).standard_normal((2, len(starts), 2)) * 0.017
+    inp = SensorInputs(frame_start=starts, frame_end=starts + 45,
+                       frame_delivery=starts + 45 + int(2.6 * SEGMENT_TICKS),
+                       frame_noise_arcsec=noise, quantum_arcsec=q)
+    out = run_loop(fsm.discretize(DT), ctrl, d, sensors="fsc", ticks_per_control=1,
+                   inputs=inp)
+    c = out.residual_arcsec
+    expect = np.empty((len(starts), 2))
+    for i, s in enumerate(starts):
+        mean = c[s:s + 45].mean(axis=0)
+        expect[i] = np.mean(np.floor((mean + noise[:, i]) / q + 0.5) * q, axis=0)
+    np.testing.assert_allclose(out.frames_arcsec, expect, rtol=0, atol=1e-12)
+    assert out.frames_used == len(starts)
+
+
+@pytest.mark.parametrize("where", [100, 3000])
+def test_non_finite_disturbance_is_an_error(setup, where):
+    """Before the window (tick 100) or inside it (3000): named as an input problem."""
+    from fgs_verify.errors import SimulationError
+    spec, jt, fsm = setup
+    ctrl = build_controller("lqr", spec.control, fsm, jt)
+    d = sines(5000)
+    d[where, 1] = np.nan
+    with pytest.raises(SimulationError, match="disturbance contains non-finite"):
+        run_loop(fsm.discretize(DT), ctrl, d, sensors="ideal", ticks_per_control=1,
+                 window_start_tick=2000)

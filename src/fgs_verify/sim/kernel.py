@@ -305,9 +305,13 @@ def _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw, u_limit, n_c
                 zn1 += (g36 * x0 + g37 * x1) + (g38 * x2 + g39 * x3)
                 zn2 += (g46 * x0 + g47 * x1) + (g48 * x2 + g49 * x3)
                 zn3 += (g56 * x0 + g57 * x1) + (g58 * x2 + g59 * x3)
-            s0c = min(max(v0, -u_limit), u_limit)
-            s1c = min(max(v1, -u_limit), u_limit)
-            if s0c != v0 or s1c != v1:
+            # saturation: a branch, not min/max, so the (rare) clipping stays off the
+            # tick-to-tick dependency chain x -> u -> x (a NaN command passes through)
+            s0c = v0
+            s1c = v1
+            if abs(v0) > u_limit or abs(v1) > u_limit:
+                s0c = min(max(v0, -u_limit), u_limit)
+                s1c = min(max(v1, -u_limit), u_limit)
                 sat_count += 1
                 d0 = s0c - v0
                 d1 = s1c - v1
@@ -339,7 +343,7 @@ def _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw, u_limit, n_c
 @njit(cache=True, error_model="numpy")
 def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                g_tick, g_time, g_rate, g_dt, f_start, f_end, f_deliv, f_noise, quantum,
-               kf, weighting, delay_mode, dt, est_rec, store, k0):
+               kf, weighting, delay_mode, dt, est_rec, store, k0, specialise):
     """Run the loop. Shapes: ``ad`` (4,4), ``bd`` (4,2), ``cm`` (2,4); ``d`` (N,2) arcsec;
     gyro ``g_tick`` (K,) int64 increasing (first tick at or after the sample time),
     ``g_time`` (K,) sample times s, ``g_rate`` (K,2) arcsec/s, ``g_dt`` (K,) s;
@@ -349,7 +353,8 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
 
     ``store``: write the per-tick signals (else they are returned empty, shape (0, 2): the
     fast path for Monte Carlo); ``k0``: first tick of the exposure window for the online
-    statistics.
+    statistics; ``specialise``: use the tick loops specialised for the shipped controller
+    shapes where they apply (False: always the general loop; the results are the same).
 
     Returns ``(residual (N,2) arcsec, command (N,2) rad, estimate (N,2) arcsec,
     frames_z (M,2) arcsec, stats (3,) = [saturated updates, updates, frames used],
@@ -374,7 +379,7 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     c_sel, e_out, z_diag, n4, x_out, x_state = _structure(cm, gm, cflags)
     # the tick loops specialised for the shipped controllers (else the general one)
     shape = 0
-    if n_ctrl == 1 and c_sel and z_diag and not x_state and x_out:
+    if specialise and n_ctrl == 1 and c_sel and z_diag and not x_state and x_out:
         shape = 2 if e_out else (1 if not n4 else 0)
     state = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     counts = (1, 0, 0)   # countdown (updates at k = 0, n_ctrl, ...), saturated, updates

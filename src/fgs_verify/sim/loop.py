@@ -162,11 +162,12 @@ def run_loop(dfsm: DiscreteFsm, controller: DiscreteController, disturbance_arcs
              *, sensors: str, ticks_per_control: int, inputs: SensorInputs | None = None,
              estimator: EstimatorDesign | None = None,
              record_estimator: bool = False, store: bool = True,
-             window_start_tick: int = 0) -> LoopOutput:
+             window_start_tick: int = 0, specialise: bool = True) -> LoopOutput:
     """Run the closed loop on ``disturbance_arcsec`` (N, 2), one row per tick of ``dfsm.dt_s``.
 
     ``sensors``: "ideal" | "fsc" | "fsc+gyro"; the last two need ``inputs``, fsc+gyro also
     ``estimator``. The controller's period must equal ``ticks_per_control * dfsm.dt_s``.
+    ``specialise=False`` runs the kernel's general tick loop (a test seam: same results).
     """
     if sensors not in SENSOR_MODES:
         raise SimulationError(f"unknown sensor mode {sensors!r}; choose one of "
@@ -175,8 +176,6 @@ def run_loop(dfsm: DiscreteFsm, controller: DiscreteController, disturbance_arcs
     d = _f64(disturbance_arcsec)
     if d.ndim != 2 or d.shape[1] != 2:
         raise SimulationError(f"disturbance must have shape (N, 2), got {d.shape}")
-    if not np.isfinite(d.sum()) and not np.all(np.isfinite(d)):  # sum: a cheap first test
-        raise SimulationError("disturbance contains non-finite values")
     if abs(controller.ts_s - ticks_per_control * dfsm.dt_s) > 1e-12 * controller.ts_s:
         raise SimulationError(f"controller period {controller.ts_s} s != {ticks_per_control} "
                               f"ticks of {dfsm.dt_s} s")
@@ -199,7 +198,12 @@ def run_loop(dfsm: DiscreteFsm, controller: DiscreteController, disturbance_arcs
         _i64(inputs.frame_start), _i64(inputs.frame_end), _i64(inputs.frame_delivery),
         _f64(inputs.frame_noise_arcsec), float(inputs.quantum_arcsec), kf,
         int(weighting), int(delay), float(dfsm.dt_s), rec, bool(store),
-        int(window_start_tick))
+        int(window_start_tick), bool(specialise))
+    # the window sums of d cover ticks >= k0 (checking d there, not before the run, keeps a
+    # pass over the whole input off the fast path)
+    k0 = min(max(int(window_start_tick), 0), d.shape[0])
+    if not (np.all(np.isfinite(win[6:8])) and np.isfinite(d[:k0].sum())):
+        raise SimulationError("disturbance contains non-finite values")
     if not np.all(np.isfinite(win[:2])) or not np.all(np.isfinite(win[4])):
         raise SimulationError("simulation produced non-finite values (unstable loop?)")
     n_win = d.shape[0] - int(window_start_tick)
