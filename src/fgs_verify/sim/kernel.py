@@ -240,16 +240,6 @@ def _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw, u_limit, n_c
     g50, g51, g52, g53, g54, g55, g56, g57, g58, g59 = (
         gm[5, 0], gm[5, 1], gm[5, 2], gm[5, 3], gm[5, 4], gm[5, 5], gm[5, 6], gm[5, 7],
         gm[5, 8], gm[5, 9])
-    # structural zeros of this controller (fixed for the run, so the branches are always
-    # predicted; skipping an exact 0 * v term leaves every sum unchanged):
-    # e_out: the command uses the error directly (P, PID; not LQR, which integrates it);
-    # z_diag: each state row reads only its own axis (state i belongs to axis i % 2).
-    e_out = g04 != 0.0 or g05 != 0.0 or g14 != 0.0 or g15 != 0.0
-    z_diag = (g21 == 0.0 and g23 == 0.0 and g25 == 0.0 and g30 == 0.0 and g32 == 0.0
-              and g34 == 0.0 and g41 == 0.0 and g43 == 0.0 and g45 == 0.0 and g50 == 0.0
-              and g52 == 0.0 and g54 == 0.0)
-    w00, w01, w10, w11 = aw[0, 0], aw[0, 1], aw[1, 0], aw[1, 1]
-    w20, w21, w30, w31 = aw[2, 0], aw[2, 1], aw[3, 0], aw[3, 1]
     w00, w01, w10, w11 = aw[0, 0], aw[0, 1], aw[1, 0], aw[1, 1]
     w20, w21, w30, w31 = aw[2, 0], aw[2, 1], aw[3, 0], aw[3, 1]
     x0, x1, x2, x3, z0, z1, z2, z3, us0, us1, um0, um1 = state
@@ -378,9 +368,10 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     frames_z = np.full((n_fr, 2), np.nan)
     c_sel, e_out, z_diag, n4, x_out, x_state = _structure(cm, gm, cflags)
     # the tick loops specialised for the shipped controllers (else the general one)
+    # (1: LQI, integral states and full state feedback; 2: P / PID, error feed-through)
     shape = 0
-    if specialise and n_ctrl == 1 and c_sel and z_diag and not x_state and x_out:
-        shape = 2 if e_out else (1 if not n4 else 0)
+    if specialise and n_ctrl == 1 and c_sel and z_diag and x_out and not x_state:
+        shape = 2 if e_out else (0 if n4 else 1)
     state = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     counts = (1, 0, 0)   # countdown (updates at k = 0, n_ctrl, ...), saturated, updates
     # Kalman state per axis: d, b ; P = [[p11, p12], [p12, p22]]

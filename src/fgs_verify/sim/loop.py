@@ -83,8 +83,12 @@ class SensorInputs:
     frame_noise_arcsec: np.ndarray = field(default_factory=lambda: np.zeros((1, 0, 2)))
     quantum_arcsec: float = 0.0
 
+    def __post_init__(self) -> None:
+        self.check()
+
     def check(self) -> None:
-        """Raise :class:`SimulationError` on inconsistent shapes or orderings."""
+        """Raise :class:`SimulationError` on inconsistent shapes or orderings (run when the
+        inputs are made, so once, not on every run of the same inputs)."""
         k = self.gyro_tick.shape[0]
         if (self.gyro_rate_arcsec_per_s.shape != (k, 2) or self.gyro_dt_s.shape != (k,)
                 or self.gyro_time_s.shape != (k,)):
@@ -180,7 +184,6 @@ def run_loop(dfsm: DiscreteFsm, controller: DiscreteController, disturbance_arcs
         raise SimulationError(f"controller period {controller.ts_s} s != {ticks_per_control} "
                               f"ticks of {dfsm.dt_s} s")
     inputs = inputs or SensorInputs()
-    inputs.check()
     if mode != 0 and inputs.frame_start.shape[0] == 0:
         raise SimulationError(f"sensor mode {sensors!r} needs FSC frames")
     if mode == 2 and estimator is None:
