@@ -16,17 +16,23 @@ Time is ``t_k = k * dt`` (never a running float sum). Per tick ``k``, in this or
    with anti-windup (see :mod:`fgs_verify.control.discrete`); the command is held between.
 6. Plant update ``x <- Ad x + Bd u`` (exact ZOH); window statistics of ``c``.
 
-How it is fast (the results are those of the tick order above): only the FSC deliveries
-act on the loop, so the ticks run in *segments* between deliveries (and inside blocks of
-:data:`SEGMENT_TICKS`). At a segment's first tick its gyro samples and deliveries are
-handled; the gyro samples inside the segment do not depend on the loop (the filter sees the
-loop only through frames), so they are run ahead and leave ``ed`` per tick in a buffer. The
-plant / controller loop then has no sensor branches and keeps nothing but its states: it
-writes ``y`` and ``u`` per tick into a ring buffer, from which a delivery takes its
-exposure sums (the ring spans the longest exposure-start-to-delivery lag) and each finished
-block its window statistics, while the block is still in cache. Structural zeros (the
-FSM's C, the controller's error feed-through / axis coupling) are skipped, which leaves
-every sum unchanged.
+How it is fast (the results are those of the tick order above, up to the order in which
+sums are taken): only the FSC deliveries act on the loop, so the ticks run in *segments*
+between deliveries (and inside blocks of :data:`SEGMENT_TICKS`). At a segment's first tick
+its gyro samples and deliveries are handled; the gyro samples inside the segment do not
+depend on the loop (the filter sees the loop only through frames), so they are run ahead
+and leave ``ed`` per tick in a buffer. A frame's pseudo-measurement terms are summed over
+its gyro samples when a delivery needs them (:func:`_pseudo_terms`), not per sample. The
+plant / controller loop (:func:`_ticks`) then has no sensor branches and keeps nothing but
+its states: it writes ``y`` and ``u`` per tick into a ring buffer, from which a delivery
+takes its exposure sums (the ring spans the longest exposure-start-to-delivery lag) and
+each finished block its window statistics, while the block is still in cache. Structural
+zeros (the FSM's C, the controller's error feed-through / axis coupling, a controller
+running every tick) are constants of specialised copies of that loop for the shipped
+controller shapes, so they cost nothing; dropping an exact ``0 * v`` term leaves every sum
+unchanged, and the general loop gives the same bits. Saturation is a (rarely taken)
+branch, which keeps min/max off the tick-to-tick dependency chain ``x -> u -> x``.
+Measured by ``benchmarks/bench_sim.py`` (README, "Performance").
 
 The Kalman filter is written out here rather than calling filterpy: a per-step Python
 filter costs ~5 µs per step, seconds per run. filterpy is the tests' oracle of the same
