@@ -142,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
              3.0)]
     print(f"{'measurement':52s}{'median':>12s}{'target':>10s}")
     for name, v, target in rows:
-        tgt = f"<= {target:g} s" if target else ""
+        tgt = (f"<= {target * 1e3:g} ms" if target < 1 else f"<= {target:g} s") if target else ""
         flag = "" if target is None else ("  ok" if v <= target else "  MISSED")
         print(f"{name:52s}{v * 1e3:10.1f} ms{tgt:>10s}{flag}")
     if "peer_numba_stored_s" in res:

@@ -173,9 +173,9 @@ control:
     arw_scale: 1.0                         # filter's noise figures / the sensor model's
     # 2, not 1: the filter models the gyro bias as a random walk while the sensor model has
     # Gauss-Markov bias instability + rate random walk, and 300 Hz samples land on the next
-    # 1 kHz tick. With 1.0 the joint NEES over 310 s is ~2.5-3 (overconfident) -- also at a
-    # 1200 Hz base rate where gyro samples align with ticks, so the bias-model mismatch
-    # dominates. Doubling the filter's bias walk makes it consistent (NEES ~2.0, inside the
+    # 1 kHz tick. With 1.0 the joint NEES over 310 s is ~2.4 (bias NEES ~1.35: overconfident),
+    # also at a 1200 Hz base rate where gyro samples align with ticks and with frames pending
+    # together handled exactly, so the bias-model mismatch dominates. Doubling the filter's bias walk makes it consistent (NEES ~2.0, inside the
     # 99 % chi^2 bounds): tests/test_estimation_kalman.py.
     bias_walk_scale: 2.0
     centroid_noise_scale: 1.0

@@ -27,9 +27,10 @@ def _open_loop(spec, d, inputs, est):
                     ticks_per_control=1, inputs=inputs, estimator=est, record_estimator=True)
 
 
-def _private_inputs(n: int, rng: np.random.Generator, quantum: float):
-    """Smooth jitter; 300 Hz gyro; frames every 100 ticks, exposure 30, delivered 20 later
-    (one frame pending at a time), two cameras."""
+def _private_inputs(n: int, rng: np.random.Generator, quantum: float, period: int = 100,
+                    exposure: int = 30, delay: int = 20):
+    """Smooth jitter; 300 Hz gyro; frames every ``period`` ticks, exposure ``exposure``,
+    delivered ``delay`` after its end (default: one frame pending at a time), two cameras."""
     t = np.arange(n) * DT
     d = np.column_stack([0.2 * np.sin(2 * np.pi * 0.41 * t), 0.4 * np.cos(2 * np.pi * 0.33 * t)])
     t_g = np.arange(int((n - 1) * 300 / RATE) + 1) / 300.0
@@ -39,23 +40,25 @@ def _private_inputs(n: int, rng: np.random.Generator, quantum: float):
     rate = np.vstack([[0.0, 0.0], np.diff(d_g, axis=0) / h])
     bias = np.array([0.01, -0.02])
     meas = rate + bias + rng.standard_normal(rate.shape) * (0.12 / np.sqrt(h))
-    starts = np.arange(50, n - 60, 100)
+    starts = np.arange(50, n - exposure - delay - 10, period)
     inputs = SensorInputs(gyro_tick=ticks, gyro_time_s=t_g, gyro_rate_arcsec_per_s=meas,
                           gyro_dt_s=np.r_[0.0, np.full(len(t_g) - 1, h)],
                           gyro_bias_arcsec_per_s=np.tile(bias, (len(t_g), 1)),
-                          frame_start=starts, frame_end=starts + 30, frame_delivery=starts + 50,
+                          frame_start=starts, frame_end=starts + exposure,
+                          frame_delivery=starts + exposure + delay,
                           frame_noise_arcsec=rng.standard_normal((2, len(starts), 2)) * 0.017,
                           quantum_arcsec=quantum)
     return d, inputs
 
 
-def _filterpy_oracle(d, inp: SensorInputs, est: EstimatorDesign, axis: int):
-    """Augmented-state filter x = [d, b, m] (m: running exposure mean of the held d),
-    stepped with filterpy; returns the state after each gyro sample and the frame values."""
-    kf = KalmanFilter(dim_x=3, dim_z=1, dim_u=1)
-    kf.x = np.zeros(3)
-    kf.P = np.diag([est.p0[axis, 0], est.p0[axis, 1], 0.0])
-    kf.H = np.array([[0.0, 0.0, 1.0]])
+def _filterpy_oracle(d, inp: SensorInputs, est: EstimatorDesign, axis: int, slots: int = 3):
+    """Augmented-state filter x = [d, b, m_0 .. m_(slots-1)] (m_s: running exposure mean of the
+    held d for the pending frame in slot ``i % slots``; several frames may be pending at
+    once), stepped with filterpy; returns [d, b] after each gyro sample and the frames."""
+    dim = 2 + slots
+    kf = KalmanFilter(dim_x=dim, dim_z=1, dim_u=1)
+    kf.x = np.zeros(dim)
+    kf.P = np.diag([est.p0[axis, 0], est.p0[axis, 1]] + [0.0] * slots)
     q_d, q_b, r = est.q_d_arcsec2_per_s[axis], est.q_b_arcsec2_per_s3[axis], est.r_arcsec2[axis]
     n_cam = inp.frame_noise_arcsec.shape[0]
     # frame values computed independently from the truth: mean over exposure ticks + noise,
@@ -65,25 +68,26 @@ def _filterpy_oracle(d, inp: SensorInputs, est: EstimatorDesign, axis: int):
         mean = d[s:e, axis].mean()
         z_frames.append(np.mean([float(quantize_arcsec_value(mean + inp.frame_noise_arcsec[c, i,
                                  axis], inp.quantum_arcsec)) for c in range(n_cam)]))
-    trace = np.zeros((len(inp.gyro_tick), 3))
+    n_fr = len(z_frames)
+    trace = np.zeros((len(inp.gyro_tick), 2))
     fi = 0
     prev_tick = 0
     for j, (k, h) in enumerate(zip(inp.gyro_tick, inp.gyro_dt_s, strict=False)):
         # deliveries strictly before this gyro tick happen first
-        while fi < len(z_frames) and inp.frame_delivery[fi] < k:
-            fi = _deliver(kf, inp, fi, z_frames, r, prev_tick)
-        s, e = (inp.frame_start[fi], inp.frame_end[fi]) if fi < len(z_frames) else (0, 0)
-        if j > 0 and s <= k - 1 and prev_tick < e:   # ticks [prev_tick, k) inside the exposure
-            alpha = (min(k, e) - max(prev_tick, s)) / (e - s)
-        else:
-            alpha = 0.0
-        f = np.array([[1.0, -h, 0.0], [0.0, 1.0, 0.0], [alpha, 0.0, 1.0]])
+        while fi < n_fr and inp.frame_delivery[fi] < k:
+            fi = _deliver(kf, inp, fi, z_frames, r, prev_tick, slots)
+        f = np.eye(dim)
+        f[0, 1] = -h
+        for i in range(fi, min(fi + slots, n_fr)):   # pending frames: ticks [prev_tick, k)
+            s, e = inp.frame_start[i], inp.frame_end[i]
+            if j > 0 and s <= k - 1 and prev_tick < e:
+                f[2 + i % slots, 0] = (min(k, e) - max(prev_tick, s)) / (e - s)
         kf.predict(u=np.array([inp.gyro_rate_arcsec_per_s[j, axis] * h]),
-                   B=np.array([[1.0], [0.0], [0.0]]), F=f, Q=np.diag([q_d * h, q_b * h, 0.0]))
+                   B=np.eye(dim, 1), F=f, Q=np.diag([q_d * h, q_b * h] + [0.0] * slots))
         prev_tick = k
-        while fi < len(z_frames) and inp.frame_delivery[fi] == k:
-            fi = _deliver(kf, inp, fi, z_frames, r, prev_tick)
-        trace[j] = kf.x
+        while fi < n_fr and inp.frame_delivery[fi] == k:
+            fi = _deliver(kf, inp, fi, z_frames, r, prev_tick, slots)
+        trace[j] = kf.x[:2]
     return trace, np.array(z_frames)
 
 
@@ -91,16 +95,20 @@ def quantize_arcsec_value(v, q):
     return np.floor(v / q + 0.5) * q if q > 0 else v
 
 
-def _deliver(kf, inp, fi, z_frames, r, last_gyro_tick):
+def _deliver(kf, inp, fi, z_frames, r, last_gyro_tick, slots):
     s, e = inp.frame_start[fi], inp.frame_end[fi]
+    slot = 2 + fi % slots
     rem = (e - max(last_gyro_tick, s)) / (e - s) if last_gyro_tick < e else 0.0
     if rem:   # exposure ticks after the last gyro sample hold the current d
-        kf.predict(u=np.zeros(1), B=np.zeros((3, 1)),
-                   F=np.array([[1.0, 0, 0], [0, 1.0, 0], [rem, 0, 1.0]]), Q=np.zeros((3, 3)))
-    kf.update(np.array([z_frames[fi]]), R=np.array([[r]]))
-    kf.x[2] = 0.0                                   # reset the accumulator for the next frame
-    kf.P[2, :] = 0.0
-    kf.P[:, 2] = 0.0
+        f = np.eye(kf.dim_x)
+        f[slot, 0] = rem
+        kf.predict(u=np.zeros(1), B=np.zeros((kf.dim_x, 1)), F=f, Q=np.zeros_like(kf.P))
+    h = np.zeros((1, kf.dim_x))
+    h[0, slot] = 1.0
+    kf.update(np.array([z_frames[fi]]), R=np.array([[r]]), H=h)
+    kf.x[slot] = 0.0                                # free the slot for a later frame
+    kf.P[slot, :] = 0.0
+    kf.P[:, slot] = 0.0
     return fi + 1
 
 
@@ -117,6 +125,26 @@ def test_kernel_filter_equals_filterpy_augmented_filter(quantum):
         np.testing.assert_allclose(out.frames_arcsec[:, axis], z, rtol=0, atol=1e-12)
         np.testing.assert_allclose(out.estimator_trace[:, axis, 0], trace[:, 0], atol=1e-9)
         np.testing.assert_allclose(out.estimator_trace[:, axis, 1], trace[:, 1], atol=1e-9)
+
+
+def test_kernel_filter_equals_filterpy_with_overlapping_frames():
+    """Two frames pending at once (exposure 30 ticks every 60, delivered 50 after its end:
+    the next exposure starts before the delivery): the kernel's pseudo-measurements with
+    their cross-covariances equal filterpy's filter augmented with one accumulator per
+    pending frame."""
+    spec = load_model("superbit").spec
+    d, inp = _private_inputs(20_001, np.random.default_rng(11), 0.01703, period=60,
+                             exposure=30, delay=50)
+    starts, deliv = inp.frame_start, inp.frame_delivery
+    assert np.max(np.searchsorted(starts, deliv, side="right") - np.arange(len(starts))) == 2
+    est = EstimatorDesign(np.array([0.0144, 0.0144]), np.zeros(2), np.array([2e-4, 2e-4]),
+                          np.array([[1.0, 0.05**2], [1.0, 0.05**2]]), "exact",
+                          "pseudo_measurement")
+    out = _open_loop(spec, d, inp, est)
+    for axis in range(2):
+        trace, z = _filterpy_oracle(d, inp, est, axis)
+        np.testing.assert_allclose(out.frames_arcsec[:, axis], z, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out.estimator_trace[:, axis, :2], trace, atol=1e-9)
 
 
 def test_kernel_quantisation_matches_sensors_module():

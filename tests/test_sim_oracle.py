@@ -132,8 +132,8 @@ def test_both_readings_of_the_p_law(setup, law, gain):
 @pytest.mark.parametrize("name", ["p", "pid", "lqr"])
 @pytest.mark.parametrize("sensors", ["ideal", "fsc", "fsc+gyro"])
 def test_specialised_tick_loops_equal_the_general_loop(name, sensors):
-    """The loops specialised for the shipped controller shapes give the general loop's
-    results bit for bit (they only drop structurally zero terms)."""
+    """The loops specialised for the shipped controller shapes (taken for metrics-only runs)
+    give the general loop's results bit for bit (they only drop structurally zero terms)."""
     from dataclasses import fields
 
     from fgs_verify.seeds import random_streams
@@ -144,15 +144,17 @@ def test_specialised_tick_loops_equal_the_general_loop(name, sensors):
     d = draw_disturbance(plan, 3).focal_plane_arcsec
     inp = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
                              streams=random_streams(3), with_gyro=True)
+    # specialised (metrics only), general (metrics only), general with the signals stored
     runs = [run_loop(plan.dfsm, plan.controller, d, sensors=sensors, ticks_per_control=1,
                      inputs=inp, estimator=plan.estimator,
-                     window_start_tick=plan.window_start_tick, specialise=flag)
-            for flag in (True, False)]
-    for field in ("residual_arcsec", "command_rad", "estimate_arcsec", "frames_arcsec"):
-        np.testing.assert_array_equal(getattr(runs[0], field), getattr(runs[1], field))
-    for f in fields(runs[0].window):
-        np.testing.assert_array_equal(getattr(runs[0].window, f.name),
-                                      getattr(runs[1].window, f.name))
+                     window_start_tick=plan.window_start_tick, specialise=flag, store=store)
+            for flag, store in ((True, False), (False, False), (True, True))]
+    for other in runs[1:]:
+        np.testing.assert_array_equal(runs[0].frames_arcsec, other.frames_arcsec)
+        assert runs[0].saturated_updates == other.saturated_updates
+        for f in fields(runs[0].window):
+            np.testing.assert_array_equal(getattr(runs[0].window, f.name),
+                                          getattr(other.window, f.name))
 
 
 def test_frames_delivered_long_after_their_exposure(setup):

@@ -74,18 +74,39 @@ def _ring_ticks(f_start, f_deliv):
     return ring
 
 
+#: Floating-point licence of :func:`_span_sums`: reassociation lets LLVM vectorise the sums
+#: (deterministic for a given build and CPU); no FMA contraction, NaN / inf kept.
+_REASSOCIATE = {"reassoc", "nsz"}
+
+
+@njit(cache=True, fastmath=_REASSOCIATE, error_model="numpy")
+def _span_sums(d, yr0, yr1, t0, r0, m):
+    """Sums over ticks ``t0 .. t0+m-1`` (ring slots ``r0 .. r0+m-1``) of ``c = d + y`` and
+    ``y`` per axis."""
+    sc0 = sc1 = sy0 = sy1 = 0.0
+    for i in range(m):
+        y0 = yr0[r0 + i]
+        y1 = yr1[r0 + i]
+        sc0 += d[t0 + i, 0] + y0
+        sc1 += d[t0 + i, 1] + y1
+        sy0 += y0
+        sy1 += y1
+    return sc0, sc1, sy0, sy1
+
+
 @njit(cache=True, error_model="numpy", inline="always")
 def _exposure_sums(d, yr0, yr1, mask, start, end):
     """Sums over the exposure ticks ``[start, end)`` of ``c = d + y`` and ``y`` per axis,
-    ``y`` read from the ring ``yr*`` (index ``tick & mask``)."""
-    sc0 = sc1 = sy0 = sy1 = 0.0
-    for t in range(start, end):
-        y0 = yr0[t & mask]
-        y1 = yr1[t & mask]
-        sc0 += d[t, 0] + y0
-        sc1 += d[t, 1] + y1
-        sy0 += y0
-        sy1 += y1
+    ``y`` read from the ring ``yr*`` (slot ``tick & mask``; at most one wrap)."""
+    r = start & mask
+    m1 = min(end - start, mask + 1 - r)
+    sc0, sc1, sy0, sy1 = _span_sums(d, yr0, yr1, start, r, m1)
+    if m1 < end - start:
+        a0, a1, b0, b1 = _span_sums(d, yr0, yr1, start + m1, 0, end - start - m1)
+        sc0 += a0
+        sc1 += a1
+        sy0 += b0
+        sy1 += b1
     return sc0, sc1, sy0, sy1
 
 
@@ -188,6 +209,40 @@ def _pseudo_terms(i, j_end, g_tick, g_rate, g_dt, f_start, f_end, kf, kb, j_done
         m1[i, a] -= m2[i, a] * sh + kf[a] * sah
 
 
+@njit(cache=True, error_model="numpy", inline="always")
+def _pair_terms(i, i2, j_end, g_tick, g_dt, f_start, f_end, kf, j_done, cw):
+    """Bring the covariance of frames ``i < i2``'s accumulated gyro noises (``cw[i, i2 - i -
+    1]`` per axis, ``sum a_i a_i2 N^2 dt`` over the samples both see) up to the samples
+    ``< j_end``; call before :func:`_pseudo_terms` moves ``j_done``."""
+    s1 = f_start[i]
+    n1 = f_end[i] - s1
+    s2 = f_start[i2]
+    n2 = f_end[i2] - s2
+    acc = 0.0
+    for jj in range(max(j_done[i], j_done[i2]), j_end):
+        k1 = g_tick[jj] - s1
+        k2 = g_tick[jj] - s2
+        if k1 <= 0 or k2 <= 0:
+            continue
+        f1 = 1.0 if k1 >= n1 else k1 / n1
+        f2 = 1.0 if k2 >= n2 else k2 / n2
+        acc += f1 * f2 * g_dt[jj]
+    for a in range(2):
+        cw[i, i2 - i - 1, a] += kf[a] * acc
+
+
+@njit(cache=True, error_model="numpy")
+def _max_overlap(f_start, f_deliv):
+    """Most frames whose exposure has started by another frame's delivery (at least 1)."""
+    most = 1
+    nxt = 0
+    for i in range(f_start.shape[0]):
+        while nxt < f_start.shape[0] and f_start[nxt] <= f_deliv[i]:
+            nxt += 1
+        most = max(most, nxt - i - 1)
+    return most
+
+
 @njit(cache=True, error_model="numpy")
 def _structure(cm, gm, cflags):
     """Structural zeros of the FSM output ``cm`` (2, 4) and the padded controller ``gm``
@@ -210,9 +265,10 @@ def _structure(cm, gm, cflags):
 
 @njit(cache=True, error_model="numpy", inline="always")
 def _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw, u_limit, n_ctrl, state,
-           counts, every_tick, c_sel, e_out, z_diag, n4, x_out, x_state):
+           counts, store_u, every_tick, c_sel, e_out, z_diag, n4, x_out, x_state):
     """Steps 1, 4-6 for the ``m`` ticks of a segment: reads ``ed`` from ``eb*`` [0, m),
-    writes ``y`` and the command into the rings ``yr*`` / ``ur*`` at slots ``rb ..``.
+    writes ``y`` (and, if ``store_u``, the command) into the rings ``yr*`` / ``ur*`` at slots
+    ``rb ..``.
 
     ``state`` = (x0..x3, z0..z3, held command x, y, max |u| x, y); ``counts`` =
     (countdown, saturated updates, updates); both are returned updated. The structure flags
@@ -325,8 +381,9 @@ def _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw, u_limit, n_c
         u1 = us1
         yr0[rb + i] = y0
         yr1[rb + i] = y1
-        ur0[rb + i] = u0
-        ur1[rb + i] = u1
+        if store_u:
+            ur0[rb + i] = u0
+            ur1[rb + i] = u1
         n0 = a00 * x0 + a01 * x1 + a02 * x2 + a03 * x3 + b00 * u0 + b01 * u1
         n1 = a10 * x0 + a11 * x1 + a12 * x2 + a13 * x3 + b10 * u0 + b11 * u1
         n2 = a20 * x0 + a21 * x1 + a22 * x2 + a23 * x3 + b20 * u0 + b21 * u1
@@ -375,8 +432,10 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     c_sel, e_out, z_diag, n4, x_out, x_state = _structure(cm, gm, cflags)
     # the tick loops specialised for the shipped controllers (else the general one)
     # (1: LQI, integral states and full state feedback; 2: P / PID, error feed-through)
+    # (storing the signals takes the general loop, which also keeps the command per tick)
     shape = 0
-    if specialise and n_ctrl == 1 and c_sel and z_diag and x_out and not x_state:
+    if (specialise and not store and n_ctrl == 1 and c_sel and z_diag and x_out
+            and not x_state):
         shape = 2 if e_out else (0 if n4 else 1)
     state = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     counts = (1, 0, 0)   # countdown (updates at k = 0, n_ctrl, ...), saturated, updates
@@ -401,6 +460,12 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     m1 = np.zeros((n_fr, 2))      # cross-covariance cov(x_prior, w): d and b components
     m2 = np.zeros((n_fr, 2))
     j_done = np.zeros(n_fr, np.int64)  # first gyro sample not yet in a frame's terms
+    # frames pending together: each one's accumulated gyro noise w has a mean ``wm`` (given
+    # the frames delivered since it started) and a covariance ``cw`` with the next frames'
+    n_off = _max_overlap(f_start, f_deliv)
+    wm = np.zeros((n_fr, 2))
+    cw = np.zeros((n_fr, n_off, 2))
+    hw = np.zeros(n_off)          # per delivery: cov(w of a later pending frame, innovation)
     i_first = 0                   # first frame not yet delivered
     i_next = 0                    # first frame whose exposure has not started
     fused = mode == MODE_FSC_GYRO
@@ -431,6 +496,9 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
         updated = False
         if fused and delay_mode == 0 and i_first < n_fr and f_deliv[i_first] <= k:
             for i in range(i_first, i_next):   # pending frames: terms up to this tick
+                for i2 in range(i + 1, i_next):
+                    _pair_terms(i, i2, j, g_tick, g_dt, f_start, f_end, kf, j_done, cw)
+            for i in range(i_first, i_next):
                 _pseudo_terms(i, j, g_tick, g_rate, g_dt, f_start, f_end, kf, kb, j_done,
                               dg, db, tau, varw, m1, m2)
         while i_first < n_fr and f_deliv[i_first] <= k:
@@ -464,16 +532,27 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                          + 2.0 * (mm1 + h2 * mm2))
                     g1 = n1 / s
                     g2 = n2 / s
-                    innov = zt - kd[a] - h2 * kb[a]
+                    innov = zt - kd[a] - h2 * kb[a] - wm[i, a]
+                    # the later pending frames' noise w2 (joint Gaussian with the state):
+                    # cov(w2, innovation) = H M2 + cov(w, w2), then the same update as x
+                    n_p = i_next - i - 1
+                    for o in range(n_p):
+                        i2 = i + 1 + o
+                        hw[o] = m1[i2, a] + h2 * m2[i2, a] + cw[i, o, a]
                     kd[a] += g1 * innov
                     kb[a] += g2 * innov
                     p11[a] -= g1 * n1
                     p12[a] -= g1 * n2
                     p22[a] -= g2 * n2
-                    for i2 in range(i + 1, i_next):   # other pending frames: (I - K H) M
-                        hm = m1[i2, a] + h2 * m2[i2, a]
-                        m1[i2, a] -= g1 * hm
-                        m2[i2, a] -= g2 * hm
+                    for o in range(n_p):
+                        i2 = i + 1 + o
+                        gw = hw[o] / s
+                        wm[i2, a] += gw * innov
+                        m1[i2, a] -= g1 * hw[o]
+                        m2[i2, a] -= g2 * hw[o]
+                        varw[i2, a] -= gw * hw[o]
+                        for o2 in range(o + 1, n_p):
+                            cw[i2, o2 - o - 1, a] -= gw * hw[o2]
                     updated = True
             n_used += 1
             i_first += 1
@@ -529,15 +608,15 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
         if shape == 1:     # LQI: integral states, full state feedback, no error feed-through
             state, counts = _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw,
                                    u_limit, n_ctrl, state, counts,
-                                   True, True, False, True, False, True, False)
+                                   False, True, True, False, True, False, True, False)
         elif shape == 2:   # P / PID: error feed-through, per-axis states
             state, counts = _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw,
                                    u_limit, n_ctrl, state, counts,
-                                   True, True, True, True, n4, True, False)
+                                   False, True, True, True, True, n4, True, False)
         else:
             state, counts = _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw,
                                    u_limit, n_ctrl, state, counts,
-                                   False, c_sel, e_out, z_diag, n4, x_out, x_state)
+                                   store, False, c_sel, e_out, z_diag, n4, x_out, x_state)
         if store:
             for i in range(m):
                 k = k_seg + i
