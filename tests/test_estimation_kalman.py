@@ -112,31 +112,19 @@ def _deliver(kf, inp, fi, z_frames, r, last_gyro_tick, slots):
     return fi + 1
 
 
-@pytest.mark.parametrize("quantum", [0.0, 0.01703])
-def test_kernel_filter_equals_filterpy_augmented_filter(quantum):
+@pytest.mark.parametrize("quantum, period, delay, pending", [
+    (0.0, 100, 20, 1), (0.01703, 100, 20, 1),   # one frame pending at a time
+    (0.01703, 60, 50, 2),                       # the next exposure starts before a delivery
+    (0.0, 40, 60, 3)])                          # three frames pending together
+def test_kernel_filter_equals_filterpy_augmented_filter(quantum, period, delay, pending):
+    """Frames of 30 ticks every ``period``, delivered ``delay`` after their end: the kernel's
+    pseudo-measurements (with the pending frames' noise means and covariances) equal
+    filterpy's filter augmented with one exposure accumulator per pending frame."""
     spec = load_model("superbit").spec
-    d, inp = _private_inputs(20_001, np.random.default_rng(7), quantum)
-    est = EstimatorDesign(np.array([0.0144, 0.0144]), np.zeros(2), np.array([2e-4, 2e-4]),
-                          np.array([[1.0, 0.05**2], [1.0, 0.05**2]]), "exact",
-                          "pseudo_measurement")
-    out = _open_loop(spec, d, inp, est)
-    for axis in range(2):
-        trace, z = _filterpy_oracle(d, inp, est, axis)
-        np.testing.assert_allclose(out.frames_arcsec[:, axis], z, rtol=0, atol=1e-12)
-        np.testing.assert_allclose(out.estimator_trace[:, axis, 0], trace[:, 0], atol=1e-9)
-        np.testing.assert_allclose(out.estimator_trace[:, axis, 1], trace[:, 1], atol=1e-9)
-
-
-def test_kernel_filter_equals_filterpy_with_overlapping_frames():
-    """Two frames pending at once (exposure 30 ticks every 60, delivered 50 after its end:
-    the next exposure starts before the delivery): the kernel's pseudo-measurements with
-    their cross-covariances equal filterpy's filter augmented with one accumulator per
-    pending frame."""
-    spec = load_model("superbit").spec
-    d, inp = _private_inputs(20_001, np.random.default_rng(11), 0.01703, period=60,
-                             exposure=30, delay=50)
+    d, inp = _private_inputs(20_001, np.random.default_rng(7 + period), quantum, period=period,
+                             exposure=30, delay=delay)
     starts, deliv = inp.frame_start, inp.frame_delivery
-    assert np.max(np.searchsorted(starts, deliv, side="right") - np.arange(len(starts))) == 2
+    assert np.max(np.searchsorted(starts, deliv, side="right") - np.arange(len(starts))) == pending
     est = EstimatorDesign(np.array([0.0144, 0.0144]), np.zeros(2), np.array([2e-4, 2e-4]),
                           np.array([[1.0, 0.05**2], [1.0, 0.05**2]]), "exact",
                           "pseudo_measurement")
