@@ -19,10 +19,13 @@ exposure before gyro sample j and ``tau = sum_j a_j dt_j`` (so ``H = [1, tau]``)
 
 * ``exact``: ``R~ = sigma_c² + var(w)`` *and* the cross-covariance ``M = cov(x_prior, w)``,
   which the propagation itself builds up (the same gyro noise entered the prior); the update
-  is the correlated-noise Kalman update, ``K = (P Hᵀ + M) S⁻¹``. With one frame pending at a
-  time this equals an augmented-state filter (its filterpy oracle in the tests); with
-  overlapping frames the cross-covariance between two pending frames' gyro noise is
-  neglected. Consistent: NEES inside the chi² bounds.
+  is the correlated-noise Kalman update, ``K = (P Hᵀ + M) S⁻¹``. Frames pending together
+  (the next exposure starts before a delivery, as on both shipped models) share gyro
+  samples: each pending frame's ``w`` is kept jointly Gaussian with the state -- its mean
+  given the frames delivered since it started, its variance, ``M`` and its covariance with
+  the other pending frames' ``w`` are all updated at every delivery. The filter so equals an
+  augmented-state filter with one exposure accumulator per pending frame (the tests' filterpy
+  oracle, with 1, 2 and 3 frames pending). Consistent: NEES inside the chi² bounds.
 * ``inflate``: the paper's literal weighting, ``z~ = z - mean y + sum a_j (g_j - b^) dt_j``,
   ``H = [1, 0]``, ``R~ = sigma_c² + N² (t_a - t_m)`` and no cross term. It ignores that the
   prior already holds the same gyro noise, so it is *overconfident* (centroid NEES ~1.5
