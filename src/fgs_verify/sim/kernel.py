@@ -154,23 +154,44 @@ def _block_window(d, yr0, yr1, k, r, m, ref, win):
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _gyro_sample(j, g_rate, g_dt, kf, kd, kb, p11, p12, p22, g_last, est_rec, rec):
-    """Gyro sample ``j``: the per-axis Kalman propagation (arrays updated in place)."""
+def _gyro_step(j, g_rate, g_dt, kf, kb0, kb1, st):
+    """Gyro sample ``j``: the per-axis Kalman propagation of ``st`` = (d^ x, y, P_dd x, y,
+    P_db x, y, P_bb x, y) with the bias estimate ``kb0``, ``kb1`` (arcsec/s). Returns the new
+    ``st`` and the bias-corrected rates ``g - b^`` per axis."""
+    kd0, kd1, pdd0, pdd1, pdb0, pdb1, pbb0, pbb1 = st
     h = g_dt[j]
+    g0 = g_rate[j, 0] - kb0
+    g1 = g_rate[j, 1] - kb1
+    kd0 += g0 * h
+    kd1 += g1 * h
+    pdd0 = pdd0 - 2.0 * h * pdb0 + h * h * pbb0 + kf[0] * h
+    pdd1 = pdd1 - 2.0 * h * pdb1 + h * h * pbb1 + kf[1] * h
+    pdb0 = pdb0 - h * pbb0
+    pdb1 = pdb1 - h * pbb1
+    pbb0 = pbb0 + kf[2] * h
+    pbb1 = pbb1 + kf[3] * h
+    return (kd0, kd1, pdd0, pdd1, pdb0, pdb1, pbb0, pbb1), g0, g1
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _record(est_rec, j, kd, kb, p11, p12, p22):
+    """Row ``j`` of the estimator trace: [d^, b^, P_dd, P_db, P_bb] per axis."""
     for a in range(2):
-        g = g_rate[j, a]
-        kd[a] += (g - kb[a]) * h
-        p11[a] = p11[a] - 2.0 * h * p12[a] + h * h * p22[a] + kf[a] * h
-        p12[a] = p12[a] - h * p22[a]
-        p22[a] = p22[a] + kf[2 + a] * h
-        g_last[a] = g - kb[a]
+        est_rec[j, a, 0] = kd[a]
+        est_rec[j, a, 1] = kb[a]
+        est_rec[j, a, 2] = p11[a]
+        est_rec[j, a, 3] = p12[a]
+        est_rec[j, a, 4] = p22[a]
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _gyro_sample(j, g_rate, g_dt, kf, kd, kb, p11, p12, p22, g_last, est_rec, rec):
+    """:func:`_gyro_step` on the filter's arrays (updated in place), and the trace row."""
+    st = (kd[0], kd[1], p11[0], p11[1], p12[0], p12[1], p22[0], p22[1])
+    st, g_last[0], g_last[1] = _gyro_step(j, g_rate, g_dt, kf, kb[0], kb[1], st)
+    kd[0], kd[1], p11[0], p11[1], p12[0], p12[1], p22[0], p22[1] = st
     if rec:
-        for a in range(2):
-            est_rec[j, a, 0] = kd[a]
-            est_rec[j, a, 1] = kb[a]
-            est_rec[j, a, 2] = p11[a]
-            est_rec[j, a, 3] = p12[a]
-            est_rec[j, a, 4] = p22[a]
+        _record(est_rec, j, kd, kb, p11, p12, p22)
 
 
 @njit(cache=True, error_model="numpy", inline="always")
@@ -557,12 +578,7 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
             n_used += 1
             i_first += 1
         if updated and rec and j > 0 and k_gyro_last == k:
-            for a in range(2):
-                est_rec[j - 1, a, 0] = kd[a]
-                est_rec[j - 1, a, 1] = kb[a]
-                est_rec[j - 1, a, 2] = p11[a]
-                est_rec[j - 1, a, 3] = p12[a]
-                est_rec[j - 1, a, 4] = p22[a]
+            _record(est_rec, j - 1, kd, kb, p11, p12, p22)
         # segment end: the next delivery, the block end
         k_stop = min(n, (k_seg // SEGMENT_TICKS + 1) * SEGMENT_TICKS)
         if i_first < n_fr:
@@ -580,8 +596,12 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                 eb1[i] = hold[1]
         else:
             # run the gyro ahead over the segment: ed = d^ + (g_last - b^)(t - t_gyro)
-            base0 = kd[0]
-            base1 = kd[1]
+            # (the filter in scalars here: b^ is constant inside a segment)
+            st = (kd[0], kd[1], p11[0], p11[1], p12[0], p12[1], p22[0], p22[1])
+            kb0 = kb[0]
+            kb1 = kb[1]
+            base0 = st[0]
+            base1 = st[1]
             slope0 = g_last[0]
             slope1 = g_last[1]
             k_g = g_tick[j] if j < n_gyro else n
@@ -591,19 +611,22 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                         j_done[i_next] = j
                         i_next += 1
                     while j < n_gyro and g_tick[j] == k:
-                        _gyro_sample(j, g_rate, g_dt, kf, kd, kb, p11, p12, p22, g_last,
-                                     est_rec, rec)
+                        st, slope0, slope1 = _gyro_step(j, g_rate, g_dt, kf, kb0, kb1, st)
+                        if rec:
+                            kd[0], kd[1], p11[0], p11[1], p12[0], p12[1], p22[0], p22[1] = st
+                            _record(est_rec, j, kd, kb, p11, p12, p22)
                         k_gyro_last = k
                         t_gyro_last = g_time[j]
                         j += 1
                     k_g = g_tick[j] if j < n_gyro else n
-                    base0 = kd[0]
-                    base1 = kd[1]
-                    slope0 = g_last[0]
-                    slope1 = g_last[1]
+                    base0 = st[0]
+                    base1 = st[1]
                 lag = k * dt - t_gyro_last
                 eb0[k - k_seg] = base0 + slope0 * lag
                 eb1[k - k_seg] = base1 + slope1 * lag
+            kd[0], kd[1], p11[0], p11[1], p12[0], p12[1], p22[0], p22[1] = st
+            g_last[0] = slope0
+            g_last[1] = slope1
         rb = k_seg & mask               # ring slot of the segment's first tick
         if shape == 1:     # LQI: integral states, full state feedback, no error feed-through
             state, counts = _ticks(m, rb, eb0, eb1, yr0, yr1, ur0, ur1, ad, bd, cm, gm, aw,
