@@ -195,6 +195,16 @@ def _gyro_sample(j, g_rate, g_dt, kf, kd, kb, p11, p12, p22, g_last, est_rec, re
 
 
 @njit(cache=True, error_model="numpy", inline="always")
+def _open_exposures(i_next, k, j, f_start, j_done):
+    """Advance ``i_next`` past the frames whose exposure has started by tick ``k``; their
+    pseudo-measurement terms start with gyro sample ``j``. Returns the new ``i_next``."""
+    while i_next < f_start.shape[0] and f_start[i_next] <= k:
+        j_done[i_next] = j
+        i_next += 1
+    return i_next
+
+
+@njit(cache=True, error_model="numpy", inline="always")
 def _pseudo_terms(i, j_end, g_tick, g_rate, g_dt, f_start, f_end, kf, kb, j_done, dg, db,
                   tau, varw, m1, m2):
     """Bring frame ``i``'s gyro pseudo-measurement terms up to the samples ``< j_end``.
@@ -505,9 +515,7 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
         k = k_seg
         # gyro sample(s) at the segment's first tick, before its deliveries
         if fused:
-            while i_next < n_fr and f_start[i_next] <= k:
-                j_done[i_next] = j
-                i_next += 1
+            i_next = _open_exposures(i_next, k, j, f_start, j_done)
             while j < n_gyro and g_tick[j] == k:
                 _gyro_sample(j, g_rate, g_dt, kf, kd, kb, p11, p12, p22, g_last, est_rec, rec)
                 k_gyro_last = k
@@ -607,9 +615,7 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
             k_g = g_tick[j] if j < n_gyro else n
             for k in range(k_seg, k_stop):
                 if k == k_g:
-                    while i_next < n_fr and f_start[i_next] <= k:
-                        j_done[i_next] = j
-                        i_next += 1
+                    i_next = _open_exposures(i_next, k, j, f_start, j_done)
                     while j < n_gyro and g_tick[j] == k:
                         st, slope0, slope1 = _gyro_step(j, g_rate, g_dt, kf, kb0, kb1, st)
                         if rec:
