@@ -131,7 +131,7 @@ def test_out_that_is_a_file_is_invalid_input_before_running(proj, tmp_path, caps
     for out in (target, target / "sub"):
         assert run(proj, out, "--only", "GB-OTA-020") == 2
         err = capsys.readouterr().err
-        assert f"--out:1:1: error: output folder '{out}'" in err and "nothing was run" in err
+        assert f"--out: error: output folder '{out}'" in err and "nothing was run" in err
     assert target.read_text() == "not a folder"
     res = tmp_path / "res"
     assert run(proj, res, "--only", "GB-OTA-020", "--format", "json") == 0

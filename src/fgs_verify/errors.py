@@ -15,18 +15,25 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
+#: ``line, col`` of an :class:`Issue` about a whole file or a command-line argument.
+NO_PLACE = (0, 0)
+
+
 @dataclass(frozen=True)
 class Issue:
     """One problem found in an input file, printed like a compiler diagnostic."""
 
     path: str
-    line: int
+    line: int  # 1-based; 0: the whole file or argument (see NO_PLACE)
     col: int
     message: str
     severity: str = "error"  # "error" | "warning"
 
     def format(self) -> str:
-        """``path:line:col: severity: message``."""
+        """``path:line:col: severity: message``; ``path: severity: message`` when the problem
+        has no place inside it (``line`` 0: a missing file, a command-line argument)."""
+        if self.line <= 0:
+            return f"{self.path}: {self.severity}: {self.message}"
         return f"{self.path}:{self.line}:{self.col}: {self.severity}: {self.message}"
 
 

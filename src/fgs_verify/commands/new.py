@@ -28,13 +28,13 @@ def register(sub) -> None:
 
 
 def _new(args: argparse.Namespace) -> int:
-    from ..errors import Issue, SpecError
+    from ..errors import NO_PLACE, Issue, SpecError
     from ..verify import default_registry
     from ..verify.scaffold import case_template, check_id, requirement_template
 
     problem = check_id(args.id)
     if problem:
-        raise SpecError(Issue("<command line>", 1, 1, problem))
+        raise SpecError(Issue("<command line>", *NO_PLACE, problem))
     registry = default_registry()
     root = Path(args.project)
     if args.kind == "requirement":
@@ -48,7 +48,7 @@ def _new(args: argparse.Namespace) -> int:
                         else [])
         text = case_template(args.id, verifies, registry, model=_model_name(root))
     if path.exists():
-        raise SpecError(Issue(str(path), 1, 1, "file exists; not overwritten (choose another "
+        raise SpecError(Issue(str(path), *NO_PLACE, "file exists; not overwritten (choose another "
                                                "id or edit the file)"))
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "x", encoding="utf-8") as fh:

@@ -27,24 +27,24 @@ def register(sub) -> None:
 
 def load_results(path: str | Path) -> dict:
     """Read a results document; a broken file is a located :class:`SpecError`."""
-    from ..errors import Issue, SpecError
+    from ..errors import NO_PLACE, Issue, SpecError
     from ..verify.results import SCHEMA
 
     p = Path(path)
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise SpecError(Issue(str(p), 1, 1, "file not found")) from None
+        raise SpecError(Issue(str(p), *NO_PLACE, "file not found")) from None
     except json.JSONDecodeError as exc:
         raise SpecError(Issue(str(p), exc.lineno, exc.colno, f"invalid JSON: {exc.msg}")) from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(Issue(str(p), 1, 1, f"cannot read file: {exc}")) from None
+        raise SpecError(Issue(str(p), *NO_PLACE, f"cannot read file: {exc}")) from None
     if not isinstance(data, dict) or data.get("schema") != SCHEMA:
-        raise SpecError(Issue(str(p), 1, 1, f"not a fgs-verify results file (expected "
+        raise SpecError(Issue(str(p), *NO_PLACE, f"not a fgs-verify results file (expected "
                                             f"\"schema\": \"{SCHEMA}\")"))
     missing = [k for k in ("requirements", "cases", "matrix", "summary") if k not in data]
     if missing:
-        raise SpecError(Issue(str(p), 1, 1, f"results file lacks {', '.join(missing)}"))
+        raise SpecError(Issue(str(p), *NO_PLACE, f"results file lacks {', '.join(missing)}"))
     return data
 
 

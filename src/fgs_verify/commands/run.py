@@ -59,12 +59,12 @@ def print_summary(results: dict, file=None) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from ..errors import Issue, SpecError
+    from ..errors import NO_PLACE, Issue, SpecError
     from ..report import write_reports
     from ..verify import exit_code_for, load_project, run_verification
 
     if args.jobs < 1 or (args.max_runs is not None and args.max_runs < 1):
-        raise SpecError(Issue("<command line>", 1, 1, "--jobs and --max-runs must be >= 1"))
+        raise SpecError(Issue("<command line>", *NO_PLACE, "--jobs and --max-runs must be >= 1"))
     check_out_dir(args.out)
     project = load_project(args.project)
     project.raise_for_errors()

@@ -30,7 +30,7 @@ def check_out_dir(out: str) -> None:
     import os
     from pathlib import Path
 
-    from ..errors import Issue, SpecError
+    from ..errors import NO_PLACE, Issue, SpecError
 
     p = Path(out)
     probe = p
@@ -38,8 +38,8 @@ def check_out_dir(out: str) -> None:
         probe = probe.parent
     if probe.exists() and not probe.is_dir():
         what = "is a file" if probe == p else f"cannot be created: {probe} is a file"
-        raise SpecError(Issue("--out", 1, 1, f"output folder {str(p)!r} {what}; name a "
+        raise SpecError(Issue("--out", *NO_PLACE, f"output folder {str(p)!r} {what}; name a "
                                              "folder (it is created if needed)"))
     if probe.exists() and not os.access(probe, os.W_OK | os.X_OK):
-        raise SpecError(Issue("--out", 1, 1, f"output folder {str(p)!r}: {probe} is not "
+        raise SpecError(Issue("--out", *NO_PLACE, f"output folder {str(p)!r}: {probe} is not "
                                              "writable"))

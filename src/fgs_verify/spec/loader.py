@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import Issue, SpecError
+from ..errors import NO_PLACE, Issue, SpecError
 from .model import ModelSpec
 from .validation import validate_document
 from .yaml_source import YamlDocument, load_yaml
@@ -38,8 +38,8 @@ def resolve_model_path(name_or_path: str, project_dir: str | Path = ".") -> Path
             return candidate
     available = sorted(q.stem for q in models_dir.glob("*.yaml")) if models_dir.is_dir() else []
     hint = f"; available in {models_dir}: {', '.join(available)}" if available else (
-        f"; no models found in {models_dir} (use --project DIR or give a path)")
-    raise SpecError(Issue(str(name_or_path), 1, 1, f"model {name_or_path!r} not found{hint}"))
+        f"; no models found in {models_dir.resolve()} (use --project DIR or give a path)")
+    raise SpecError(Issue(str(name_or_path), *NO_PLACE, f"model {name_or_path!r} not found{hint}"))
 
 
 def load_model(name_or_path: str | Path, project_dir: str | Path = ".") -> LoadedModel:

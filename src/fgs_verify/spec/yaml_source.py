@@ -17,7 +17,7 @@ from typing import Any
 
 import yaml
 
-from ..errors import Issue, SpecError
+from ..errors import NO_PLACE, Issue, SpecError
 
 Location = tuple[int, int]
 KeyPath = tuple[Any, ...]
@@ -119,7 +119,7 @@ def load_yaml(path: str | Path) -> YamlDocument:
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise SpecError(Issue(str(p), 1, 1, "file not found")) from None
+        raise SpecError(Issue(str(p), *NO_PLACE, "file not found")) from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(Issue(str(p), 1, 1, f"cannot read file: {exc}")) from None
+        raise SpecError(Issue(str(p), *NO_PLACE, f"cannot read file: {exc}")) from None
     return parse_yaml_text(text, str(p))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..errors import Issue, SpecError
+from ..errors import NO_PLACE, Issue, SpecError
 from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
 from .links import claimed_links, resolve_case
@@ -156,7 +156,7 @@ def _load_requirements(root: Path, issues: list[Issue]):
     broken: set[str] = set()
     folder = root / "requirements"
     if not folder.is_dir():
-        issues.append(Issue(str(folder), 1, 1, "no requirements/ folder in the project "
+        issues.append(Issue(str(folder), *NO_PLACE, "no requirements/ folder in the project "
                                                "(use --project DIR to name the project)"))
         return reqs, objectives, broken
     for path in sorted(folder.glob("*.yaml")):
@@ -277,7 +277,7 @@ def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
     cases: dict[str, LoadedCase] = {}
     folder = root / "verification"
     if not folder.is_dir():
-        issues.append(Issue(str(folder), 1, 1, "no verification/ folder in the project"))
+        issues.append(Issue(str(folder), *NO_PLACE, "no verification/ folder in the project"))
         return cases
     for path in sorted(folder.glob("*.yaml")):
         doc = _load(path, issues)
