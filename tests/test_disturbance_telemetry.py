@@ -11,6 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fgs_verify.disturbance.synthetic import synthesize_flight
+from fgs_verify.disturbance.telemetry_model import MAX_ABS_FSC_PX
 from fgs_verify.disturbance.telemetry import (
     SensorSeries,
     Telemetry,
@@ -252,9 +253,11 @@ def test_replay_of_synthetic_flight_tracks_the_injected_jitter():
 
 @settings(max_examples=30, deadline=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.lists(st.floats(allow_nan=False, allow_infinity=False, width=64), min_size=4,
+@given(st.lists(st.floats(min_value=-MAX_ABS_FSC_PX, max_value=MAX_ABS_FSC_PX,
+                          allow_nan=False, allow_infinity=False, width=64), min_size=4,
                 max_size=40), st.booleans())
 def test_round_trip_any_finite_values(tmp_path, values, synthetic):
+    """Any value within the format's limits (|FSC| <= 1e6 px) round-trips exactly."""
     k = len(values) // 2
     t = 1234.5678 + 0.0123 * np.arange(k)  # values arbitrary, time stamps valid
     xy = np.stack([values[:k], values[k:2 * k]], axis=1)

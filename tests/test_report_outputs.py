@@ -61,9 +61,9 @@ def test_junit_has_one_testcase_per_case_with_values(results):
     failing = next(c for c in cases if c.get("name").startswith("VC-FGS-010-01"))
     msg = failing.find("failure").get("message")
     assert "= 45 mas" in msg and "threshold < 30 mas" in msg and "margin -15 mas" in msg
-    props = {p.get("name"): p.get("value") for p in failing.find("properties")}
-    assert props["requirement"] == "GB-FGS-010"
-    assert float(props["margin"]) == pytest.approx(-15.0)
+    details = failing.find("system-out").text
+    assert "requirements: GB-FGS-010" in details
+    assert float(details.split("margin: ")[1].split()[0]) == pytest.approx(-15.0)
     passing = next(c for c in cases if c.get("name").startswith("VC-FGS-020-01"))
     assert passing.find("failure") is None and passing.find("skipped") is None
 
@@ -188,12 +188,12 @@ def test_junit_marks_informative_cases(shared_case):
     root = ET.fromstring(render_junit(shared_case))
     by_name = {c.get("name").split(":")[0]: c for c in root.findall("./testsuite/testcase")}
     info = by_name["VC-FGS-010-02"]
-    props = {p.get("name"): p.get("value") for p in info.find("properties")}
-    assert props["role"] == "informative"
-    assert info.find("failure").get("message").startswith("[informative")
+    assert "role: informative" in info.find("system-out").text
+    # an informative case that fails is shown (skipped, with why) but never a CI failure
+    assert info.find("failure") is None
+    assert info.find("skipped").get("message").startswith("[informative")
     verdict = by_name["VC-FGS-010-01"]
-    assert {p.get("name"): p.get("value") for p in verdict.find("properties")}["role"] == \
-        "verdict"
+    assert "role: verdict" in verdict.find("system-out").text
 
 
 def test_junit_message_of_a_dimensionless_metric_has_no_empty_unit(shared_case):

@@ -78,7 +78,7 @@ def test_negative_damping_message_says_what_is_valid(tmp_path, capsys, superbit_
     path = _write_variant(tmp_path, superbit_path, "damping_ratio: {x: 0.7, y: 0.7}",
                           "damping_ratio: {x: -0.7, y: 0.7}")
     _, err, _ = _run(capsys, path)
-    assert "greater than 0" in err and "-0.7" in err
+    assert "must be within [0.001, 10]" in err and "-0.7" in err
 
 
 def test_every_problem_reported_in_one_pass(tmp_path, capsys, superbit_path):

@@ -67,7 +67,7 @@ def _synth(args: argparse.Namespace) -> int:
     from ..disturbance.synthetic import synthesize_flight
     from ..disturbance.telemetry import write_telemetry
     from ..errors import BuildError
-    from ..spec import load_model
+    from .common import load_cli_model
 
     if args.seed < 0:
         raise BuildError(f"--seed must be a non-negative integer, got {args.seed}")
@@ -76,7 +76,7 @@ def _synth(args: argparse.Namespace) -> int:
         raise BuildError(f"--out {out}: use a .csv or .npz file name")
     if args.elevation is not None and not 0.0 <= args.elevation <= 90.0:
         raise BuildError(f"--elevation must be within 0..90 deg, got {args.elevation}")
-    model = load_model(args.model, args.project).spec
+    model = load_cli_model(args).spec
     tel = synthesize_flight(model, duration_s=args.duration, seed=args.seed,
                             elevation_deg=args.elevation)
     out.parent.mkdir(parents=True, exist_ok=True)

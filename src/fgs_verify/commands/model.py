@@ -25,9 +25,9 @@ def register(sub) -> None:
 
 def _show(args: argparse.Namespace) -> int:
     from ..model_summary import summarize_model
-    from ..spec import load_model
+    from .common import load_cli_model
 
-    loaded = load_model(args.model, args.project)
+    loaded = load_cli_model(args)
     summary = summarize_model(loaded)
     return emit(args, summary, format_summary)
 

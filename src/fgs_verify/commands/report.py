@@ -7,7 +7,8 @@ import json
 import sys
 from pathlib import Path
 
-from .verify_args import add_format_argument, add_project_argument, check_out_dir
+from .verify_args import (add_format_argument, add_project_argument, check_out_dir,
+                          prepare_out_dir)
 
 
 def register(sub) -> None:
@@ -49,12 +50,15 @@ def load_results(path: str | Path) -> dict:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from ..report import write_reports
+    from ..report.writer import publish_reports
     from ..verify.provenance import stale_files
+    from .run import project_trades, report_rendering
 
     results = load_results(args.results)
-    out = args.out or str(Path(args.results).parent)
-    check_out_dir(out)
+    out = args.out if args.out is not None else str(Path(args.results).parent)
+    check_out_dir(out, args.formats)
+    for line in prepare_out_dir(out):
+        print(f"fgs-verify: {out}: {line}", file=sys.stderr)
     files = results.get("provenance", {}).get("files", {})
     stale = stale_files(args.project, files)
     if files and len(stale) == len(files) and all(s.endswith("(missing)") for s in stale):
@@ -65,6 +69,6 @@ def _report(args: argparse.Namespace) -> int:
         stale = []
     for s in stale:
         print(f"fgs-verify: warning: stale result, input {s} since the run", file=sys.stderr)
-    written = write_reports(results, out, args.formats, stale)
-    print(f"fgs-verify: wrote {', '.join(str(p) for p in written)}", file=sys.stderr)
-    return 0
+    written, rendered = publish_reports(results, out, args.formats, stale,
+                                        trades=project_trades(args.project, args.formats))
+    return report_rendering(rendered, written)

@@ -23,15 +23,20 @@ def add_format_argument(p) -> None:
                         "default: all five")
 
 
-def check_out_dir(out: str) -> None:
-    """Raise a located ``SpecError`` (exit 2) when ``out`` cannot be an output folder: it, or
-    the nearest existing folder above it, is a file or not writable. Checked BEFORE running,
-    so a long run never ends in an error for want of a place to write."""
+def check_out_dir(out: str, formats=FORMATS) -> None:
+    """Raise a located ``SpecError`` (exit 2) when ``out`` cannot be an output folder: empty,
+    it (or the nearest existing folder above it) is a file or not writable, or one of the
+    report paths in it is a folder. Checked BEFORE running, so a long run never ends in an
+    error for want of a place to write. Writes nothing."""
     import os
     from pathlib import Path
 
     from ..errors import NO_PLACE, Issue, SpecError
+    from ..report.writer import OUTPUTS
 
+    if not str(out).strip():
+        raise SpecError(Issue("--out", *NO_PLACE, "the output folder is empty; name a folder "
+                                             "(e.g. --out reports)"))
     p = Path(out)
     probe = p
     while not probe.exists() and probe != probe.parent:
@@ -43,3 +48,32 @@ def check_out_dir(out: str) -> None:
     if probe.exists() and not os.access(probe, os.W_OK | os.X_OK):
         raise SpecError(Issue("--out", *NO_PLACE, f"output folder {str(p)!r}: {probe} is not "
                                              "writable"))
+    for fmt in formats:
+        target = p / OUTPUTS[fmt]
+        if target.exists() and not target.is_file():
+            raise SpecError(Issue(str(target), *NO_PLACE, "exists and is not a file; the "
+                                  "report cannot replace it (remove it or choose another "
+                                  "--out folder)"))
+
+
+def prepare_out_dir(out: str) -> list[str]:
+    """Create ``out`` and prove it writable by writing and removing a probe file (``os.access``
+    says yes to root even on a read-only mount); complete or remove report writes a crash
+    left there. Returns the recovery lines to print. Raises a ``SpecError`` (exit 2)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    from ..errors import NO_PLACE, Issue, SpecError
+    from ..report.writer import recover
+
+    p = Path(out)
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".fgs-verify-probe-", dir=p)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise SpecError(Issue("--out", *NO_PLACE, f"output folder {str(p)!r} is not writable: "
+                                             f"{exc.strerror or exc}")) from None
+    return recover(p)

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import BuildError
 from ..plant.fsm import DiscreteFsm
 from ..spec.control import LqrControlSpec
 from . import cache
@@ -66,8 +67,17 @@ def dlqr_gain(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray,
             return hit["k"]
     import control as ct  # slow import (~1.8 s): only on a cache miss
 
-    k, _, _ = ct.dlqr(a, b, q, r)
+    try:
+        k, _, _ = ct.dlqr(a, b, q, r)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
+        # an ill-conditioned Riccati equation: a valid spec this design cannot handle
+        raise BuildError(f"LQR design failed for this plant and these weights "
+                         f"({str(exc).splitlines()[0]}); check control.lqr and the FSM / LOS "
+                         "layout (the LOS sensitivity J scales the weights)") from None
     k = np.asarray(k, dtype=np.float64)
+    if not np.all(np.isfinite(k)):
+        raise BuildError("LQR design gave a non-finite gain; check control.lqr and the FSM / "
+                         "LOS layout")
     if use_cache:
         cache.store(key, k=k)
     return k

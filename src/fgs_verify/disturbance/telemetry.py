@@ -34,9 +34,14 @@ NPZ: ``format`` (the magic string), ``header_json`` (JSON with ``synthetic``,
 ``NAME.t_s`` (K,) and ``NAME.xy`` (K, 2).
 
 Bad input raises :class:`~fgs_verify.errors.TelemetryError` naming file, line (CSV) or array
-row (NPZ), and column. One documented **repair**: a sample with NaN or an empty cell in x or y
-is dropped, and every drop is listed in ``TelemetryLoad.repairs`` (the CLI prints it). Inf,
-non-numeric cells, NaN time stamps, duplicate or decreasing time stamps are errors.
+row (NPZ), and column (or NPZ array / ``header_json.FIELD``). Limits
+(:mod:`.telemetry_model`, each stated in its error): at most 10 M samples and 512 MiB (CSV
+file, or NPZ arrays uncompressed, checked from the zip directory before loading); one
+sensor's record spans at most one day and |t_s| <= 1e10 s; |FSC| <= 1e6 px and
+|gyro| <= 1000 deg/s. NPZ arrays must hold real numbers (no pickled objects, no complex).
+One documented **repair**: a sample with NaN or an empty cell in x or y is dropped, and
+every drop is listed in ``TelemetryLoad.repairs`` (the CLI prints it). Inf, non-numeric
+cells, NaN time stamps, duplicate or decreasing time stamps are errors.
 """
 
 from __future__ import annotations
@@ -44,22 +49,19 @@ from __future__ import annotations
 import csv
 import json
 import math
-import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import TelemetryError
-from ..units import ARCSEC_PER_DEG, ARCSEC_PER_RAD, MAS_PER_ARCSEC, S_PER_H
-from .telemetry_model import SensorSeries, Telemetry, TelemetryLoad, _frozen
-
-MAGIC = "fgs-verify telemetry v1"
-COLUMNS = ("sensor", "t_s", "x", "y")
-#: Accepted units -> factor to the canonical unit (FSC: px, needs the pixel scale; gyro: "/s).
-FSC_UNITS = ("px", "arcsec", "mas")
-GYRO_UNITS = {"arcsec/s": 1.0, "mas/s": 1.0 / MAS_PER_ARCSEC, "deg/s": ARCSEC_PER_DEG,
-              "deg/h": ARCSEC_PER_DEG / S_PER_H, "rad/s": ARCSEC_PER_RAD}
+from ..spec.limits import size_text
+from ..units import MAS_PER_ARCSEC
+from .replay import replay_focal_plane_arcsec  # noqa: F401 (re-exported, it lived here)
+from .telemetry_model import (COLUMNS, FSC_UNITS, GYRO_UNITS, MAGIC, MAX_ABS_FSC_PX,
+                              MAX_ABS_GYRO_ARCSEC_PER_S, MAX_ABS_TIME_S, MAX_FILE_BYTES,
+                              MAX_SAMPLES, MAX_SPAN_S, SensorSeries, Telemetry, TelemetryLoad,
+                              _frozen, telemetry_error)
 
 
 # ----------------------------------------------------------------------------- writing
@@ -103,10 +105,7 @@ def write_telemetry(telemetry: Telemetry, path: str | Path) -> None:
 
 # ----------------------------------------------------------------------------- reading
 
-def _err(path, line: int | None, column: str | None, msg: str) -> TelemetryError:
-    where = f"{path}:{line}" if line is not None else str(path)
-    col = f" column '{column}':" if column else ""
-    return TelemetryError(f"{where}:{col} {msg}")
+_err = telemetry_error
 
 
 def _parse_sensor_decl(path, line_no: int, name: str, value: str) -> tuple[str, str]:
@@ -176,9 +175,49 @@ def _to_float(path, cells: list[str], lines: list[int], column: str) -> np.ndarr
     return out
 
 
+def _raw_value_limit(kind: str, unit: str, pixel_scale: float | None) -> float | None:
+    """Largest |x|, |y| in the file's ``unit`` (None: unknown without the pixel scale)."""
+    if kind == "gyro":
+        return MAX_ABS_GYRO_ARCSEC_PER_S / GYRO_UNITS[unit]
+    if unit == "px":
+        return MAX_ABS_FSC_PX
+    if pixel_scale is None:
+        return None
+    return MAX_ABS_FSC_PX * pixel_scale * (MAS_PER_ARCSEC if unit == "mas" else 1.0)
+
+
+def _check_limits(path, name: str, kind: str, unit: str, t: np.ndarray, xy: np.ndarray,
+                  rows: np.ndarray, pixel_scale: float | None) -> None:
+    """Time stamps, span and values within the limits of ``telemetry_model`` (t increasing)."""
+    far = np.flatnonzero(np.abs(t) > MAX_ABS_TIME_S)
+    if far.size:
+        i = int(far[0])
+        raise _err(path, int(rows[i]), "t_s", f"sensor {name}: time stamp {float(t[i])!r} s is "
+                                              f"beyond +-{MAX_ABS_TIME_S:g} s (any origin is "
+                                              "fine, e.g. Unix time, but not further)")
+    late = np.flatnonzero(t - t[0] > MAX_SPAN_S)
+    if late.size:
+        i = int(late[0])
+        raise _err(path, int(rows[i]), "t_s", f"sensor {name}: t_s = {float(t[i])!r} is "
+                                              f"{float(t[i] - t[0]):.6g} s after the first "
+                                              f"sample; one record spans at most "
+                                              f"{MAX_SPAN_S:g} s (one day): split the file")
+    limit = _raw_value_limit(kind, unit, pixel_scale)
+    big = np.nonzero(np.abs(xy) > limit) if limit is not None else ((),)
+    if len(big[0]):
+        i, j = int(big[0][0]), int(big[1][0])
+        raise _err(path, int(rows[i]), "xy"[j], f"sensor {name}: |{'xy'[j]}| = "
+                                                f"{float(xy[i, j])!r} {unit} exceeds the limit "
+                                                f"of {limit:.6g} {unit} for a {kind}")
+
+
 def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, list[int]]],
             row_word: str) -> TelemetryLoad:
     """Shared validation and repair. ``data[name] = (t, xy, row_numbers)``."""
+    n_total = sum(len(v[0]) for v in data.values())
+    if n_total > MAX_SAMPLES:
+        raise _err(path, None, None, f"{n_total} samples, more than the limit of "
+                                     f"{MAX_SAMPLES} per telemetry file; split the record")
     if hdr.synthetic is None:
         raise _err(path, 1, None, "missing header line '# synthetic: true|false'")
     if hdr.pixel_scale is not None and not (
@@ -217,6 +256,7 @@ def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, li
                        f"{float(t[i - 1])!r} at "
                        f"{row_word} {int(rows[i - 1])} (each sensor's time stamps must "
                        "strictly increase)")
+        _check_limits(path, name, kind, unit, t, xy, rows, hdr.pixel_scale)
         if kind == "fsc":
             if unit != "px":
                 if hdr.pixel_scale is None:
@@ -236,11 +276,21 @@ def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, li
 
 def _read_csv(path: Path) -> TelemetryLoad:
     try:
+        size = path.stat().st_size
+        if path.is_dir():
+            raise _err(path, None, None, "is a directory, not a telemetry file")
+        if size > MAX_FILE_BYTES:
+            raise _err(path, None, None, f"file is {size_text(size)}, more than the limit of "
+                                         f"{size_text(MAX_FILE_BYTES)} for a telemetry file; "
+                                         "split the record")
         text = path.read_text(encoding="utf-8-sig")
     except FileNotFoundError:
         raise _err(path, None, None, "file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise _err(path, None, None, f"cannot read file: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise _err(path, None, None, f"not UTF-8 text (byte offset {exc.start}); telemetry "
+                                     "CSV files are UTF-8") from None
+    except OSError as exc:
+        raise _err(path, None, None, f"cannot read file: {exc.strerror or exc}") from None
     lines = text.splitlines()
     if not lines or not text.strip():
         raise _err(path, 1, None, "empty telemetry file (expected the header "
@@ -288,6 +338,9 @@ def _read_csv(path: Path) -> TelemetryLoad:
         bucket[2].append(row[idx["y"]].strip())
         bucket[3].append(line_no)
         n_rows += 1
+        if n_rows > MAX_SAMPLES:
+            raise _err(path, line_no, None, f"more than {MAX_SAMPLES} samples, the limit per "
+                                            "telemetry file; split the record")
     if n_rows == 0:
         raise _err(path, header_line, None, "empty telemetry file: no data rows after the "
                                             "column row")
@@ -301,34 +354,27 @@ def _read_csv(path: Path) -> TelemetryLoad:
     return _finish(path, hdr, data, "line")
 
 
+def _text_array(arrays: dict, key: str) -> str | None:
+    a = arrays.get(key)
+    return str(a) if a is not None and a.ndim == 0 else None
+
+
 def _read_npz(path: Path) -> TelemetryLoad:
-    try:
-        with np.load(path, allow_pickle=False) as z:
-            arrays = {k: z[k] for k in z.files}
-    except FileNotFoundError:
-        raise _err(path, None, None, "file not found") from None
-    except (OSError, ValueError, EOFError) as exc:
-        if path.is_file() and not zipfile.is_zipfile(path):
-            # np.load falls back to pickle for non-zip input and then blames pickling
-            raise _err(path, None, None, "not an NPZ file (not a zip archive written by "
-                                         "numpy.savez); write .npz with fgs-verify flight "
-                                         "synth or numpy.savez, or use .csv") from None
-        raise _err(path, None, None, f"cannot read NPZ file: {exc}") from None
+    from .telemetry_npz import npz_header, read_npz_arrays
+
+    arrays = read_npz_arrays(path)
     if not arrays:
         raise _err(path, None, None, "empty telemetry file (no arrays)")
-    if str(arrays.get("format", "")) != MAGIC:
+    if _text_array(arrays, "format") != MAGIC:
         raise _err(path, None, "format", f"not an fgs-verify telemetry file (array 'format' "
                                          f"must be {MAGIC!r})")
-    try:
-        h = json.loads(str(arrays["header_json"]))
-    except (KeyError, json.JSONDecodeError) as exc:
-        raise _err(path, None, "header_json", f"missing or invalid header: {exc}") from None
-    hdr = _Header(synthetic=h.get("synthetic"), pixel_scale=h.get("pixel_scale_arcsec_per_px"),
-                  metadata=dict(h.get("metadata", {})))
-    for decl in h.get("sensors", []):
-        name = str(decl.get("name"))
-        hdr.sensors[name] = _parse_sensor_decl(
-            path, 0, name, f"kind={decl.get('kind')}, unit={decl.get('unit')}")
+    text = _text_array(arrays, "header_json")
+    if text is None:
+        raise _err(path, None, "header_json", "missing or invalid header: expected one JSON "
+                                              "text")
+    h = npz_header(path, text)
+    hdr = _Header(synthetic=h.synthetic, pixel_scale=h.pixel_scale, metadata=h.metadata,
+                  sensors={name: (kind, unit) for name, kind, unit in h.sensors})
     if not hdr.sensors:
         raise _err(path, None, "header_json", "no sensors declared")
     data = {}
@@ -353,36 +399,3 @@ def read_telemetry(path: str | Path) -> TelemetryLoad:
     if p.suffix.lower() == ".csv":
         return _read_csv(p)
     raise _err(p, None, None, f"unknown telemetry file type {p.suffix!r}; use .csv or .npz")
-
-
-# ----------------------------------------------------------------------------- replay
-
-def replay_focal_plane_arcsec(telemetry: Telemetry, t_s: np.ndarray, *,
-                              start_s: float = 0.0) -> np.ndarray:
-    """Star motion (FGS off) for the simulator, from the FSC record, at sim times t_s (N,).
-
-    The mean of all FSC cameras in sky arcsec, each linearly interpolated between its time
-    stamps, minus its mean over the record. Sim time 0 is the record time
-    ``start_s`` after the latest first FSC sample (so every camera has data). The FSC record
-    still carries its sensor effects (exposure averaging, noise, quantisation, and its delay
-    behind the true motion, which a constant time origin does not matter for). Returns
-    (N, 2) arcsec; :class:`TelemetryError` when t_s runs past the record.
-    """
-    cams = telemetry.fsc
-    if not cams:
-        raise TelemetryError("telemetry has no FSC sensor to replay as the disturbance")
-    t = np.asarray(t_s, dtype=float)
-    t0 = max(c.t_s[0] for c in cams) + float(start_s)
-    t_end = min(c.t_s[-1] for c in cams)
-    need = t0 + t
-    if t.size and (t.min() < 0.0 or need.max() > t_end + 1e-9):
-        raise TelemetryError(f"telemetry FSC record covers {t_end - t0:.3f} s after "
-                             f"start_s = {start_s:g} s but the simulation needs "
-                             f"t = {t.min():.3f} .. {t.max():.3f} s")
-    acc = np.zeros((t.size, 2))
-    for c in cams:
-        xy = telemetry.fsc_arcsec(c.name)
-        xy = xy - xy.mean(axis=0)
-        acc[:, 0] += np.interp(need, c.t_s, xy[:, 0])
-        acc[:, 1] += np.interp(need, c.t_s, xy[:, 1])
-    return acc / len(cams)

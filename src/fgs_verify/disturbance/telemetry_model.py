@@ -1,11 +1,43 @@
-"""In-memory telemetry: :class:`Telemetry` of :class:`SensorSeries` (see ``telemetry``)."""
+"""In-memory telemetry: :class:`Telemetry` of :class:`SensorSeries` (see ``telemetry``), the
+format's constants and limits, and its located error."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
+
 from ..arrays import frozen_array
+from ..errors import TelemetryError
+from ..units import ARCSEC_PER_DEG, ARCSEC_PER_RAD, MAS_PER_ARCSEC, S_PER_H
+
+MAGIC = "fgs-verify telemetry v1"
+COLUMNS = ("sensor", "t_s", "x", "y")
+#: Accepted units -> factor to the canonical unit (FSC: px, needs the pixel scale; gyro: "/s).
+FSC_UNITS = ("px", "arcsec", "mas")
+GYRO_UNITS = {"arcsec/s": 1.0, "mas/s": 1.0 / MAS_PER_ARCSEC, "deg/s": ARCSEC_PER_DEG,
+              "deg/h": ARCSEC_PER_DEG / S_PER_H, "rad/s": ARCSEC_PER_RAD}
+
+# Limits of what a telemetry file may hold: beyond them the analysis would overflow, run out
+# of memory or describe a record no FGS produces. Each error states the limit it hit.
+#: Samples of all sensors together (10 M: ~9 h of a 300 Hz gyro plus its FSCs).
+MAX_SAMPLES = 10_000_000
+#: Size of a CSV file, and the uncompressed size of an NPZ file's arrays, bytes.
+MAX_FILE_BYTES = 512 * 1024 * 1024
+#: Time span of one sensor's record, s (one day; split longer flights into several files).
+MAX_SPAN_S = 86_400.0
+#: Largest |time stamp|, s (any origin up to ~300 years, e.g. Unix time).
+MAX_ABS_TIME_S = 1.0e10
+#: Largest |FSC centroid|, px, and |gyro rate|, arcsec/s (1000 deg/s).
+MAX_ABS_FSC_PX = 1.0e6
+MAX_ABS_GYRO_ARCSEC_PER_S = 3.6e6
+
+
+def telemetry_error(path, line: int | None, column: str | None, msg: str) -> TelemetryError:
+    """``path:line: column 'c': msg`` (line: CSV line or NPZ array row; None: no row)."""
+    where = f"{path}:{line}" if line is not None else str(path)
+    col = f" column '{column}':" if column else ""
+    return TelemetryError(f"{where}:{col} {msg}")
 
 
 def _frozen(a) -> np.ndarray:
@@ -74,4 +106,5 @@ class TelemetryLoad:
     repairs: list[str]
 
 
-__all__ = ["SensorSeries", "Telemetry", "TelemetryLoad"]
+__all__ = ["COLUMNS", "FSC_UNITS", "GYRO_UNITS", "MAGIC", "SensorSeries", "Telemetry",
+           "TelemetryLoad", "telemetry_error"]

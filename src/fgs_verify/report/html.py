@@ -1,10 +1,24 @@
-"""HTML report: jinja2 with autoescape, inline CSS and inline (data-URI) figures."""
+"""HTML report: jinja2 with autoescape, inline CSS, figures embedded once.
+
+Two renderings of one view:
+
+* ``screen`` (report.html): each distinct figure is embedded once, as a palette PNG in an
+  SVG ``<image id="fig-...">`` at the first place that shows it; every later place draws
+  that element again with ``<svg><use href="#fig-..."/></svg>`` (a same-document reference:
+  no script, no request), so a figure shown under three requirements costs its bytes once
+  and is still seen in full where each requirement discusses it.
+* ``print`` (the input of the PDF): plain ``<img>`` with the 150-dpi RGB PNG, printed at
+  the figure's design size; WeasyPrint decodes a repeated ``data:`` URI once.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from functools import lru_cache
 from importlib import resources
+from pathlib import Path
 
+from .figures import MEDIA, RenderedFigure, render_figures
 from .view import ReportView
 
 
@@ -24,10 +38,34 @@ def stylesheet() -> str:
         encoding="utf-8")
 
 
-def render_html(view: ReportView) -> str:
-    """The self-contained HTML document of ``view`` (readable offline)."""
+def render_html(view: ReportView, medium: str = "screen",
+                figures: Mapping[str, RenderedFigure] | None = None,
+                figure_cache_dir: str | Path | None = None) -> str:
+    """The self-contained HTML document of ``view`` for ``medium`` ("screen": report.html;
+    "print": the PDF's input). ``figures``: already rendered figures (by key); when None
+    they are rendered here (reading and filling ``figure_cache_dir`` if given)."""
     from markupsafe import Markup
 
+    if medium not in MEDIA:
+        raise ValueError(f"unknown medium {medium!r}; expected one of {MEDIA}")
+    if figures is None:
+        figures = render_figures(view.figures, [medium], figure_cache_dir)
     template = _environment().get_template("report.html.j2")
+    embedded: set[str] = set()
+
+    def first_use(key: str) -> bool:
+        """True the first time the template shows figure ``key`` (it embeds it there)."""
+        new = key not in embedded
+        embedded.add(key)
+        return new
+
     # The stylesheet is package data (never user input); escaping it would break its quotes.
-    return template.render(v=view, css=Markup(stylesheet()))
+    return template.render(v=view, css=Markup(stylesheet()), medium=medium, figs=figures,
+                           first_use=first_use)
+
+
+def render_documents(view: ReportView, media: Sequence[str] = MEDIA,
+                     figure_cache_dir: str | Path | None = None) -> dict[str, str]:
+    """``{medium: HTML}`` for ``media``, the figures drawn (or loaded) once for all."""
+    figures = render_figures(view.figures, list(media), figure_cache_dir)
+    return {m: render_html(view, m, figures) for m in media}

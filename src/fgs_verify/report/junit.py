@@ -1,10 +1,18 @@
-"""JUnit XML (xunit2 style): one testcase per verification case.
+"""JUnit XML in the xunit2 convention (valid against Jenkins' ``junit-10.xsd``, the schema
+pytest's ``junit_family=xunit2`` follows): one testcase per verification case.
 
-``fail`` -> ``<failure>``, ``error`` -> ``<error>``, ``not_run`` and ``inconclusive`` ->
-``<skipped>``, each with value, threshold and margin in the message; ``<properties>`` carry
-the requirement ids, role, metric, value, threshold, margin and seeds, so CI servers (GitLab,
-Jenkins, GitHub) show them. Informative cases keep their verdict; their message says they do
-not decide the requirement.
+* A case that decides a requirement (``role: verdict``): ``fail`` -> ``<failure>``,
+  ``error`` -> ``<error>``, ``not_run`` and ``inconclusive`` -> ``<skipped>``; the message
+  gives value, threshold and margin (or why there is none, e.g. how many more runs would
+  decide an inconclusive case).
+* An informative case (another reading of an ambiguous requirement) never counts as a
+  failure: when it does not pass it is ``<skipped>`` with a message saying so, so CI shows it
+  without turning red for it.
+
+xunit2 has no per-testcase ``<properties>``: each case's details (requirement ids, metric,
+value, threshold, margin, seeds) go into its ``<system-out>`` as ``key: value`` lines; the
+suite's ``<properties>`` carry the run (package version, git commit) and each requirement's
+status. The counts (``failures``, ``errors``, ``skipped``) are those of the elements written.
 """
 
 from __future__ import annotations
@@ -13,11 +21,7 @@ import xml.etree.ElementTree as ET
 
 from .view import fmt, fmt_signed
 
-
-def _message(c: dict) -> str:
-    prefix = ("[informative: reported, does not decide the requirement] "
-              if c.get("role") == "informative" else "")
-    return prefix + _value_text(c)
+INFORMATIVE = "[informative: reported, does not decide a requirement] "
 
 
 def _value_text(c: dict) -> str:
@@ -34,42 +38,69 @@ def _value_text(c: dict) -> str:
     return text
 
 
+def outcome_element(c: dict) -> tuple[str | None, str]:
+    """(``failure`` | ``error`` | ``skipped`` | None for a pass, message) of one case."""
+    informative = c.get("role") == "informative"
+    verdict = c["verdict"]
+    msg = (INFORMATIVE if informative else "") + _value_text(c)
+    if verdict == "pass":
+        return None, msg
+    if informative:
+        return "skipped", f"{msg} (verdict {verdict.upper()})"
+    if verdict == "fail":
+        return "failure", msg
+    if verdict == "error":
+        return "error", msg
+    return "skipped", msg
+
+
+def _details(c: dict) -> str:
+    lines = [f"verdict: {c['verdict']}", f"role: {c.get('role', 'verdict')}",
+             f"requirements: {', '.join(c.get('verifies') or []) or 'none'}"]
+    for key in ("metric", "unit", "statistic", "operator", "threshold_text"):
+        if c.get(key) not in (None, ""):
+            lines.append(f"{key}: {c[key]}")
+    for key in ("value", "threshold", "margin", "margin_pct"):
+        if c.get(key) is not None:
+            lines.append(f"{key}: {float(c[key])!r}")
+    stats = c.get("statistics")
+    if stats:
+        lines.append("statistics: " + ", ".join(f"{k}={v}" for k, v in stats.items()))
+    if c.get("seeds"):
+        lines.append("seeds: " + ",".join(str(s) for s in c["seeds"]))
+    if c.get("file"):
+        lines.append(f"file: {c['file']}")
+    return "\n".join(lines)
+
+
 def render_junit(results: dict) -> bytes:
-    """UTF-8 JUnit XML for the results document."""
+    """UTF-8 JUnit XML (xunit2) for the results document."""
     cases = results["cases"]
-    n = {v: sum(c["verdict"] == v for c in cases) for v in
-         ("fail", "error", "not_run", "inconclusive")}
+    outcomes = [outcome_element(c) for c in cases]
+    n = {kind: sum(k == kind for k, _ in outcomes) for kind in ("failure", "error", "skipped")}
     root = ET.Element("testsuites", name="fgs-verify", tests=str(len(cases)),
-                      failures=str(n["fail"]), errors=str(n["error"]),
-                      skipped=str(n["not_run"] + n["inconclusive"]))
+                      failures=str(n["failure"]), errors=str(n["error"]))
     suite = ET.SubElement(root, "testsuite", name="verification", tests=str(len(cases)),
-                          failures=str(n["fail"]), errors=str(n["error"]),
-                          skipped=str(n["not_run"] + n["inconclusive"]),
+                          failures=str(n["failure"]), errors=str(n["error"]),
+                          skipped=str(n["skipped"]),
                           timestamp=results.get("generated_at", ""))
-    for c in cases:
+    prov = results.get("provenance", {})
+    props = ET.SubElement(suite, "properties")
+    ET.SubElement(props, "property", name="package_version",
+                  value=str(prov.get("package_version", "")))
+    ET.SubElement(props, "property", name="git_commit",
+                  value=str(prov.get("git", {}).get("commit", "unknown")))
+    for r in results.get("requirements", []):
+        ET.SubElement(props, "property", name=f"requirement {r['id']}", value=r["status"])
+    for c, (kind, msg) in zip(cases, outcomes, strict=True):
         tc = ET.SubElement(suite, "testcase", name=f"{c['id']}: {c['title']}",
-                           classname="fgs_verify." + ".".join(c["verifies"] or ["unlinked"]),
-                           file=c.get("file") or "")
-        props = ET.SubElement(tc, "properties")
-        for rid in c["verifies"]:
-            ET.SubElement(props, "property", name="requirement", value=rid)
-        for key in ("role", "metric", "unit", "statistic", "verdict", "operator",
-                    "threshold_text"):
-            if c.get(key) is not None:
-                ET.SubElement(props, "property", name=key, value=str(c[key]))
-        for key in ("value", "threshold", "margin", "margin_pct"):
-            if c.get(key) is not None:
-                ET.SubElement(props, "property", name=key, value=repr(float(c[key])))
-        if c.get("seeds"):
-            ET.SubElement(props, "property", name="seeds",
-                          value=",".join(str(s) for s in c["seeds"]))
-        msg = _message(c)
-        if c["verdict"] == "fail":
+                           classname="fgs_verify." + ".".join(c["verifies"] or ["unlinked"]))
+        if kind == "failure":
             ET.SubElement(tc, "failure", message=msg, type="RequirementNotMet").text = msg
-        elif c["verdict"] == "error":
+        elif kind == "error":
             ET.SubElement(tc, "error", message=msg, type="CaseError").text = msg
-        elif c["verdict"] in ("not_run", "inconclusive"):
+        elif kind == "skipped":
             ET.SubElement(tc, "skipped", message=msg)
-        ET.SubElement(tc, "system-out").text = msg
+        ET.SubElement(tc, "system-out").text = f"{msg}\n{_details(c)}"
     ET.indent(root)
     return ET.tostring(root, encoding="utf-8", xml_declaration=True) + b"\n"

@@ -1,59 +1,119 @@
-"""Figures for the report, drawn from the results document only (matplotlib, Agg).
+"""The report's figures: one small pair of functions per figure kind (matplotlib, Agg).
 
-Each function returns a PNG ``data:`` URI (inline, so the report is readable offline) or
-None when there is nothing to draw.
+A kind is registered with :func:`kind` and has
+
+* a **payload** builder, ``*_payload(source) -> dict | None``: picks from the results
+  document exactly the data the figure shows (JSON values only), or None when there is
+  nothing to draw;
+* a **draw** function, ``draw(payload) -> matplotlib.figure.Figure``: draws from the payload
+  alone, at the figure's design size in inches (text is 8 pt at that size).
+
+Because a drawing reads nothing but its payload, ``(kind, payload, STYLE_VERSION)``
+identifies the picture: :mod:`.figures` draws each distinct one once, rasterises it and can
+cache it by that content. Bump :data:`STYLE_VERSION` whenever a draw function or
+:data:`STYLE` changes what is painted. matplotlib is imported only inside the draw
+functions (importing it costs ~0.5 s).
+
+To add a figure kind (e.g. an empirical CDF of a pointing case): write ``cdf_payload`` and
+a ``@kind("cdf") def draw_cdf(p)``, then ask for it in the view builder with
+``book.add("cdf", cdf_payload(...), caption)``.
 """
 
 from __future__ import annotations
 
-import base64
-import io
-from collections.abc import Sequence
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+#: Version of the drawing code and style; part of every figure's cache key.
+STYLE_VERSION = 2
+
+#: The one matplotlib style of the report (applied with ``rc_context`` while drawing).
+STYLE: dict[str, Any] = {
+    "font.family": "DejaVu Sans", "font.size": 8, "axes.titlesize": 9,
+    "axes.titley": 1.0,   # a fixed title position: no search for overlapping tick labels
+    "axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 6.5,
+    "figure.facecolor": "white", "axes.facecolor": "white", "savefig.facecolor": "white",
+    "path.simplify": True,
+}
 
 #: Verdict colours (the report also prints the verdict as text).
 VERDICT_COLOURS = {"pass": "#1a7f37", "fail": "#c62828", "inconclusive": "#b26a00",
                    "error": "#6a1b9a", "not_run": "#757575"}
+THRESHOLD_COLOUR = "#c62828"
+
+#: Most points drawn per line of a time series (min-max envelope beyond; about two per
+#: pixel column of a 7-inch axes at 150 dpi, so the picture does not change).
+MAX_LINE_POINTS = 2000
+
+#: Registered kinds: name -> draw function.
+KINDS: dict[str, Callable[[dict], Any]] = {}
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    plt.rcParams.update({"font.size": 8, "axes.titlesize": 9, "axes.grid": True,
-                         "grid.alpha": 0.3})
-    return plt
-
-
-#: Raster resolution of the figures, dots per inch.
-DPI = 130
+def kind(name: str) -> Callable[[Callable[[dict], Any]], Callable[[dict], Any]]:
+    """Register ``draw(payload) -> Figure`` as the figure kind ``name``."""
+    def register(draw: Callable[[dict], Any]) -> Callable[[dict], Any]:
+        if name in KINDS:
+            raise ValueError(f"figure kind {name!r} registered twice")
+        KINDS[name] = draw
+        return draw
+    return register
 
 
-def _to_uri(fig) -> str:
-    """PNG data URI (a raster keeps the HTML light and WeasyPrint fast; SVG paths took
-    ~1 s per figure to paint in the PDF)."""
-    plt = _pyplot()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight", metadata={"Software": None})
-    plt.close(fig)
-    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
+def _figure(width_in: float, height_in: float, nrows: int = 1, sharex: bool = False,
+            left_in: float = 0.85):
+    """A bare (pyplot-free, so nothing to close) figure and its axes array (nrows,).
+
+    The margins (inches) leave room for tick labels, axis labels and the title; the white
+    left over is cropped when the figure is rasterised (:func:`.figures.rasterise`), which
+    falls back to matplotlib's tight layout should anything reach the figure's edge.
+    """
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width_in, height_in))
+    axes = fig.subplots(nrows, 1, sharex=sharex, squeeze=False)[:, 0]
+    panel_in = (height_in - 0.85) / nrows
+    fig.subplots_adjust(left=left_in / width_in, right=1.0 - 0.15 / width_in,
+                        bottom=0.5 / height_in, top=1.0 - 0.35 / height_in,
+                        hspace=0.2 / max(panel_in - 0.2, 0.1))
+    return fig, axes
 
 
-def margin_chart(cases: Sequence[dict]) -> str | None:
+def _threshold_line(ax, p: dict) -> None:
+    if p.get("threshold") is not None:
+        ax.axhline(p["threshold"], color=THRESHOLD_COLOUR, lw=1.2,
+                   label=f"threshold {p['operator']} {p['threshold']:.4g} {p['unit']}")
+
+
+def _case_fields(case: dict) -> dict:
+    """What every per-case figure shows besides its data."""
+    return {"id": case["id"], "metric": case["metric"], "unit": case.get("unit") or "-",
+            "statistic": case.get("statistic"), "value": case.get("value"),
+            "threshold": case.get("threshold"), "operator": case.get("operator")}
+
+
+# --- margin of every judged case (summary) ---------------------------------------------------
+
+def margin_payload(cases: Sequence[dict]) -> dict | None:
+    rows = [{"id": c["id"], "informative": c.get("role") == "informative",
+             "margin_pct": c["margin_pct"], "verdict": c["verdict"]}
+            for c in cases if c.get("margin_pct") is not None]
+    return {"rows": rows} if rows else None
+
+
+@kind("margins")
+def draw_margins(p: dict):
     """Horizontal bars: each judged case's binding margin in % (clipped to ±100 %)."""
-    rows = [c for c in cases if c.get("margin_pct") is not None]
-    if not rows:
-        return None
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(7.0, 0.28 * len(rows) + 0.9))
-    labels = [c["id"] + (" (info)" if c.get("role") == "informative" else "")
-              for c in rows][::-1]
-    vals = [max(-100.0, min(100.0, c["margin_pct"])) for c in rows][::-1]
-    colours = [VERDICT_COLOURS.get(c["verdict"], "#757575") for c in rows][::-1]
-    ax.barh(range(len(rows)), vals, color=colours)
-    for i, (v, c) in enumerate(zip(vals, rows[::-1], strict=True)):
-        ax.text(v + (2 if v >= 0 else -2), i, f"{c['margin_pct']:+.1f} % ({c['verdict']})",
+    rows = p["rows"][::-1]
+    labels = [r["id"] + (" (info)" if r["informative"] else "") for r in rows]
+    # Room for the case ids left of the axes (DejaVu Sans at 8 pt: ~0.075 in a character).
+    fig, (ax,) = _figure(7.0, 0.28 * len(rows) + 0.9,
+                         left_in=min(3.0, 0.25 + 0.075 * max(len(s) for s in labels)))
+    vals = [max(-100.0, min(100.0, r["margin_pct"])) for r in rows]
+    ax.barh(range(len(rows)), vals,
+            color=[VERDICT_COLOURS.get(r["verdict"], "#757575") for r in rows])
+    for i, (v, r) in enumerate(zip(vals, rows, strict=True)):
+        ax.text(v + (2 if v >= 0 else -2), i, f"{r['margin_pct']:+.1f} % ({r['verdict']})",
                 va="center", ha="left" if v >= 0 else "right", fontsize=7)
     ax.set_yticks(range(len(rows)), labels)
     ax.axvline(0.0, color="black", lw=0.8)
@@ -61,115 +121,255 @@ def margin_chart(cases: Sequence[dict]) -> str | None:
     ax.set_xlabel("margin to threshold, % (positive: meets; bars clipped at ±100 %; "
                   "info: informative case)")
     ax.set_title("Margin of every judged verification case")
-    return _to_uri(fig)
+    return fig
 
 
-def runs_chart(case: dict) -> str | None:
-    """Per-run values of a case with the threshold and the case statistic."""
+# --- per-run values of a case ------------------------------------------------------------
+
+def runs_payload(case: dict) -> dict | None:
     runs = [r for r in case.get("runs", []) if r.get("value") is not None]
     if len(runs) < 2:
         return None
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6.0, 2.4))
-    elevs = sorted({r["elevation_deg"] for r in runs}, key=lambda e: -1 if e is None else e)
-    for j, e in enumerate(elevs):
-        sel = [r for r in runs if r["elevation_deg"] == e]
-        label = "model default elevation" if e is None else f"elevation {e:g} deg"
-        ax.plot([r["seed"] if r["seed"] is not None else j for r in sel],
-                [r["value"] for r in sel], "o", ms=3.5, label=label)
-    unit = case.get("unit") or "-"
-    if case.get("threshold") is not None:
-        ax.axhline(case["threshold"], color="#c62828", lw=1.2,
-                   label=f"threshold {case['operator']} {case['threshold']:.4g} {unit}")
-    if case.get("value") is not None:
-        ax.axhline(case["value"], color="black", lw=1.0, ls="--",
-                   label=f"{case['statistic']} = {case['value']:.4g} {unit}")
-    ax.set_xlabel("seed")
+    return {**_case_fields(case),
+            "runs": [[r.get("seed"), r.get("elevation_deg"), r["value"]] for r in runs]}
+
+
+@kind("runs")
+def draw_runs(p: dict):
+    """Per-run values of a case with the threshold and the case statistic."""
     from matplotlib.ticker import MaxNLocator
+
+    fig, (ax,) = _figure(6.0, 2.4)
+    runs = p["runs"]
+    elevs = sorted({e for _, e, _ in runs}, key=lambda e: -1 if e is None else e)
+    for j, e in enumerate(elevs):
+        sel = [r for r in runs if r[1] == e]
+        label = "model default elevation" if e is None else f"elevation {e:g} deg"
+        ax.plot([s if s is not None else j for s, _, _ in sel], [v for _, _, v in sel],
+                "o", ms=3.5, label=label)
+    _threshold_line(ax, p)
+    if p.get("value") is not None:
+        ax.axhline(p["value"], color="black", lw=1.0, ls="--",
+                   label=f"{p['statistic']} = {p['value']:.4g} {p['unit']}")
+    ax.set_xlabel("seed")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    ax.set_ylabel(f"{case['metric']} [{unit}]")
-    ax.set_title(f"{case['id']}: per-run values ({len(runs)} runs)")
-    ax.legend(fontsize=6.5, loc="best")
-    return _to_uri(fig)
+    ax.set_ylabel(f"{p['metric']} [{p['unit']}]")
+    ax.set_title(f"{p['id']}: per-run values ({len(runs)} runs)")
+    ax.legend(loc="best")
+    return fig
 
 
-def elevation_chart(case: dict) -> str | None:
-    """Value versus elevation (a sweep) with the threshold."""
-    runs = [r for r in case.get("runs", []) if r.get("value") is not None
-            and r.get("elevation_deg") is not None]
-    elevs = sorted({r["elevation_deg"] for r in runs})
-    if len(elevs) < 2:
+# --- value versus elevation (a sweep) ------------------------------------------------------
+
+def elevation_payload(case: dict) -> dict | None:
+    runs = [[r["elevation_deg"], r["value"]] for r in case.get("runs", [])
+            if r.get("value") is not None and r.get("elevation_deg") is not None]
+    if len({e for e, _ in runs}) < 2:
         return None
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6.0, 2.4))
-    unit = case.get("unit") or "-"
-    for e in elevs:
-        vals = [r["value"] for r in runs if r["elevation_deg"] == e]
-        ax.plot([e] * len(vals), vals, "o", ms=3, color="#1f77b4", alpha=0.6)
-    if case.get("threshold") is not None:
-        ax.axhline(case["threshold"], color="#c62828", lw=1.2,
-                   label=f"threshold {case['operator']} {case['threshold']:.4g} {unit}")
-        ax.legend(fontsize=6.5)
+    return {**_case_fields(case), "runs": runs}
+
+
+@kind("elevation")
+def draw_elevation(p: dict):
+    """Value versus elevation with the threshold."""
+    fig, (ax,) = _figure(6.0, 2.4)
+    ax.plot([e for e, _ in p["runs"]], [v for _, v in p["runs"]], "o", ms=3,
+            color="#1f77b4", alpha=0.6)
+    if p.get("threshold") is not None:
+        _threshold_line(ax, p)
+        ax.legend()
     ax.set_xlabel("elevation, deg")
-    ax.set_ylabel(f"{case['metric']} [{unit}]")
-    ax.set_title(f"{case['id']}: value versus elevation")
-    return _to_uri(fig)
+    ax.set_ylabel(f"{p['metric']} [{p['unit']}]")
+    ax.set_title(f"{p['id']}: value versus elevation")
+    return fig
 
 
-def curve_chart(case: dict) -> str | None:
-    """The metric's evidence curve (e.g. throughput versus wavelength) with the threshold."""
+# --- a metric's evidence curve (e.g. throughput versus wavelength) -------------------------
+
+def curve_payload(case: dict) -> dict | None:
     ev = case.get("evidence") or {}
     if not ev.get("x") or not ev.get("y"):
         return None
-    plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(6.0, 2.4))
-    unit = case.get("unit") or "-"
-    ax.plot(ev["x"], ev["y"], "o-", ms=3, lw=1.0, color="#1f77b4", label=case["metric"])
-    if ev.get("y_ref"):
-        ax.plot(ev["x"], ev["y_ref"], "s--", ms=2.5, lw=0.9, color="#555555",
-                label=ev.get("ref_label", "reference"))
-    if case.get("threshold") is not None:
-        ax.axhline(case["threshold"], color="#c62828", lw=1.2,
-                   label=f"threshold {case['operator']} {case['threshold']:.4g} {unit}")
-    ax.set_xlabel(ev.get("x_label", ""))
-    ax.set_ylabel(f"{case['metric']} [{unit}]")
-    ax.set_title(f"{case['id']}: {ev.get('title', '')}")
-    ax.legend(fontsize=6.5, loc="best")
-    return _to_uri(fig)
+    return {**_case_fields(case), "x": ev["x"], "y": ev["y"], "y_ref": ev.get("y_ref"),
+            "ref_label": ev.get("ref_label", "reference"), "x_label": ev.get("x_label", ""),
+            "title": ev.get("title", "")}
 
 
-def series_chart(scenario: dict) -> str | None:
-    """Time series of the evidence signals of a scenario's first run (one panel per unit)."""
+@kind("curve")
+def draw_curve(p: dict):
+    """The metric's evidence curve with the threshold."""
+    fig, (ax,) = _figure(6.0, 2.4)
+    ax.plot(p["x"], p["y"], "o-", ms=3, lw=1.0, color="#1f77b4", label=p["metric"])
+    if p.get("y_ref"):
+        ax.plot(p["x"], p["y_ref"], "s--", ms=2.5, lw=0.9, color="#555555",
+                label=p["ref_label"])
+    _threshold_line(ax, p)
+    ax.set_xlabel(p["x_label"])
+    ax.set_ylabel(f"{p['metric']} [{p['unit']}]")
+    ax.set_title(f"{p['id']}: {p['title']}")
+    ax.legend(loc="best")
+    return fig
+
+
+# --- time series of a scenario's first run -------------------------------------------------
+
+def series_payload(scenario: dict) -> dict | None:
     ev = scenario.get("evidence") or {}
     sigs = ev.get("signals") or {}
     if not sigs:
         return None
-    by_unit: dict[str, list[str]] = {}   # one panel per signal group (residual, input, ...)
-    for name, s in sigs.items():
-        by_unit.setdefault(f"{s.get('group', name)} [{s.get('unit') or '-'}]", []).append(name)
-    plt = _pyplot()
-    n = len(by_unit)
-    fig, axes = plt.subplots(n, 1, figsize=(7.0, 1.9 * n + 0.4), sharex=True, squeeze=False)
-    for ax, (unit, names) in zip(axes[:, 0], by_unit.items(), strict=True):
-        for name in names:
-            s = sigs[name]
-            ax.plot(s.get("t_s", ev.get("t_s")),
-                    [float("nan") if v is None else v for v in s["values"]],
-                    lw=0.7, label=name)
-        ax.set_ylabel(unit)
-        ax.legend(fontsize=6.5, loc="upper right")
-        settle = scenario.get("settle_s") or 0.0
+    signals = [{"name": name, "panel": f"{s.get('group', name)} [{s.get('unit') or '-'}]",
+                "t_s": s.get("t_s", ev.get("t_s")), "values": s["values"]}
+               for name, s in sigs.items()]
+    return {"id": scenario["id"], "label": scenario["label"],
+            "seed": (scenario.get("seeds") or ["?"])[0],
+            "settle_s": scenario.get("settle_s") or 0.0, "signals": signals}
+
+
+def _finite(values: Sequence[float | None]) -> list[float]:
+    return [math.nan if v is None else float(v) for v in values]
+
+
+@kind("series")
+def draw_series(p: dict):
+    """The evidence signals, one panel per signal group, scaled to the evaluation window."""
+    import numpy as np
+
+    from ..decimate import envelope_indices
+
+    panels: dict[str, list[dict]] = {}
+    for s in p["signals"]:
+        panels.setdefault(s["panel"], []).append(s)
+    fig, axes = _figure(7.0, 1.6 * len(panels) + 0.5, nrows=len(panels), sharex=True)
+    settle = p["settle_s"]
+    for ax, (panel, sigs) in zip(axes, panels.items(), strict=True):
+        lo, hi = math.inf, -math.inf
+        for s in sigs:
+            t, y = np.asarray(s["t_s"], dtype=float), np.asarray(_finite(s["values"]))
+            keep = envelope_indices(y, MAX_LINE_POINTS)
+            ax.plot(t[keep], y[keep], lw=0.7, label=s["name"])
+            inside = y[(t >= settle) & np.isfinite(y)]
+            if inside.size:
+                lo, hi = min(lo, float(inside.min())), max(hi, float(inside.max()))
+        ax.set_ylabel(panel)
+        ax.legend(loc="upper right")
         if settle:
             ax.axvline(settle, color="grey", ls=":", lw=0.8)
-        # Scale to the evaluation window so the start-up transient does not hide it.
-        inside = [v for n in names for t, v in zip(sigs[n].get("t_s", ev.get("t_s")),
-                                                    sigs[n]["values"], strict=True)
-                  if v is not None and t >= settle]
-        if inside:
-            lo, hi = min(inside), max(inside)
+        if lo <= hi:   # scale to the window so the start-up transient does not hide it
             pad = 0.08 * (hi - lo) or 1.0
             ax.set_ylim(lo - pad, hi + pad)
-    axes[-1, 0].set_xlabel("time, s (dotted: end of settling, start of the window)")
-    seed = (scenario.get("seeds") or ["?"])[0]
-    axes[0, 0].set_title(f"{scenario['id']}: {scenario['label']} (seed {seed})")
-    return _to_uri(fig)
+    axes[-1].set_xlabel("time, s (dotted: end of settling, start of the window)")
+    axes[0].set_title(f"{p['id']}: {p['label']} (seed {p['seed']})")
+    return fig
+
+
+# --- pointing cases (ECSS indices with confidence-bounded verdicts) -----------------------
+
+def cdf_payload(case: dict) -> dict | None:
+    """Empirical CDF of a statistical case's per-window values, with the bound and P_C."""
+    stats = case.get("statistics")
+    values = case.get("window_values") or []
+    if not stats or len(values) < 2:
+        return None
+    return {**_case_fields(case), "values": values, "probability": stats["probability"],
+            "confidence": stats["confidence"], "interpretation": stats["interpretation"],
+            "k": stats["units_meeting"], "n": stats["n_units"], "runs": stats["runs"],
+            "lower": stats["fraction_lower"], "upper": stats["fraction_upper"],
+            "verdict": case["verdict"]}
+
+
+@kind("cdf")
+def draw_cdf(p: dict):
+    """Empirical CDF of the per-window statistic over all runs and windows; the threshold
+    (vertical) and P_C (horizontal), the one-sided Clopper-Pearson interval on the fraction
+    meeting the bound (a bar at the threshold)."""
+    import numpy as np
+
+    v = np.sort(np.asarray(p["values"], dtype=float))
+    frac = np.arange(1, v.size + 1) / v.size
+    fig, (ax,) = _figure(6.0, 2.6)
+    ax.step(v, frac, where="post", lw=1.2, color="#1f77b4",
+            label=f"empirical CDF ({v.size} windows, {p['runs']} runs)")
+    if p.get("threshold") is not None:
+        ax.axvline(p["threshold"], color=THRESHOLD_COLOUR, lw=1.2,
+                   label=f"bound {p['operator']} {p['threshold']:.4g} {p['unit']}")
+        ax.errorbar([p["threshold"]], [p["k"] / p["n"] if p["n"] else 0.0],
+                    yerr=[[max(0.0, p["k"] / p["n"] - p["lower"])],
+                          [max(0.0, p["upper"] - p["k"] / p["n"])]],
+                    fmt="o", color=VERDICT_COLOURS.get(p["verdict"], "#757575"), ms=4,
+                    capsize=3, label=f"fraction meeting, {100 * p['confidence']:g} % "
+                                     "one-sided bounds")
+    ax.axhline(p["probability"], color="#555555", ls="--", lw=0.9,
+               label=f"P_C = {100 * p['probability']:g} %")
+    ax.set_ylim(-0.02, 1.05)
+    ax.set_xlabel(f"{p['metric']} per window [{p['unit']}]")
+    ax.set_ylabel("fraction of windows <= value")
+    ax.set_title(f"{p['id']}: {p['interpretation']} interpretation, verdict "
+                 f"{p['verdict'].upper()} ({p['k']:g} of {p['n']:g} units meet the bound)")
+    ax.legend(loc="lower right")
+    return fig
+
+
+def psd_payload(case: dict) -> dict | None:
+    """The residual PSD of a statistical RPE case and its windowed-variance cross-check."""
+    checks = case.get("cross_check") or []
+    if not checks or not checks[0].get("f_hz"):
+        return None
+    c = checks[0]
+    return {"id": case["id"], "f_hz": c["f_hz"], "psd": c["psd_arcsec2_per_hz"],
+            "window_s": c["window_s"], "warning": c["warning"], "message": c["message"],
+            "axes": {a: [v["predicted"], v["monte_carlo"], v["ratio"]]
+                     for a, v in c["axes"].items()}, "psd_runs": c.get("psd_runs", 1)}
+
+
+@kind("psd")
+def draw_psd(p: dict):
+    """The residual's one-sided PSD per axis (log-log) and the window's 1/Δt; the legend gives
+    the PSD-predicted windowed RMS beside the Monte Carlo one."""
+    import numpy as np
+
+    f = np.asarray(p["f_hz"], dtype=float)
+    S = np.asarray(p["psd"], dtype=float)
+    fig, (ax,) = _figure(6.0, 2.6)
+    for a, col in ((0, "#1f77b4"), (1, "#ff7f0e")):
+        name = "xy"[a]
+        pred, mc, ratio = p["axes"][name]
+        ax.loglog(f, S[:, a], lw=0.9, color=col,
+                  label=f"{name}: PSD predicts {1e3 * pred:.3g} mas, Monte Carlo "
+                        f"{1e3 * mc:.3g} mas (ratio {ratio:.3f})")
+    ax.axvline(1.0 / p["window_s"], color="grey", ls=":", lw=0.8,
+               label=f"1/Δt, Δt = {p['window_s']:g} s")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("residual PSD [arcsec²/Hz]")
+    flag = "DISAGREE" if p["warning"] else "agree"
+    ax.set_title(f"{p['id']}: windowed RMS from the PSD and from the runs {flag} "
+                 f"(PSD of {p['psd_runs']} run(s))")
+    ax.legend(loc="lower left")
+    return fig
+
+
+# --- a finished picture (a trade study's figure) ---------------------------------------------
+
+def image_payload(png: bytes) -> dict:
+    """A PNG made elsewhere (e.g. ``trade run``), shown as is."""
+    import base64
+
+    return {"png_b64": base64.b64encode(png).decode("ascii")}
+
+
+@kind("image")
+def draw_image(p: dict):
+    """The PNG at its own pixel size (150 px per inch), axes hidden."""
+    import base64
+    import io
+
+    from matplotlib.figure import Figure
+    from matplotlib.image import imread
+
+    img = imread(io.BytesIO(base64.b64decode(p["png_b64"])), format="png")
+    h, w = img.shape[:2]
+    fig = Figure(figsize=(w / 150.0, h / 150.0))
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.imshow(img, interpolation="nearest")
+    ax.set_axis_off()
+    return fig

@@ -1,7 +1,12 @@
 """The report's view model: display-ready values built from the results document.
 
 Templates see only :class:`ReportView`; every string in it is plain text (the HTML
-template escapes it), numbers are already formatted, figures are ``data:`` URIs.
+template escapes it), numbers are already formatted. A figure is a :class:`FigureRef` (its
+content key and the caption of this use); ``ReportView.figures`` lists each distinct figure
+once, and :mod:`.figures` draws them (one drawing per key, however often it is shown).
+
+One builder per section: a new section (e.g. pointing statistics) is a ``_*_view`` function
+that returns its dataclass and asks ``book.add(kind, payload)`` for its figures.
 """
 
 from __future__ import annotations
@@ -9,6 +14,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from . import plots
+from .sections import cross_check_lines, pointing_figures, statistics_rows, trades_view
+from .figures import FigureBook, FigureRequest
 
 VERDICT_TEXT = {"pass": "PASS", "fail": "FAIL", "inconclusive": "INCONCLUSIVE",
                 "error": "ERROR", "not_run": "NOT RUN", None: "no case"}
@@ -79,9 +86,11 @@ def _conditions_text(conditions: dict) -> str:
 
 
 @dataclass(frozen=True)
-class Figure:
+class FigureRef:
+    """One place a figure is shown: the figure's content key and this place's caption."""
+
+    key: str
     caption: str
-    uri: str
 
 
 @dataclass(frozen=True)
@@ -112,8 +121,12 @@ class CaseView:
     scenario: list[str]
     assumptions: list[str]
     runs: str
-    figures: list[Figure]
+    figures: list[FigureRef]
     file: str
+    #: confidence-bounded checks (see :mod:`.sections`)
+    statistics: list = field(default_factory=list)
+    cross_check: list[str] = field(default_factory=list)
+    cross_check_warning: bool = False
 
 
 @dataclass(frozen=True)
@@ -155,15 +168,21 @@ class ReportView:
     case_counts: list[tuple[str, str, int]]
     headline: str
     all_verified: bool
-    margin_figure: str | None
+    margin_figure: FigureRef | None
     matrix: list[MatrixRow]
     requirements: list[RequirementView]
-    scenarios: list[tuple[str, str, str, Figure | None]]
+    scenarios: list[tuple[str, str, str]]      # id, label, runs
     files: list[tuple[str, str]]
     objectives: list[tuple[str, str, str]] = field(default_factory=list)
     problems: list[tuple[str, str, list[str]]] = field(default_factory=list)
     models: list[ModelView] = field(default_factory=list)
     consistency: list[ConsistencyView] = field(default_factory=list)
+    #: third-party renderer warnings of this run (e.g. an optional system library missing)
+    render_notes: list[str] = field(default_factory=list)
+    #: every distinct figure of the report, once, in order of first use
+    figures: list[FigureRequest] = field(default_factory=list)
+    #: the trade studies found for this project (see :mod:`.sections`)
+    trades: list = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -212,7 +231,23 @@ def _consistency_view(results: dict) -> list[ConsistencyView]:
     return out
 
 
-def _case_view(c: dict, req_id: str, scen_figs: dict[str, Figure | None]) -> CaseView:
+class _SeriesFigures:
+    """The time-series figure of a scenario, asked for only when a case shows it."""
+
+    def __init__(self, scenarios: list[dict], book: FigureBook) -> None:
+        self._scenarios = {s["id"]: s for s in scenarios}
+        self._keys: dict[str, str | None] = {}
+        self._book = book
+
+    def __call__(self, sid: str) -> FigureRef | None:
+        if sid not in self._keys:
+            s = self._scenarios.get(sid)
+            self._keys[sid] = self._book.add("series", plots.series_payload(s)) if s else None
+        key = self._keys[sid]
+        return FigureRef(key, f"Evidence: {sid} time series (first run)") if key else None
+
+
+def _case_view(c: dict, req_id: str, series: _SeriesFigures, book: FigureBook) -> CaseView:
     unit = c.get("unit") or ""
     value = (f"{fmt(c['value'])} {unit} ({c['statistic']} over {len(c['runs'])} run(s))".replace(
         "  ", " ")
@@ -250,21 +285,52 @@ def _case_view(c: dict, req_id: str, scen_figs: dict[str, Figure | None]) -> Cas
     curve_caption = ("Evidence across the band (sub-bands of the criterion's band; the value "
                      + ("is the flux-weighted band average, not a sub-band value)"
                         if band_stat == "band_average" else "is the worst)"))
-    for maker, caption in ((plots.runs_chart, "Per-run values"),
-                           (plots.elevation_chart, "Elevation sweep"),
-                           (plots.curve_chart, curve_caption)):
-        uri = maker(c)
-        if uri:
-            figs.append(Figure(caption, uri))
+    for kind, payload, caption in (("runs", plots.runs_payload(c), "Per-run values"),
+                                   ("elevation", plots.elevation_payload(c), "Elevation sweep"),
+                                   ("curve", plots.curve_payload(c), curve_caption)):
+        key = book.add(kind, payload)
+        if key:
+            figs.append(FigureRef(key, caption))
+    figs.extend(FigureRef(key, caption) for key, caption in pointing_figures(c, book))
     for sid in c.get("scenario_ids", [])[:1]:
-        if scen_figs.get(sid):
-            figs.append(scen_figs[sid])
+        fig = series(sid)
+        if fig:
+            figs.append(fig)
+    cross, warn = cross_check_lines(c)
     return CaseView(id=c["id"], anchor=f"{req_id}--{c['id']}", role=c.get("role", "verdict"),
                     title=c["title"],
                     description=c.get("description", ""), verdict=c["verdict"],
                     reason=c.get("reason", ""), value=value, checks=checks, scenario=scen,
                     assumptions=list(c.get("assumptions", [])), runs=runs, figures=figs,
-                    file=c.get("file", ""))
+                    file=c.get("file", ""), statistics=statistics_rows(c), cross_check=cross,
+                    cross_check_warning=warn)
+
+
+def _requirement_view(r: dict, cases: dict[str, dict], objectives: dict[str, dict],
+                      series: _SeriesFigures, book: FigureBook) -> RequirementView:
+    crits = [CriterionView(cr["id"], f"{cr['metric']} {cr['operator']} {cr['threshold']}"
+                           + (f" ({_conditions_text(cr['conditions'])})"
+                              if cr["conditions"] else "")
+                           + (f" [{_conditions_text(cr['terms'])}]" if cr.get("terms") else ""),
+                           cr.get("description", ""), cr["status"],
+                           ", ".join(cr["cases"]) or "no case") for cr in r["criteria"]]
+    parents = [f"{p}: {objectives[p]['title']}" if p in objectives else p for p in r["parents"]]
+    return RequirementView(
+        id=r["id"], title=r["title"], statement=r["statement"], rationale=r["rationale"],
+        source=r.get("source", ""), parents=parents, method=r["method"],
+        spec_status=r["spec_status"], tags=", ".join(r["tags"]), status=r["status"],
+        notes=r.get("notes", ""), criteria=crits,
+        cases=[_case_view(cases[cid], r["id"], series, book) for cid in r["cases"]
+               if cid in cases],
+        file=r.get("file", ""))
+
+
+def _matrix_view(results: dict) -> list[MatrixRow]:
+    return [MatrixRow(m["requirement"], m["requirement_status"], m["criterion"],
+                      m["case"] or "—", m.get("role") or "", m["verdict"] or "none",
+                      _with_unit(m["value"], m["unit"]), f"{m['operator']} {m['threshold']}",
+                      _signed_with_unit(m["margin"], m["unit"]), fmt_signed(m["margin_pct"]))
+            for m in results["matrix"]]
 
 
 def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
@@ -272,38 +338,13 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
     prov = results.get("provenance", {})
     git = prov.get("git", {})
     cases = {c["id"]: c for c in results["cases"]}
-    scen_figs: dict[str, Figure | None] = {}
-    scen_rows = []
-    for s in results.get("scenarios", []):
-        uri = plots.series_chart(s)
-        fig = Figure(f"Evidence: {s['id']} time series (first run)", uri) if uri else None
-        scen_figs[s["id"]] = fig
-        scen_rows.append((s["id"], s["label"], f"{s['simulations']} simulation(s), "
-                                                f"status {s['status']}", fig))
+    book = FigureBook()   # figures in order of first use: the summary's margin chart first
+    margin_key = book.add("margins", plots.margin_payload(results["cases"]))
+    series = _SeriesFigures(results.get("scenarios", []), book)
     objectives = {o["id"]: o for o in results.get("objectives", [])}
-    reqs = []
-    for r in results["requirements"]:
-        crits = [CriterionView(cr["id"], f"{cr['metric']} {cr['operator']} {cr['threshold']}"
-                               + (f" ({_conditions_text(cr['conditions'])})"
-                                  if cr["conditions"] else ""),
-                               cr.get("description", ""), cr["status"],
-                               ", ".join(cr["cases"]) or "no case") for cr in r["criteria"]]
-        parents = [f"{p}: {objectives[p]['title']}" if p in objectives else p
-                   for p in r["parents"]]
-        reqs.append(RequirementView(
-            id=r["id"], title=r["title"], statement=r["statement"], rationale=r["rationale"],
-            source=r.get("source", ""), parents=parents, method=r["method"],
-            spec_status=r["spec_status"], tags=", ".join(r["tags"]), status=r["status"],
-            notes=r.get("notes", ""), criteria=crits,
-            cases=[_case_view(cases[cid], r["id"], scen_figs) for cid in r["cases"]
-                   if cid in cases],
-            file=r.get("file", "")))
-    matrix = [MatrixRow(m["requirement"], m["requirement_status"], m["criterion"],
-                        m["case"] or "—", m.get("role") or "", m["verdict"] or "none",
-                        _with_unit(m["value"], m["unit"]),
-                        f"{m['operator']} {m['threshold']}",
-                        _signed_with_unit(m["margin"], m["unit"]),
-                        fmt_signed(m["margin_pct"])) for m in results["matrix"]]
+    reqs = [_requirement_view(r, cases, objectives, series, book)
+            for r in results["requirements"]]
+    trades = trades_view(results, book)
     summ = results["summary"]
     rc, cc = summ["requirements"], summ["cases"]
     n_req = sum(rc.values())
@@ -326,11 +367,16 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
         case_counts=[(v, VERDICT_TEXT[v], cc.get(v, 0)) for v in
                      ("pass", "fail", "inconclusive", "error", "not_run")],
         headline=headline, all_verified=n_req > 0 and rc.get("verified", 0) == n_req,
-        margin_figure=plots.margin_chart(results["cases"]), matrix=matrix,
-        requirements=reqs, scenarios=scen_rows,
+        margin_figure=FigureRef(margin_key, "Margins of the judged cases, % of the threshold; "
+                                "colour and label give the verdict.") if margin_key else None,
+        matrix=_matrix_view(results), requirements=reqs,
+        scenarios=[(s["id"], s["label"], f"{s['simulations']} simulation(s), status "
+                                         f"{s['status']}") for s in results.get("scenarios", [])],
         files=[(p, sha[:12]) for p, sha in prov.get("files", {}).items()],
         objectives=[(o["id"], o["title"], o.get("statement", "")) for o in
                     results.get("objectives", [])],
         problems=[(r["id"], r["status"], _why(r, cases)) for r in results["requirements"]
                   if r["status"] != "verified"],
-        models=_models_view(results), consistency=_consistency_view(results))
+        models=_models_view(results), consistency=_consistency_view(results),
+        render_notes=list(prov.get("render_notes", [])), figures=book.requests,
+        trades=trades)

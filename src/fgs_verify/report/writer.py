@@ -1,73 +1,292 @@
-"""Render every output in memory, then move them into the output folder atomically.
+"""Render every output in memory, then replace the output set in the folder as one set.
 
-Each file is written to a temporary folder next to ``out_dir`` and moved with
-``os.replace`` only after ALL renderers succeeded, so a crash never leaves a half-written
-report (an old report stays complete until every new file is ready).
+Order of work:
+
+1. every requested output is rendered in memory (the results JSON last, so that it carries
+   the renderers' notes);
+2. the files are written to a staging folder ``.fgs-verify-stage-*`` inside ``out_dir`` and
+   flushed; then a ``COMMIT`` marker is written into it: from that moment the new set is
+   decided;
+3. each file is moved into place with ``os.replace`` and the staging folder is removed.
+
+A crash before the marker leaves the old set untouched (the next write removes the
+incomplete staging folder); a crash between the moves leaves a committed staging folder,
+which the next write — and :func:`recover` at the start of ``run``/``report`` — completes
+(rolls forward), so a mixed set never outlives the crash. A target that is a folder (or
+anything but a regular file) is an error before anything is moved.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
+
+from .notes import capture_renderer_warnings
 
 #: Output names by format.
 OUTPUTS = {"html": "report.html", "pdf": "report.pdf", "junit": "junit.xml",
            "json": "results.json", "csv": "traceability.csv"}
 
+STAGE_PREFIX = ".fgs-verify-stage-"
+COMMIT_MARKER = "COMMIT"
 
-def render_all(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
-               stale: list[str] | None = None) -> dict[str, bytes]:
-    """``{file name: bytes}`` for the requested formats."""
-    from .html import render_html
+
+class OutputError(OSError):
+    """The output folder cannot take the report set (a target is a folder, not writable)."""
+
+
+@dataclass(frozen=True)
+class RenderedReports:
+    """Rendered outputs (``{file name: bytes}``) and the renderers' notes (one line each)."""
+
+    files: dict[str, bytes]
+    notes: list[str] = field(default_factory=list)
+    #: requested outputs that could not be made on this machine: name -> why
+    missing: dict[str, str] = field(default_factory=dict)
+
+
+def _with_notes(results: dict, notes: list[str]) -> dict:
+    if not notes:
+        return results
+    prov = {**results.get("provenance", {}), "render_notes": list(notes)}
+    return {**results, "provenance": prov}
+
+
+def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
+                   stale: list[str] | None = None,
+                   figure_cache_dir: str | Path | None = None,
+                   trades: list[dict] | None = None) -> RenderedReports:
+    """Render the requested formats; third-party warnings become ``notes`` (see
+    :mod:`.notes`), recorded in the results' ``provenance.render_notes``.
+    ``figure_cache_dir``: folder of rendered figures reused across runs (None: no cache).
+    ``trades``: the project's trade studies for the HTML/PDF "Trade studies" section
+    (:func:`fgs_verify.trade.report.load_trade_results`; not part of results.json)."""
+    from .html import render_documents
     from .junit import render_junit
     from .tables import render_csv, render_json
     from .view import build_view
 
+    notes: list[str] = []
     out: dict[str, bytes] = {}
-    if "json" in formats:
-        out[OUTPUTS["json"]] = render_json(results).encode("utf-8")
+    missing: dict[str, str] = {}
+    if "pdf" in formats:   # its import-time warnings belong in the HTML/PDF provenance too
+        from .pdf import PdfUnavailable, pdf_backend_notes
+        try:
+            notes.extend(n for n in pdf_backend_notes() if n not in notes)
+        except PdfUnavailable as exc:   # the other outputs are still made
+            missing[OUTPUTS["pdf"]] = str(exc)
+            formats = [f for f in formats if f != "pdf"]
     if "csv" in formats:
         out[OUTPUTS["csv"]] = render_csv(results).encode("utf-8")
     if "junit" in formats:
         out[OUTPUTS["junit"]] = render_junit(results)
     if "html" in formats or "pdf" in formats:
-        html = render_html(build_view(results, stale))
+        media = [m for f, m in (("html", "screen"), ("pdf", "print")) if f in formats]
+        shown = _stable_time(results, figure_cache_dir)
+        if trades:
+            shown = {**shown, "trades": trades}
+        with capture_renderer_warnings(notes):
+            docs = render_documents(build_view(_with_notes(shown, notes), stale), media,
+                                    figure_cache_dir)
         if "html" in formats:
-            out[OUTPUTS["html"]] = html.encode("utf-8")
+            out[OUTPUTS["html"]] = docs["screen"].encode("utf-8")
         if "pdf" in formats:
-            from .pdf import render_pdf
-            out[OUTPUTS["pdf"]] = render_pdf(html)
-    return out
+            out[OUTPUTS["pdf"]] = _pdf(docs["print"], notes, figure_cache_dir)
+    if "json" in formats:
+        out[OUTPUTS["json"]] = render_json(_with_notes(results, notes)).encode("utf-8")
+    return RenderedReports(out, notes, missing)
+
+
+def _digest(data: bytes) -> str:
+    import hashlib
+
+    return hashlib.sha256(data).hexdigest()
+
+
+def _stable_time(results: dict, cache_dir: str | Path | None) -> dict:
+    """``results`` with ``generated_at`` replaced, for the HTML and PDF, by the time these
+    exact results (same content apart from the timestamp) were first rendered with this
+    cache: a rerun that changes nothing then gives the same report, and the PDF comes from
+    the cache (:func:`_pdf`). results.json and junit.xml keep this run's time."""
+    if cache_dir is None or not results.get("generated_at"):
+        return results
+    import json
+
+    body = json.dumps({k: v for k, v in results.items() if k != "generated_at"},
+                      sort_keys=True, default=str).encode()
+    stamp = Path(cache_dir) / f"results-{_digest(body)[:32]}.time"
+    try:
+        first = stamp.read_text(encoding="ascii").strip()
+    except (OSError, UnicodeDecodeError):
+        first = ""
+    if not first:
+        first = results["generated_at"]
+        _store(stamp, first.encode("ascii"))
+    return {**results, "generated_at": first}
+
+
+def _store(path: Path, data: bytes) -> None:
+    """Write a cache file atomically; a cache that cannot be written only costs speed."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+def _pdf(print_html: str, notes: list[str], cache_dir: str | Path | None) -> bytes:
+    """The PDF of ``print_html``, from ``cache_dir`` when the same HTML was rendered before
+    (keyed by its sha256; a damaged entry is rendered again)."""
+    from .pdf import render_pdf
+
+    path = None
+    if cache_dir is not None:
+        path = Path(cache_dir) / f"report-{_digest(print_html.encode())[:32]}.pdf"
+        try:
+            data = path.read_bytes()
+            if data.startswith(b"%PDF-") and data.rstrip().endswith(b"%%EOF"):
+                return data
+        except OSError:
+            pass
+    with capture_renderer_warnings(notes):
+        data = render_pdf(print_html)
+    if path is not None:
+        _store(path, data)
+    return data
+
+
+def render_all(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
+               stale: list[str] | None = None,
+               figure_cache_dir: str | Path | None = None) -> dict[str, bytes]:
+    """``{file name: bytes}`` for the requested formats (see :func:`render_reports`)."""
+    return render_reports(results, formats, stale, figure_cache_dir).files
+
+
+def check_targets(out_dir: str | Path, names: Sequence[str]) -> None:
+    """Raise :class:`OutputError` if an output path exists and is not a regular file."""
+    out = Path(out_dir)
+    for name in names:
+        target = out / name
+        if target.exists() and not target.is_file():
+            raise OutputError(f"{target} exists and is not a file; remove it or choose "
+                              "another --out folder")
+
+
+def _finish(stage: Path, out: Path) -> list[Path]:
+    """Move a committed staging folder's files into ``out``, then remove the folder."""
+    written = []
+    for p in sorted(stage.iterdir()):
+        if p.name == COMMIT_MARKER:
+            continue
+        target = out / p.name
+        os.replace(p, target)
+        written.append(target)
+    shutil.rmtree(stage, ignore_errors=True)
+    return written
+
+
+@contextlib.contextmanager
+def _locked(out: Path) -> Iterator[None]:
+    """Hold an exclusive lock on the folder ``out`` itself (two runs writing one folder take
+    turns; no lock file is left behind)."""
+    try:
+        import fcntl
+    except ImportError:   # not POSIX: no lock (one writer at a time assumed)
+        yield
+        return
+    fd = os.open(out, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        yield
+    finally:
+        os.close(fd)   # closing releases the lock
+
+
+def recover(out_dir: str | Path) -> list[str]:
+    """Complete committed staging folders left in ``out_dir`` by a crash and remove
+    uncommitted ones; returns one line per folder handled (for the terminal)."""
+    out = Path(out_dir)
+    if not out.is_dir():
+        return []
+    with _locked(out):
+        return _recover_locked(out)
+
+
+def _recover_locked(out: Path) -> list[str]:
+    done: list[str] = []
+    for stage in sorted(out.glob(STAGE_PREFIX + "*")):
+        if not stage.is_dir():
+            continue
+        if (stage / COMMIT_MARKER).is_file():
+            moved = _finish(stage, out)
+            done.append(f"completed an interrupted report write ({len(moved)} file(s) from "
+                        f"{stage.name})")
+        else:
+            shutil.rmtree(stage, ignore_errors=True)
+            done.append(f"removed an incomplete report write ({stage.name})")
+    return done
+
+
+def _fsync_dir(path: Path) -> None:
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
 
 
 def write_atomically(files: dict[str, bytes], out_dir: str | Path) -> list[Path]:
-    """Write ``files`` into ``out_dir`` (created if needed); returns the paths written."""
+    """Replace ``files`` in ``out_dir`` (created if needed) as one set; returns the paths."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=".fgs-verify-", dir=out))
-    try:
-        staged = []
-        for name, data in files.items():
-            p = tmp / name
-            with open(p, "wb") as fh:
-                fh.write(data)
+    with _locked(out):
+        _recover_locked(out)
+        check_targets(out, list(files))
+        stage = Path(tempfile.mkdtemp(prefix=STAGE_PREFIX, dir=out))
+        try:
+            for name, data in files.items():
+                with open(stage / name, "wb") as fh:
+                    fh.write(data)
+                    fh.flush()
+                    os.fsync(fh.fileno())
+            with open(stage / COMMIT_MARKER, "wb") as fh:
                 fh.flush()
                 os.fsync(fh.fileno())
-            staged.append(p)
-        written = []
-        for p in staged:
-            target = out / p.name
-            os.replace(p, target)
-            written.append(target)
-        return written
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+            _fsync_dir(stage)
+        except BaseException:
+            shutil.rmtree(stage, ignore_errors=True)
+            raise
+        written = _finish(stage, out)
+        _fsync_dir(out)
+    return written
+
+
+def publish_reports(results: dict, out_dir: str | Path,
+                    formats: Sequence[str] = tuple(OUTPUTS),
+                    stale: list[str] | None = None,
+                    figure_cache_dir: str | Path | None = None,
+                    trades: list[dict] | None = None
+                    ) -> tuple[list[Path], RenderedReports]:
+    """Render and write the requested outputs; returns (paths written, the rendering: its
+    notes and the outputs this machine could not make)."""
+    rendered = render_reports(results, formats, stale, figure_cache_dir, trades)
+    return write_atomically(rendered.files, out_dir), rendered
 
 
 def write_reports(results: dict, out_dir: str | Path, formats: Sequence[str] = tuple(OUTPUTS),
                   stale: list[str] | None = None) -> list[Path]:
     """Render and write the requested outputs of ``results`` into ``out_dir``."""
-    return write_atomically(render_all(results, formats, stale), out_dir)
+    return publish_reports(results, out_dir, formats, stale)[0]

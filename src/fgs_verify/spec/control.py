@@ -8,18 +8,28 @@ and produces an "arcsec-equivalent" command ``v``; the FSM command is ``u = v / 
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import ValidationInfo, field_validator
 
-from .base import NonNegativeFloat, PositiveFloat, PositivePerAxis, StrictModel
+from .base import StrictModel, per_axis, ranged
+from .limits import MAX_DURATION_S
 
 
-class NonNegativePerAxis(StrictModel):
-    """A value >= 0 given separately for the x and y axes."""
+def _gains(name: str, lo: float, hi: float, unit: str, what: str):
+    return per_axis(name, ranged(lo, hi, unit, what), f"{what} per axis (x, y).", __name__)
 
-    x: NonNegativeFloat
-    y: NonNegativeFloat
+
+LoopGain = _gains("LoopGain", 1e-6, 10.0, "", "K_fgs·J loop gain per update")
+Kp = _gains("Kp", 0.0, 100.0, "", "proportional loop gain")
+Ki = _gains("Ki", 0.0, 1.0e6, "1/s", "integral loop gain")
+Kd = _gains("Kd", 0.0, 10.0, "s", "derivative loop gain")
+QIntegral = _gains("QIntegral", 1e-6, 1.0e12, "1/(arcsec^2 s^2)", "LQR weight of the integral")
+QCentroid = _gains("QCentroid", 0.0, 1.0e12, "1/arcsec^2", "LQR weight of the centroid")
+QRate = _gains("QRate", 0.0, 1.0e4, "s^2/arcsec^2", "LQR weight of the centroid rate")
+RWeight = _gains("RWeight", 1e-6, 1.0e9, "1/arcsec^2", "LQR weight of the command")
+TimeConstant = ranged(1e-6, 1000.0, "s", "time constant")
+NoiseScale = ranged(1e-3, 1000.0, "", "filter's figure / the sensor model's")
 
 
 class PControlSpec(StrictModel):
@@ -31,7 +41,7 @@ class PControlSpec(StrictModel):
     zero); ``direct`` reads it literally, ``v_k = -K e_k``, which leaves 1/(1+K) of the jitter.
     """
 
-    loop_gain: PositivePerAxis = Field(description="K_fgs·J, dimensionless, per update")
+    loop_gain: LoopGain
     law: Literal["accumulate", "direct"]
 
 
@@ -43,11 +53,11 @@ class PidControlSpec(StrictModel):
     ``(v_sat - v)/anti_windup_tracking_s`` when the command saturates.
     """
 
-    kp: NonNegativePerAxis = Field(description="proportional loop gain, dimensionless")
-    ki_per_s: NonNegativePerAxis = Field(description="integral loop gain, 1/s")
-    kd_s: NonNegativePerAxis = Field(description="derivative loop gain, s")
-    derivative_filter_s: PositiveFloat
-    anti_windup_tracking_s: PositiveFloat
+    kp: Kp
+    ki_per_s: Ki
+    kd_s: Kd
+    derivative_filter_s: TimeConstant
+    anti_windup_tracking_s: TimeConstant
 
 
 class LqrControlSpec(StrictModel):
@@ -60,12 +70,12 @@ class LqrControlSpec(StrictModel):
     ``K = +R⁻¹BᵀS`` (continuous form); the paper prints ``K = -R⁻¹BᵀS`` (sign typo).
     """
 
-    q_integral_per_arcsec2_s2: PositivePerAxis
-    q_centroid_per_arcsec2: NonNegativePerAxis
-    q_rate_s2_per_arcsec2: NonNegativePerAxis
-    r_per_arcsec2: PositivePerAxis
-    anti_windup_tracking_s: PositiveFloat = Field(
-        description="back-calculation time constant of the integral states, s")
+    q_integral_per_arcsec2_s2: QIntegral
+    q_centroid_per_arcsec2: QCentroid
+    q_rate_s2_per_arcsec2: QRate
+    r_per_arcsec2: RWeight
+    anti_windup_tracking_s: ranged(1e-6, 1000.0, "s", "back-calculation time constant of the "
+                                   "integral states")
 
 
 class EstimatorSpec(StrictModel):
@@ -84,23 +94,22 @@ class EstimatorSpec(StrictModel):
 
     gyro_weighting: Literal["exact", "inflate"]
     delay_handling: Literal["pseudo_measurement", "ignore"] = "pseudo_measurement"
-    arw_scale: PositiveFloat = 1.0
-    bias_walk_scale: PositiveFloat = 1.0
-    centroid_noise_scale: PositiveFloat = 1.0
-    initial_centroid_sigma_arcsec: PositiveFloat
-    initial_bias_sigma_arcsec_per_s: PositiveFloat
+    arw_scale: NoiseScale = 1.0
+    bias_walk_scale: NoiseScale = 1.0
+    centroid_noise_scale: NoiseScale = 1.0
+    initial_centroid_sigma_arcsec: ranged(1e-6, 3600.0, "arcsec", "initial centroid std")
+    initial_bias_sigma_arcsec_per_s: ranged(1e-9, 100.0, "arcsec/s", "initial gyro bias std")
 
 
 class ControlSpec(StrictModel):
     """Estimator, controllers and the simulation's time base."""
 
-    base_rate_hz: Annotated[int, Field(ge=1000, le=100_000)] = Field(
-        description="plant / kernel tick rate, Hz (integer; exact ZOH at 1/base_rate_hz)")
-    controller_rate_hz: Annotated[int, Field(ge=1)] = Field(
-        description="controller update rate, Hz; must divide base_rate_hz")
-    settle_s: NonNegativeFloat = Field(
-        description="start-up transient excluded from the metrics; the exposure window is "
-                    "[settle_s, duration)")
+    base_rate_hz: ranged(1000, 100_000, "Hz", "plant / kernel tick rate (integer; exact ZOH "
+                         "at 1/base_rate_hz)", integer=True)
+    controller_rate_hz: ranged(1, 100_000, "Hz", "controller update rate; must divide "
+                               "base_rate_hz", integer=True)
+    settle_s: ranged(0.0, MAX_DURATION_S, "s", "start-up transient excluded from the metrics; "
+                     "the exposure window is [settle_s, duration)", hi_open=True)
     default_controller: Literal["p", "pid", "lqr"] = "lqr"
     default_sensors: Literal["ideal", "fsc", "fsc+gyro"] = "fsc+gyro"
     p: PControlSpec
@@ -116,6 +125,17 @@ class ControlSpec(StrictModel):
             raise ValueError(f"controller_rate_hz ({rate}) must divide base_rate_hz ({base}) "
                              f"exactly, e.g. {base} or {base // 2}")
         return rate
+
+    @field_validator("pid", "lqr")
+    @classmethod
+    def _bleed_stable(cls, law, info: ValidationInfo):
+        rate = info.data.get("controller_rate_hz")
+        if rate is not None and law.anti_windup_tracking_s < 1.0 / rate:
+            raise ValueError(f"anti_windup_tracking_s = {law.anti_windup_tracking_s:g} s is "
+                             f"shorter than one controller period (1/controller_rate_hz = "
+                             f"{1.0 / rate:g} s): the discrete back-calculation would be "
+                             "unstable; use at least one period")
+        return law
 
     @property
     def ticks_per_control(self) -> int:

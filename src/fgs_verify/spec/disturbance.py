@@ -11,21 +11,25 @@ elevation the focal-plane RMS changes the way the projection (domain-notes §7.3
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
 from pydantic import Field, model_validator
 
-from .base import NonNegativeFloat, PositiveFloat, PositivePerAxis, StrictModel
+from .base import StrictModel, per_axis, ranged
 
-ElevationDeg = Annotated[float, Field(gt=0.0, lt=90.0, allow_inf_nan=False)]
+ElevationDeg = ranged(0.0, 90.0, "deg", "telescope elevation", lo_open=True, hi_open=True)
+Weight = ranged(0.0, 1.0e6, "", "relative RMS weight")
+TargetRms = per_axis("TargetRms", ranged(1e-6, 600.0, "arcsec", "focal-plane jitter std "
+                                         "(FGS off)"),
+                     "Per-axis focal-plane jitter std with the FGS off, arcsec.", __name__)
 
 
 class GondolaWeights(StrictModel):
     """Relative RMS weight of one component on each gondola axis (dimensionless, >= 0)."""
 
-    yaw: NonNegativeFloat = 0.0
-    pitch: NonNegativeFloat = 0.0
-    roll: NonNegativeFloat = 0.0
+    yaw: Weight = 0.0
+    pitch: Weight = 0.0
+    roll: Weight = 0.0
 
     def as_tuple(self) -> tuple[float, float, float]:
         """(yaw, pitch, roll)."""
@@ -36,22 +40,22 @@ class JitterLine(StrictModel):
     """A narrowband line: a 2nd-order resonator (band-pass, -3 dB width f/Q) driven by noise."""
 
     name: str = Field(min_length=1)
-    frequency_hz: PositiveFloat
-    quality_factor: Annotated[float, Field(ge=0.5, le=1000.0)]
+    frequency_hz: ranged(1e-3, 100.0, "Hz", "line centre frequency")
+    quality_factor: ranged(0.5, 1000.0, "", "quality factor Q (centre frequency / -3 dB width)")
     weight: GondolaWeights
 
 
 class DriftSpec(StrictModel):
     """Slow drift: white noise through a first-order low-pass (PSD ~ 1/f^2 above corner_hz)."""
 
-    corner_hz: PositiveFloat
+    corner_hz: ranged(1e-4, 10.0, "Hz", "low-pass corner frequency")
     weight: GondolaWeights
 
 
 class BroadbandSpec(StrictModel):
     """Broadband floor: white noise through a 2nd-order Butterworth low-pass at bandwidth_hz."""
 
-    bandwidth_hz: PositiveFloat
+    bandwidth_hz: ranged(1e-3, 100.0, "Hz", "Butterworth bandwidth")
     weight: GondolaWeights
 
 
@@ -60,10 +64,10 @@ class DisturbanceSpec(StrictModel):
 
     default_elevation_deg: ElevationDeg
     calibration_elevation_deg: ElevationDeg | None = Field(
-        default=None, description="elevation at which target_rms_arcsec holds; "
-                                  "None: default_elevation_deg")
-    target_rms_arcsec: PositivePerAxis
-    calibration_window_s: PositiveFloat = 300.0
+        default=None, description="elevation at which target_rms_arcsec holds, deg, within "
+                                  "(0, 90); None: default_elevation_deg")
+    target_rms_arcsec: TargetRms
+    calibration_window_s: ranged(1.0, 3600.0, "s", "window of the target std") = 300.0
     rms_normalisation: Literal["expected", "exact"] = "expected"
     focal_plane_axes: Literal["x_el_y_xel", "x_xel_y_el"] = Field(
         default="x_el_y_xel",

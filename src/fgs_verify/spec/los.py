@@ -6,15 +6,19 @@ from typing import Literal
 
 from pydantic import Field, model_validator
 
-from .base import FiniteFloat, PositiveFloat, StrictModel, Vector3
+from .base import StrictModel, ranged, vector3
+
+MountAngle = ranged(-360.0, 360.0, "deg", "mounting angle")
+#: A point of the FGS layout, m: it fits in a telescope.
+Point = vector3(-100.0, 100.0, "m", "coordinate")
 
 
 class MountAngles(StrictModel):
     """Mounting angles in degrees: normal = Rx(alpha)·Ry(beta)·z; detector axes also Rz(gamma)."""
 
-    alpha: FiniteFloat = 0.0
-    beta: FiniteFloat = 0.0
-    gamma: FiniteFloat = 0.0
+    alpha: MountAngle = 0.0
+    beta: MountAngle = 0.0
+    gamma: MountAngle = 0.0
 
 
 class SurfaceSpec(StrictModel):
@@ -23,15 +27,22 @@ class SurfaceSpec(StrictModel):
     name: str = Field(min_length=1)
     kind: Literal["mirror", "detector"]
     controlled: bool = Field(False, description="true for the FSM: control angles act on it")
-    point_m: Vector3
+    point_m: Point
     mount_deg: MountAngles = MountAngles()
 
 
 class ChiefRay(StrictModel):
     """The incoming chief ray: a point on it (m) and its direction."""
 
-    origin_m: Vector3
-    direction: Vector3
+    origin_m: Point
+    direction: vector3(-1.0e3, 1.0e3, "", "direction component (any length > 0)")
+
+    @model_validator(mode="after")
+    def _direction_not_zero(self) -> ChiefRay:
+        if sum(c * c for c in self.direction) < 1e-12:
+            raise ValueError(f"direction {self.direction} has (almost) zero length; give a "
+                             "vector along the incoming chief ray, e.g. [0, 0, -1]")
+        return self
 
 
 class PlateScale(StrictModel):
@@ -44,8 +55,8 @@ class PlateScale(StrictModel):
     """
 
     reading: Literal["paper_table", "focal_length"]
-    paper_table_arcsec_per_m: PositiveFloat
-    focal_length_m: PositiveFloat
+    paper_table_arcsec_per_m: ranged(100.0, 1.0e8, "arcsec/m", "FSC plate scale")
+    focal_length_m: ranged(1.0e-3, 1.0e3, "m", "FSC effective focal length")
 
 
 class LosSpec(StrictModel):
@@ -54,8 +65,9 @@ class LosSpec(StrictModel):
     chief_ray: ChiefRay
     surfaces: list[SurfaceSpec] = Field(min_length=2)
     plate_scale: PlateScale
-    jacobian_step_rad: PositiveFloat = 1e-7
-    nonlinearity_grid_points: int = Field(21, ge=3, le=401)
+    jacobian_step_rad: ranged(1e-12, 1e-3, "rad", "finite-difference step of the Jacobian") = 1e-7
+    nonlinearity_grid_points: ranged(3, 101, "points", "grid points per axis of the "
+                                     "nonlinearity map", integer=True) = 21
 
     @model_validator(mode="after")
     def _check_order(self) -> LosSpec:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, ValidationInfo, field_validator
 
 from .base import StrictModel
 from .control import ControlSpec
@@ -31,3 +31,14 @@ class ModelSpec(StrictModel):
     sensors: SensorsSpec
     control: ControlSpec
     telescope: TelescopeSpec
+
+    @field_validator("control")
+    @classmethod
+    def _gyro_within_tick_rate(cls, control: ControlSpec, info: ValidationInfo) -> ControlSpec:
+        sensors = info.data.get("sensors")
+        if sensors is not None and sensors.gyro.rate_hz > control.base_rate_hz:
+            raise ValueError(f"sensors.gyro.rate_hz ({sensors.gyro.rate_hz:g} Hz) is above "
+                             f"control.base_rate_hz ({control.base_rate_hz} Hz): the simulator "
+                             "takes at most one gyro sample per tick; raise base_rate_hz or "
+                             "lower the gyro rate")
+        return control

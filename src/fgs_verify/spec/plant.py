@@ -2,25 +2,23 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, model_validator
 
-from .base import FiniteFloat, PositiveFloat, PositivePerAxis, StrictModel
+from .base import FiniteFloat, StrictModel, per_axis, range_text, ranged
 
+#: Natural frequencies an FSM model may have, rad/s (after natural_frequency_scale).
+OMEGA_RANGE_RAD_S = (10.0, 1.0e5)
 
-class DampingRatio(StrictModel):
-    """FSM damping ratio per axis (dimensionless, 0 < zeta < 10)."""
-
-    x: Annotated[float, Field(gt=0.0, lt=10.0)]
-    y: Annotated[float, Field(gt=0.0, lt=10.0)]
-
-
-class CrossCoupling(StrictModel):
-    """Cross-coupling factors A_x, A_y (dimensionless, |A| < 1)."""
-
-    x: Annotated[float, Field(gt=-1.0, lt=1.0)]
-    y: Annotated[float, Field(gt=-1.0, lt=1.0)]
+DampingRatio = per_axis("DampingRatio", ranged(1e-3, 10.0, "", "damping ratio zeta"),
+                        "FSM damping ratio per axis (dimensionless).", __name__)
+CrossCoupling = per_axis("CrossCoupling", ranged(-1.0, 1.0, "", "cross-coupling factor A",
+                                                 lo_open=True, hi_open=True),
+                         "Cross-coupling factors A_x, A_y (dimensionless, |A| < 1).", __name__)
+NaturalFrequency = per_axis("NaturalFrequency",
+                            ranged(*OMEGA_RANGE_RAD_S, "rad/s", "FSM natural frequency omega"),
+                            "FSM natural frequency per axis, rad/s.", __name__)
 
 
 class FrequencyScale(StrictModel):
@@ -31,7 +29,7 @@ class FrequencyScale(StrictModel):
     for a larger mirror). The paper's sentence says both; see models/gigabit.yaml.
     """
 
-    factor: PositiveFloat = 1.0
+    factor: ranged(0.1, 10.0, "", "frequency scale factor") = 1.0
     direction: Literal["multiply", "divide"] = "multiply"
 
 
@@ -39,13 +37,22 @@ class FsmSpec(StrictModel):
     """Fast-steering mirror: second-order tip/tilt axes with cross-coupling."""
 
     damping_ratio: DampingRatio
-    natural_frequency_rad_s: PositivePerAxis
+    natural_frequency_rad_s: NaturalFrequency
     natural_frequency_scale: FrequencyScale = FrequencyScale()
     cross_coupling: CrossCoupling
-    range_mrad: PositiveFloat = Field(description="FSM angular range figure from the paper, mrad")
+    range_mrad: ranged(1e-3, 100.0, "mrad", "FSM angular range figure from the paper")
     range_reading: Literal["plus_minus", "total_throw"] = Field(
         description="plus_minus: commands limited to ±range_mrad (Table 1); total_throw: "
                     "range_mrad is the full throw, so ±range_mrad/2 (the text's '2 mrad throw')")
+
+    @model_validator(mode="after")
+    def _scaled_frequency_in_range(self) -> FsmSpec:
+        lo, hi = OMEGA_RANGE_RAD_S
+        for axis, w in zip("xy", self.effective_natural_frequency_rad_s, strict=True):
+            if not lo <= w <= hi:
+                raise ValueError(f"natural_frequency_rad_s.{axis} after natural_frequency_scale "
+                                 f"is {w:g} rad/s; it must be within {range_text(lo, hi, 'rad/s')}")
+        return self
 
     @property
     def command_limit_mrad(self) -> float:

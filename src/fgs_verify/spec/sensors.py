@@ -6,11 +6,9 @@ convert with ``fgs_verify.units``.
 
 from __future__ import annotations
 
-from typing import Annotated
-
 from pydantic import Field, model_validator
 
-from .base import FiniteFloat, NonNegativeFloat, PositiveFloat, StrictModel
+from .base import StrictModel, per_axis, ranged
 from ..units import (
     arw_deg_per_sqrt_h_to_arcsec_per_sqrt_s,
     deg_per_h_to_arcsec_per_s,
@@ -18,11 +16,14 @@ from ..units import (
 )
 
 
+FrameRate = ranged(1.0, 1000.0, "Hz", "FSC frame rate")
+
+
 class FscCamera(StrictModel):
     """One focal-plane star camera: its name (telemetry column prefix) and centroid noise."""
 
     name: str = Field(min_length=1, pattern=r"^[A-Za-z][A-Za-z0-9_]*$")
-    centroid_noise_arcsec: NonNegativeFloat
+    centroid_noise_arcsec: ranged(0.0, 100.0, "arcsec", "centroid noise std per axis")
 
 
 class FscSpec(StrictModel):
@@ -35,14 +36,15 @@ class FscSpec(StrictModel):
     delivered ``latency_s`` after the exposure ends, and is quantised to ``quantum_px``.
     """
 
-    pixel_scale_arcsec_per_px: PositiveFloat
-    quantum_px: PositiveFloat
-    mean_rate_hz: PositiveFloat
-    min_rate_hz: PositiveFloat
-    max_rate_hz: PositiveFloat
-    period_concentration: Annotated[float, Field(gt=0.0, le=1.0e6)] = 8.0
-    exposure_s: PositiveFloat
-    latency_s: NonNegativeFloat
+    pixel_scale_arcsec_per_px: ranged(1e-3, 100.0, "arcsec/px", "FSC pixel scale")
+    quantum_px: ranged(1e-6, 10.0, "px", "centroid quantisation step")
+    mean_rate_hz: FrameRate
+    min_rate_hz: FrameRate
+    max_rate_hz: FrameRate
+    period_concentration: ranged(0.01, 1.0e6, "", "alpha + beta of the period's Beta "
+                                 "distribution") = 8.0
+    exposure_s: ranged(1e-6, 1.0, "s", "exposure time of one frame")
+    latency_s: ranged(0.0, 1.0, "s", "exposure end to delivery")
     cameras: list[FscCamera] = Field(min_length=1, max_length=8)
 
     @property
@@ -79,11 +81,8 @@ class FscSpec(StrictModel):
         return self
 
 
-class BiasPerAxis(StrictModel):
-    """Initial gyro bias per focal-plane axis, deg/h."""
-
-    x: FiniteFloat
-    y: FiniteFloat
+BiasPerAxis = per_axis("BiasPerAxis", ranged(-3600.0, 3600.0, "deg/h", "initial gyro bias"),
+                       "Initial gyro bias per focal-plane axis, deg/h.", __name__)
 
 
 class GyroSpec(StrictModel):
@@ -93,11 +92,12 @@ class GyroSpec(StrictModel):
     (std bias_instability, correlation time bias_correlation_time_s) + rate random walk.
     """
 
-    rate_hz: PositiveFloat
-    arw_deg_per_sqrt_h: NonNegativeFloat
-    bias_instability_deg_per_h: NonNegativeFloat = 0.0
-    bias_correlation_time_s: PositiveFloat = 300.0
-    rate_random_walk_deg_per_h_per_sqrt_h: NonNegativeFloat = 0.0
+    rate_hz: ranged(1.0, 1.0e4, "Hz", "gyro sample rate")
+    arw_deg_per_sqrt_h: ranged(0.0, 10.0, "deg/sqrt(h)", "angle random walk")
+    bias_instability_deg_per_h: ranged(0.0, 1000.0, "deg/h", "Gauss-Markov bias std") = 0.0
+    bias_correlation_time_s: ranged(1.0, 1.0e6, "s", "bias correlation time") = 300.0
+    rate_random_walk_deg_per_h_per_sqrt_h: ranged(0.0, 100.0, "deg/h/sqrt(h)",
+                                                  "rate random walk") = 0.0
     initial_bias_deg_per_h: BiasPerAxis = BiasPerAxis(x=0.0, y=0.0)
 
     @property

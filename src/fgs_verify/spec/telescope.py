@@ -20,16 +20,18 @@ from typing import Annotated, ClassVar, Literal
 
 from pydantic import AfterValidator, Field, ValidationInfo, field_validator, model_validator
 
-from .base import FiniteFloat, NonNegativeFloat, PositiveFloat, StrictModel
+from .base import FiniteFloat, StrictModel, ranged
 
-Fraction = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
-Band = Annotated[list[PositiveFloat], Field(min_length=2, max_length=2)]
-
-
-def _check_elevations(band: list[float]) -> list[float]:
-    if band[1] > 90.0:
-        raise ValueError(f"elevations lie within 0-90 deg, got {band[0]:g}-{band[1]:g}")
-    return band
+Fraction = ranged(0.0, 1.0, "", "fraction")
+#: Wavelengths the optical model is used at, nm (far UV to mid IR).
+Wavelength = ranged(10.0, 1.0e5, "nm", "wavelength")
+Band = Annotated[list[Wavelength], Field(min_length=2, max_length=2)]
+ElevationBand = Annotated[list[ranged(0.0, 90.0, "deg", "elevation")],
+                          Field(min_length=2, max_length=2)]
+Aperture = ranged(0.01, 10.0, "m", "aperture diameter")
+#: The paraxial field-of-view formula (optics/fov.py) holds for small fields only.
+MAX_DETECTOR_FIELD_DEG = 5.0
+MAX_FOV_DEG2 = 100.0
 
 
 def _check_band(band: list[float]) -> list[float]:
@@ -41,7 +43,7 @@ def _check_band(band: list[float]) -> list[float]:
 class _Table(StrictModel):
     """A curve tabulated at strictly increasing wavelengths (nm), values in [0, 1]."""
 
-    wavelength_nm: Annotated[list[PositiveFloat], Field(min_length=2)]
+    wavelength_nm: Annotated[list[Wavelength], Field(min_length=2)]
     source: str = Field(default="", description="where the numbers come from")
 
     _value_field: ClassVar[str] = "values"
@@ -125,7 +127,7 @@ class CentralObscuration(StrictModel):
     saying which.
     """
 
-    value: Annotated[float, Field(ge=0.0, lt=1.0, allow_inf_nan=False)]
+    value: ranged(0.0, 1.0, "", "obscuration (linear ratio or area fraction)", hi_open=True)
     reading: Literal["linear", "area"] = "linear"
 
     @property
@@ -142,23 +144,23 @@ class GravitySag(StrictModel):
     elevation. 0 by default (Phase-A assumption: no structural model exists yet).
     """
 
-    wfe_rms_nm_per_unit_cos: NonNegativeFloat = 0.0
-    reference_elevation_deg: Annotated[float, Field(ge=0.0, le=90.0)] = 40.0
+    wfe_rms_nm_per_unit_cos: ranged(0.0, 1.0e4, "nm", "sag WFE per unit change of cos E") = 0.0
+    reference_elevation_deg: ranged(0.0, 90.0, "deg", "alignment elevation") = 40.0
 
 
 class PixelFormat(StrictModel):
     """Detector format in pixels."""
 
-    x: Annotated[int, Field(gt=0)]
-    y: Annotated[int, Field(gt=0)]
+    x: ranged(1, 1_000_000, "px", "detector format", integer=True)
+    y: ranged(1, 1_000_000, "px", "detector format", integer=True)
 
 
 class ScienceCamera(StrictModel):
     """Science focal plane: ``detector_count`` identical sensors of ``format_px`` pixels."""
 
-    pixel_pitch_um: PositiveFloat
+    pixel_pitch_um: ranged(0.1, 100.0, "um", "pixel pitch")
     format_px: PixelFormat
-    detector_count: Annotated[int, Field(gt=0)] = 1
+    detector_count: ranged(1, 1000, "detectors", "number of identical sensors", integer=True) = 1
 
 
 class Mirror(StrictModel):
@@ -183,7 +185,7 @@ class FwhmBenchmark(StrictModel):
     """One GB-OTA-050 row: PSF FWHM shall be <= ``fwhm_max_arcsec`` over ``band_nm``."""
 
     band_nm: Annotated[Band, AfterValidator(_check_band)]
-    fwhm_max_arcsec: PositiveFloat
+    fwhm_max_arcsec: ranged(0.0, 3600.0, "arcsec", "largest FWHM", lo_open=True)
 
 
 def _benchmarks_in_design_band(benches: list[FwhmBenchmark], info: ValidationInfo
@@ -210,7 +212,7 @@ class PsfSettings(StrictModel):
     end-to-end optical throughput (mirrors x filter, no detector QE).
     """
 
-    wavelength_samples: Annotated[int, Field(ge=2, le=64)] = 9
+    wavelength_samples: ranged(2, 64, "wavelengths", "samples per band", integer=True) = 9
     spectral_weighting: Literal["flat_photon", "throughput"] = "flat_photon"
 
 
@@ -225,18 +227,17 @@ class Assumption(StrictModel):
 class TelescopeSpec(StrictModel):
     """Optical design of the telescope for the GB-OTA checks (see module docstring)."""
 
-    aperture_diameter_m: PositiveFloat
-    aperture_alternatives_m: list[PositiveFloat] = Field(
-        default_factory=list, description="other quoted apertures (GigaBIT: 1.30 m)")
+    aperture_diameter_m: Aperture
+    aperture_alternatives_m: list[Aperture] = Field(
+        default_factory=list, description="other quoted apertures (GigaBIT: 1.30 m), m")
     central_obscuration: CentralObscuration
-    static_wfe_rms_nm: NonNegativeFloat = Field(
-        description="static WFE budget over the FOV, nm RMS (worst field point)")
-    wfe_correlation_length_m: PositiveFloat = Field(
-        description="Gaussian correlation length of the WFE phase screen in the pupil, m")
+    static_wfe_rms_nm: ranged(0.0, 1000.0, "nm", "static WFE budget over the FOV, RMS (worst "
+                              "field point)")
+    wfe_correlation_length_m: ranged(1e-4, 100.0, "m", "Gaussian correlation length of the "
+                                     "WFE phase screen in the pupil")
     gravity_sag: GravitySag = GravitySag()
-    elevation_range_deg: Annotated[Band, AfterValidator(_check_band),
-                                   AfterValidator(_check_elevations)]
-    focal_length_m: PositiveFloat
+    elevation_range_deg: Annotated[ElevationBand, AfterValidator(_check_band)]
+    focal_length_m: ranged(0.01, 1000.0, "m", "science focal length")
     science_camera: ScienceCamera
     design_band_nm: Annotated[Band, AfterValidator(_check_band)] = Field(
         description="wavelength range every table must cover, nm")
@@ -248,8 +249,24 @@ class TelescopeSpec(StrictModel):
     fwhm_benchmarks: Annotated[list[FwhmBenchmark],
                                AfterValidator(_benchmarks_in_design_band)] = Field(
         default_factory=list)
-    strehl_min: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.85
+    strehl_min: ranged(0.0, 1.0, "", "GB-OTA-060 Strehl limit", lo_open=True,
+                       hi_open=True) = 0.85
     assumptions: list[Assumption] = Field(default_factory=list)
+
+    @model_validator(mode="after")
+    def _small_field(self) -> TelescopeSpec:
+        cam = self.science_camera
+        p_over_f = cam.pixel_pitch_um * 1e-6 / self.focal_length_m
+        side_deg = [n * p_over_f * 180.0 / math.pi for n in (cam.format_px.x, cam.format_px.y)]
+        fov = cam.detector_count * side_deg[0] * side_deg[1]
+        if max(side_deg) > MAX_DETECTOR_FIELD_DEG or fov > MAX_FOV_DEG2:
+            raise ValueError(
+                f"science_camera and focal_length_m give a detector of {side_deg[0]:.3g} x "
+                f"{side_deg[1]:.3g} deg and a field of {fov:.3g} deg^2; the paraxial "
+                f"field-of-view model holds up to {MAX_DETECTOR_FIELD_DEG:g} deg per detector "
+                f"side and {MAX_FOV_DEG2:g} deg^2 in all (check format_px, pixel_pitch_um, "
+                "focal_length_m, detector_count)")
+        return self
 
     @property
     def obscuration_ratio(self) -> float:

@@ -1,0 +1,300 @@
+"""Each distinct figure drawn once, rasterised for its use, and optionally cached by content.
+
+The view asks for figures through a :class:`FigureBook`: ``book.add(kind, payload)``
+returns the figure's key (None when there is nothing to draw). Equal ``(kind, payload)``
+give one key, so a figure shown under three requirements is drawn once and embedded once.
+:func:`render_figures` then draws (or loads from a cache folder) every figure of the book.
+
+One Agg rendering per figure, at :data:`DPI` and the figure's design size, cropped to its
+painted area plus :data:`PAD_IN` (what ``bbox_inches="tight"`` gives, without drawing the
+figure twice), serves both uses:
+
+* ``print``: an RGB PNG (no alpha channel: WeasyPrint would split one off and encode both),
+  printed at the design size, i.e. at 150 dpi;
+* ``screen``: the same pixels on a palette of :data:`SCREEN_COLOURS` colours, 3-4x smaller,
+  shown at the design size in CSS pixels (96 per inch), i.e. 1.56 image pixels per CSS
+  pixel, so the figure stays sharp on high-density screens.
+
+Cache: the key is the sha256 of the kind, the payload (canonical JSON), the style version of
+:mod:`.plots`, the matplotlib and Pillow versions and the raster settings; one file per key
+and use, ``<key>.print.png`` / ``<key>.screen.png``, written atomically. A file that is not a
+complete PNG is ignored (the figure is drawn again and the file replaced); a cache folder
+that cannot be written only costs speed, never the report.
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import io
+import json
+import os
+import struct
+import tempfile
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from . import plots
+
+#: Raster resolution, dots per inch of the design size (the print resolution).
+DPI = 150
+#: White margin kept around the painted area, inches.
+PAD_IN = 0.06
+#: Palette size of the screen rasters.
+SCREEN_COLOURS = 64
+#: CSS pixels per inch (the CSS reference pixel).
+CSS_PX_PER_IN = 96
+MEDIA = ("screen", "print")
+
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+_PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"
+
+
+@dataclass(frozen=True)
+class FigureRequest:
+    """A figure the report shows: its content key, kind and the payload it is drawn from."""
+
+    key: str
+    kind: str
+    payload: dict
+
+
+@dataclass(frozen=True)
+class RenderedFigure:
+    """The rasters of one figure (``None`` for a use that was not asked for)."""
+
+    key: str
+    width_px: int
+    height_px: int
+    print_png: bytes | None = None
+    screen_png: bytes | None = None
+
+    @property
+    def anchor(self) -> str:
+        """The HTML id of the figure's one embedded copy."""
+        return "fig-" + self.key[:16]
+
+    @property
+    def width_in(self) -> float:
+        return round(self.width_px / DPI, 3)
+
+    @property
+    def css_width(self) -> float:
+        return round(self.width_px * CSS_PX_PER_IN / DPI, 1)
+
+    @property
+    def css_height(self) -> float:
+        return round(self.height_px * CSS_PX_PER_IN / DPI, 1)
+
+    def uri(self, medium: str) -> str:
+        """``data:`` URI of the raster for ``medium`` ("screen" or "print")."""
+        data = self.screen_png if medium == "screen" else self.print_png
+        if data is None:
+            raise ValueError(f"figure {self.key[:12]} was not rendered for {medium}")
+        return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+
+
+class FigureBook:
+    """The distinct figures a report asks for, in order of first use."""
+
+    def __init__(self) -> None:
+        self._requests: dict[str, FigureRequest] = {}
+
+    def add(self, kind: str, payload: dict | None) -> str | None:
+        """Key of the figure ``kind`` drawn from ``payload`` (None: nothing to draw)."""
+        if payload is None:
+            return None
+        if kind not in plots.KINDS:
+            raise KeyError(f"unknown figure kind {kind!r}; known: {sorted(plots.KINDS)}")
+        key = figure_key(kind, payload)
+        self._requests.setdefault(key, FigureRequest(key, kind, payload))
+        return key
+
+    @property
+    def requests(self) -> list[FigureRequest]:
+        return list(self._requests.values())
+
+
+def _jsonable(value):
+    if hasattr(value, "item"):   # numpy scalars
+        return value.item()
+    if hasattr(value, "tolist"):  # numpy arrays
+        return value.tolist()
+    raise TypeError(f"figure payloads hold JSON values only, got {type(value).__name__}")
+
+
+@lru_cache(maxsize=1)
+def _library_versions() -> str:
+    from importlib.metadata import version
+
+    return f"matplotlib {version('matplotlib')}; pillow {version('pillow')}"
+
+
+def figure_key(kind: str, payload: dict) -> str:
+    """sha256 (hex) identifying the picture of ``kind`` drawn from ``payload``."""
+    doc = {"kind": kind, "payload": payload, "style": plots.STYLE_VERSION,
+           "libraries": _library_versions(), "dpi": DPI, "pad_in": PAD_IN,
+           "screen_colours": SCREEN_COLOURS}
+    text = json.dumps(doc, sort_keys=True, separators=(",", ":"), default=_jsonable)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def png_size(data: bytes) -> tuple[int, int]:
+    """(width, height) in pixels from a PNG's header."""
+    return struct.unpack(">II", data[16:24])
+
+
+def _complete_png(data: bytes) -> bool:
+    return data.startswith(_PNG_SIGNATURE) and data.endswith(_PNG_END) and len(data) > 57
+
+
+# --- drawing and rasterising --------------------------------------------------------------
+
+def rasterise(fig):
+    """RGB pixels ``(H, W, 3)`` uint8 of ``fig`` at :data:`DPI`, cropped to what is painted
+    plus :data:`PAD_IN` (figures have a white background)."""
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig.set_dpi(DPI)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    rgba = np.asarray(canvas.buffer_rgba())
+    painted = rgba.view(np.uint32)[:, :, 0] != np.uint32(0xFFFFFFFF)
+    rows = np.flatnonzero(painted.any(axis=1))
+    cols = np.flatnonzero(painted.any(axis=0))
+    h, w = painted.shape
+    if rows.size == 0:
+        return np.ascontiguousarray(rgba[:, :, :3])
+    if rows[0] == 0 or cols[0] == 0 or rows[-1] == h - 1 or cols[-1] == w - 1:
+        return _tight_raster(fig)   # something reaches the edge: let matplotlib lay out
+    pad = round(PAD_IN * DPI)
+    return np.ascontiguousarray(rgba[max(0, rows[0] - pad):rows[-1] + 1 + pad,
+                                     max(0, cols[0] - pad):cols[-1] + 1 + pad, :3])
+
+
+def _tight_raster(fig):
+    """The slow path: matplotlib's tight bounding box (it may grow past the canvas)."""
+    import numpy as np
+    from PIL import Image
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight", pad_inches=PAD_IN)
+    return np.asarray(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
+
+
+def encode(rgb, medium: str) -> bytes:
+    """PNG bytes of the pixels ``rgb`` for ``medium``."""
+    from PIL import Image
+
+    image = Image.fromarray(rgb, "RGB")
+    buf = io.BytesIO()
+    if medium == "print":
+        image.save(buf, format="PNG", compress_level=1)   # WeasyPrint re-encodes it
+    else:
+        image.quantize(SCREEN_COLOURS, method=Image.Quantize.FASTOCTREE,
+                       dither=Image.Dither.NONE).save(buf, format="PNG", compress_level=9)
+    return buf.getvalue()
+
+
+def preload() -> None:
+    """Import matplotlib, its Agg canvas and Pillow and load the report's font (~0.5 s), so
+    that a caller can do it on a background thread while it waits for something else (e.g.
+    the Monte Carlo workers): ``threading.Thread(target=preload, daemon=True).start()``."""
+    import matplotlib
+    import PIL.Image  # noqa: F401
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    with matplotlib.rc_context(plots.STYLE):
+        fig = Figure(figsize=(1.0, 1.0))
+        fig.text(0.5, 0.5, "0")
+        FigureCanvasAgg(fig).draw()
+
+
+def draw(request: FigureRequest):
+    """The matplotlib figure of ``request`` (call inside ``matplotlib.rc_context(STYLE)``)."""
+    return plots.KINDS[request.kind](request.payload)
+
+
+# --- the cache -----------------------------------------------------------------------------
+
+def _cache_path(cache_dir: Path, key: str, medium: str) -> Path:
+    return cache_dir / f"{key}.{medium}.png"
+
+
+def _load(cache_dir: Path | None, key: str, medium: str) -> bytes | None:
+    if cache_dir is None:
+        return None
+    try:
+        data = _cache_path(cache_dir, key, medium).read_bytes()
+    except OSError:
+        return None
+    return data if _complete_png(data) else None
+
+
+def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
+    if cache_dir is None:
+        return
+    try:
+        cache_dir.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{key[:12]}-", dir=cache_dir)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
+            os.replace(tmp, _cache_path(cache_dir, key, medium))
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+    except OSError:
+        pass   # a cache that cannot be written costs speed only
+
+
+def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MEDIA,
+                   cache_dir: str | Path | None = None) -> dict[str, RenderedFigure]:
+    """``{key: RenderedFigure}`` with the rasters for ``media`` of every request.
+
+    ``cache_dir``: a folder of rendered figures (None: no cache); figures found there are not
+    drawn, figures drawn are stored there.
+    """
+    for m in media:
+        if m not in MEDIA:
+            raise ValueError(f"unknown medium {m!r}; expected one of {MEDIA}")
+    folder = Path(cache_dir) if cache_dir is not None else None
+    out: dict[str, RenderedFigure] = {}
+    missing: dict[str, FigureRequest] = {}
+    for req in requests:
+        if req.key in out or req.key in missing:
+            continue
+        found = {m: _load(folder, req.key, m) for m in media}
+        if media and all(found.values()):
+            w, h = png_size(next(iter(found.values())))
+            out[req.key] = RenderedFigure(req.key, w, h, found.get("print"),
+                                          found.get("screen"))
+        else:
+            missing[req.key] = req
+    if missing:
+        out.update(_draw_missing(list(missing.values()), media, folder))
+    return out
+
+
+def _draw_missing(requests: list[FigureRequest], media: Sequence[str],
+                  folder: Path | None) -> dict[str, RenderedFigure]:
+    """Draw and rasterise in this thread while a worker thread encodes the previous figure
+    (Pillow's quantiser and zlib release the GIL; matplotlib's drawing does not)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import matplotlib
+
+    def finish(req: FigureRequest, rgb) -> RenderedFigure:
+        data = {m: encode(rgb, m) for m in media}
+        for m, d in data.items():
+            _store(folder, req.key, m, d)
+        return RenderedFigure(req.key, rgb.shape[1], rgb.shape[0], data.get("print"),
+                              data.get("screen"))
+
+    with ThreadPoolExecutor(max_workers=1) as pool, matplotlib.rc_context(plots.STYLE):
+        pending = [(req.key, pool.submit(finish, req, rasterise(draw(req)))) for req in requests]
+        return {key: fut.result() for key, fut in pending}

@@ -1,0 +1,318 @@
+"""Report figures: each distinct figure drawn and embedded once, rasters sized for their use,
+a content-addressed figure cache, a small self-contained HTML and a PDF with one image per
+figure."""
+
+from __future__ import annotations
+
+import io
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from fgs_verify.report import figures, plots, render_all
+from fgs_verify.report.html import render_documents
+from fgs_verify.report.view import build_view
+from fgs_verify.verify import load_project, run_verification
+
+from verify_builders import (FakeResult, FakeSignal, FakeSimulator, copy_shipped_project,
+                             empty_project, requirement, sim_case, write)
+
+EMBEDDED = re.compile(r'<image id="([^"]+)" href="data:image/png;base64,')
+USE = re.compile(r'<use href="#([^"]+)"')
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    """VC-FGS-010-01 verifies both requirements (its figures are shown twice); the two cases
+    run different scenarios (two time-series figures)."""
+    root = empty_project(tmp_path_factory.mktemp("figs"))
+    write(root / "requirements" / "GB-FGS-010.yaml", requirement("GB-FGS-010"))
+    write(root / "requirements" / "GB-FGS-020.yaml",
+          requirement("GB-FGS-020", threshold="40 mas"))
+    write(root / "verification" / "VC-FGS-010-01.yaml",
+          sim_case("VC-FGS-010-01", "[GB-FGS-010, GB-FGS-020]", runs=3))
+    write(root / "verification" / "VC-FGS-020-01.yaml",
+          sim_case("VC-FGS-020-01", "[GB-FGS-020]", sensors="ideal", runs=2))
+    sim = FakeSimulator(std_mas=lambda kw, s: 12.0 + s if kw["sensors"] == "ideal" else 45.0 + s)
+    return run_verification(load_project(root), simulator=sim)
+
+
+def _expected(res: dict) -> tuple[int, int]:
+    """(distinct figures, places showing a figure), counted from the results document."""
+    cases = {c["id"]: c for c in res["cases"]}
+    scen = {s["id"]: s for s in res["scenarios"]}
+
+    def shown(c):
+        runs = [r for r in c["runs"] if r["value"] is not None]
+        out = [("runs", c["id"])] if len(runs) >= 2 else []
+        if len({r["elevation_deg"] for r in runs if r["elevation_deg"] is not None}) >= 2:
+            out.append(("elevation", c["id"]))
+        if (c.get("evidence") or {}).get("x"):
+            out.append(("curve", c["id"]))
+        sid = (c["scenario_ids"] or [None])[0]
+        if sid and (scen[sid].get("evidence") or {}).get("signals"):
+            out.append(("series", sid))
+        return out
+
+    margins = [("margins", "")] if any(c["margin_pct"] is not None for c in cases.values()) \
+        else []
+    places = margins + [f for r in res["requirements"] for cid in r["cases"]
+                        for f in shown(cases[cid])]
+    return len(set(places)), len(places)
+
+
+def test_a_figure_shown_twice_is_drawn_and_embedded_once(results, monkeypatch):
+    distinct, places = _expected(results)
+    assert places > distinct      # the fixture does repeat figures
+    drawn = []
+    real_draw = figures.draw
+    monkeypatch.setattr(figures, "draw", lambda req: drawn.append(req.key) or real_draw(req))
+    html = render_all(results, ["html", "pdf"])["report.html"].decode()
+    assert len(drawn) == len(set(drawn)) == distinct     # html and pdf share the drawings
+    embedded = EMBEDDED.findall(html)
+    assert len(embedded) == len(set(embedded)) == distinct
+    assert html.count("data:image/png;base64,") == distinct
+    uses = USE.findall(html)
+    assert len(uses) == places - distinct and set(uses) <= set(embedded)
+    for ref in uses:   # a later place draws an element embedded at an earlier place
+        assert html.index(f'<image id="{ref}"') < html.index(f'<use href="#{ref}"')
+    # The case verifying both requirements shows the same figures under each of them.
+    blocks = re.findall(r'<div class="case c-\w+" id="GB-FGS-0[12]0--VC-FGS-010-01">(.*?)</div>',
+                        html, flags=re.S)
+    assert len(blocks) == 2
+    first, second = (re.findall(r'(?:<image id="|<use href="#)([^"]+)"', b) for b in blocks)
+    assert first == second != [] and EMBEDDED.findall(blocks[0]) == first
+    assert USE.findall(blocks[1]) == first
+
+
+def test_print_document_shows_every_place_with_one_raster_per_figure(results):
+    distinct, places = _expected(results)
+    doc = render_documents(build_view(results), ["print"])["print"]
+    uris = re.findall(r'<img src="(data:image/png;base64,[^"]+)"', doc)
+    assert len(uris) == places and len(set(uris)) == distinct
+    assert "<use" not in doc and "<image" not in doc
+
+
+def test_pdf_holds_one_opaque_image_per_distinct_figure(results):
+    distinct, _ = _expected(results)
+    pdf = render_all(results, ["pdf"])["report.pdf"]
+    assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF")
+    # Image XObjects are streams, never inside compressed object streams: countable.
+    assert len(re.findall(rb"/Subtype\s*/Image", pdf)) == distinct
+    assert b"/SMask" not in pdf       # RGB rasters: no alpha channel to split off
+
+
+def _decode(data: bytes) -> Image.Image:
+    im = Image.open(io.BytesIO(data))
+    im.load()
+    return im
+
+
+def test_rasters_are_sized_for_their_use(results):
+    view = build_view(results)
+    rendered = figures.render_figures(view.figures)
+    for req in view.figures:
+        r = rendered[req.key]
+        prn, scr = _decode(r.print_png), _decode(r.screen_png)
+        assert prn.mode == "RGB" and prn.size == scr.size == (r.width_px, r.height_px)
+        assert scr.mode == "P" and len(scr.getcolors(256)) <= figures.SCREEN_COLOURS
+        assert len(r.screen_png) < len(r.print_png)
+        # Printed at the design size: at most the figure's width in inches at 150 dpi.
+        design_w_in = plots.KINDS[req.kind](req.payload).get_size_inches()[0]
+        assert r.width_in <= design_w_in + 1e-9 and r.css_width == pytest.approx(
+            r.width_px * 96 / figures.DPI, abs=0.05)
+        # The palette keeps the picture: small error against the full-colour raster.
+        a = np.asarray(prn, dtype=float)
+        b = np.asarray(scr.convert("RGB"), dtype=float)
+        err = np.abs(a - b)
+        assert err.mean() < 2.0 and np.quantile(err, 0.999) < 40
+
+
+def test_crop_leaves_a_white_margin_and_cuts_nothing(results):
+    import matplotlib
+
+    view = build_view(results)
+    with matplotlib.rc_context(plots.STYLE):
+        for req in view.figures:
+            fig = figures.draw(req)
+            rgb = figures.rasterise(fig)
+            w_in, h_in = fig.get_size_inches()
+            assert rgb.shape[1] < w_in * figures.DPI and rgb.shape[0] <= h_in * figures.DPI
+            ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
+            assert (ring == 255).all()
+            pad = round(figures.PAD_IN * figures.DPI)
+            inner = rgb[pad + 1:-pad - 1, pad + 1:-pad - 1]
+            assert (inner != 255).any(axis=2).any(axis=0)[[0, -1]].any()  # paint at the pad
+
+
+def test_a_figure_wider_than_its_canvas_is_laid_out_tight():
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    with matplotlib.rc_context(plots.STYLE):
+        fig = Figure(figsize=(2.0, 1.5))
+        ax = fig.subplots()
+        ax.plot([0, 1], [0, 1])
+        ax.set_title("a title far longer than the two inches of this figure's canvas")
+        rgb = figures.rasterise(fig)
+    assert rgb.shape[1] > 2.0 * figures.DPI          # grew to show the whole title
+    ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
+    assert (ring == 255).all()
+
+
+# --- the figure cache ----------------------------------------------------------------------
+
+def _book(results) -> figures.FigureBook:
+    book = figures.FigureBook()
+    for c in results["cases"]:
+        book.add("runs", plots.runs_payload(c))
+    return book
+
+
+def test_figure_cache_returns_identical_bytes_without_drawing(results, tmp_path, monkeypatch):
+    book = _book(results)
+    first = figures.render_figures(book.requests, cache_dir=tmp_path / "cache")
+    names = sorted(p.name for p in (tmp_path / "cache").iterdir())
+    assert names == sorted(f"{k}.{m}.png" for k in first for m in ("print", "screen"))
+    fresh = render_documents(build_view(results))
+    assert render_documents(build_view(results), figure_cache_dir=tmp_path / "whole") == fresh
+
+    def no_drawing(req):
+        raise AssertionError("a cached figure was drawn again")
+
+    monkeypatch.setattr(figures, "draw", no_drawing)
+    assert figures.render_figures(book.requests, cache_dir=tmp_path / "cache") == first
+    assert render_documents(build_view(results), figure_cache_dir=tmp_path / "whole") == fresh
+
+
+def test_figure_key_follows_the_content(results, monkeypatch):
+    case = next(c for c in results["cases"] if len(c["runs"]) >= 2)
+    payload = plots.runs_payload(case)
+    key = figures.figure_key("runs", payload)
+    shuffled = dict(reversed(list(payload.items())))
+    assert figures.figure_key("runs", shuffled) == key          # canonical: order-free
+    changed = {**payload, "runs": [list(r) for r in payload["runs"]]}
+    changed["runs"][1][2] = float(np.nextafter(changed["runs"][1][2], np.inf))   # 1 ulp
+    assert figures.figure_key("runs", changed) != key
+    assert figures.figure_key("elevation", payload) != key
+    monkeypatch.setattr(plots, "STYLE_VERSION", plots.STYLE_VERSION + 1)
+    assert figures.figure_key("runs", payload) != key
+
+
+def test_a_damaged_cache_file_is_drawn_again(results, tmp_path):
+    book = _book(results)
+    cache = tmp_path / "cache"
+    good = figures.render_figures(book.requests, ["print"], cache)
+    key = book.requests[0].key
+    path = cache / f"{key}.print.png"
+    path.write_bytes(path.read_bytes()[:100])          # a write cut short
+    again = figures.render_figures(book.requests, ["print"], cache)
+    assert again[key].print_png == good[key].print_png == path.read_bytes()
+
+
+def test_a_cache_folder_that_cannot_be_written_costs_speed_only(results, tmp_path):
+    blocked = tmp_path / "not-a-folder"
+    blocked.write_text("a file where the cache folder should be")
+    out = figures.render_figures(_book(results).requests, cache_dir=blocked)
+    assert out and all(r.print_png and r.screen_png for r in out.values())
+
+
+def test_unknown_figure_kind_is_named():
+    with pytest.raises(KeyError, match="unknown figure kind 'pie'"):
+        figures.FigureBook().add("pie", {"x": 1})
+
+
+# --- long series ---------------------------------------------------------------------------
+
+def test_a_300k_sample_series_is_drawn_as_its_envelope():
+    rng = np.random.default_rng(0)
+    n = 300_000
+    y = rng.normal(size=n)
+    y[200_001] = 25.0
+    payload = {"id": "S01", "label": "long", "seed": 1, "settle_s": 0.0,
+               "signals": [{"name": "residual_x", "panel": "residual [mas]",
+                            "t_s": (np.arange(n) * 1e-3).tolist(), "values": y.tolist()}]}
+    import matplotlib
+
+    with matplotlib.rc_context(plots.STYLE):
+        fig = plots.draw_series(payload)
+    (line,) = fig.axes[0].lines[:1]
+    assert len(line.get_ydata()) <= plots.MAX_LINE_POINTS
+    assert max(line.get_ydata()) == 25.0 and min(line.get_ydata()) == y.min()
+    assert fig.axes[0].get_ylim()[1] > 25.0       # the spike is inside the axes
+
+
+def test_matplotlib_is_imported_lazily_and_pyplot_never():
+    code = ("import sys, json\n"
+            "from fgs_verify.report import view, html, figures, plots\n"
+            "assert 'matplotlib' not in sys.modules, 'imported with the report modules'\n"
+            "book = figures.FigureBook()\n"
+            "book.add('curve', {'id': 'C', 'metric': 'm', 'unit': '-', 'statistic': 'value',\n"
+            "    'value': 1.0, 'threshold': 0.5, 'operator': '>', 'x': [1, 2], 'y': [1, 2],\n"
+            "    'y_ref': None, 'ref_label': 'r', 'x_label': 'x', 'title': 't'})\n"
+            "figures.render_figures(book.requests)\n"
+            "figures.preload()\n"
+            "assert 'matplotlib' in sys.modules and 'matplotlib.pyplot' not in sys.modules\n")
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+# --- a project like the shipped one --------------------------------------------------------
+
+class NoisySimulator(FakeSimulator):
+    """The fake simulator with the evidence signals of a real run: residual, input and
+    command, two axes, 1 kHz white noise (the least compressible picture)."""
+
+    def __call__(self, model, *, seeds, jobs, store_signals=False, **kw):
+        out = super().__call__(model, seeds=seeds, jobs=jobs, store_signals=False, **kw)
+        if not store_signals:
+            return out
+        n = int(kw["duration_s"] * 1000)
+        rng = np.random.default_rng(seeds[0])
+        sig = {name: FakeSignal(rng.normal(0.0, scale, (n, 2)), unit)
+               for name, scale, unit in (("residual_arcsec", 0.04, "arcsec"),
+                                         ("input_arcsec", 0.4, "arcsec"),
+                                         ("command_mrad", 0.05, "mrad"))}
+        return [FakeResult(out[0].metrics, np.arange(n) / 1000.0, sig), *out[1:]]
+
+
+@pytest.fixture(scope="module")
+def shipped_like(tmp_path_factory):
+    root = copy_shipped_project(Path(tmp_path_factory.mktemp("shipped")))
+    res = run_verification(load_project(root),
+                           simulator=NoisySimulator(std_mas=lambda kw, s: 20.0 + s % 7))
+    return res, render_all(res, ["html"])["report.html"].decode()
+
+
+def test_html_of_a_shipped_like_project_is_small_and_self_contained(shipped_like):
+    res, html = shipped_like
+    assert len(html.encode()) < 1.5e6
+    assert "<script" not in html and "<link" not in html
+    assert not re.search(r'(src|href)="(?!#|data:image/png;base64,)', html)
+    distinct, places = _expected(res)
+    assert len(EMBEDDED.findall(html)) == html.count("data:image/png;base64,") == distinct
+    assert len(USE.findall(html)) == places - distinct
+
+
+def test_every_requirement_still_shows_verdict_value_threshold_margin_assumptions(shipped_like):
+    res, html = shipped_like
+    cases = {c["id"]: c for c in res["cases"]}
+    for r in res["requirements"]:
+        section = html.split(f'<section class="req" id="{r["id"]}">')[1].split("</section>")[0]
+        for cid in r["cases"]:
+            c = cases[cid]
+            block = section.split(f'id="{r["id"]}--{cid}">')[1].split("</div>")[0]
+            assert f"badge v-{c['verdict']}" in block and "<b>Measured:</b>" in block
+            assert "Assumptions the verdict rests on" in block
+            for a in c["assumptions"]:
+                assert a.replace("'", "&#39;").replace('"', "&#34;") in block
+            for ch in c["checks"]:
+                assert f"{ch['requirement']}#{ch['criterion']}" in block and "margin" in block
+            runs = [x for x in c["runs"] if x["value"] is not None]
+            if len(runs) >= 2 or (c.get("evidence") or {}).get("x"):
+                assert re.search(r'<image id="|<use href="#', block), \
+                    f"{cid} under {r['id']} lost its evidence figure"
