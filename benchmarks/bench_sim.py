@@ -4,16 +4,25 @@
 Measures (medians over repeats, after warm-up, on this machine):
 
 1. one 310 s ``fsc+gyro`` LQR run at 1 kHz: the kernel alone (metrics only, and with the
-   per-tick signals stored) and the whole run (input generation + kernel + metrics);
-2. a 100-seed Monte Carlo of that run, input generation included (``simulate_batch``);
-3. ``fgs-verify simulate --duration 300`` as a whole process (warm numba / LQR caches);
-4. the peers (``reference_sim.py``: python-control ``input_output_response``, a per-step
+   per-tick signals stored) and the whole run (input generation + kernel + metrics), for
+   GigaBIT and SuperBIT; the target is one run <= 15 ms, i.e. <= 2x the kernel;
+2. a 100-seed Monte Carlo of that run, input generation included (``simulate_batch``,
+   ``--jobs``), for SuperBIT (target <= 1.0 s) and GigaBIT (<= 1.2 s), and the same count of
+   seeds of the numba peer (its inputs + its kernel, one process), as a ratio;
+3. peak memory of a metrics-only Monte Carlo of 100 and of 1000 seeds (``--memory``; each in
+   a fresh process, ``resource.getrusage`` of the process and of its workers): a streaming
+   batch peaks within 10 % whatever the count;
+4. the cold compile of each kernel variant (``--cold``; fresh processes with an empty
+   ``NUMBA_CACHE_DIR``): the inputs, the LQR (LQI) variant with the shared sensor code, the
+   P / PID variant, the general loop;
+5. ``fgs-verify simulate --duration 300`` as a whole process (warm numba / LQR caches);
+6. the peers (``reference_sim.py``: python-control ``input_output_response``, a per-step
    numpy loop, a numba kernel), imported from their folder or run as subprocesses, never
    copied. python-control is run on a shorter span and scaled linearly (it is ~50 s for
    300 s); the table says so.
 
 Usage: ``python benchmarks/bench_sim.py [--repeats 7] [--mc-seeds 100] [--jobs 2]
-[--peer-dir ../shared/bench] [--control-span 31] [--quick]``.
+[--peer-dir ../shared/bench] [--control-span 31] [--memory] [--cold] [--json FILE]``.
 """
 
 from __future__ import annotations
@@ -28,8 +37,8 @@ import tempfile
 import time
 from pathlib import Path
 
-
 ROOT = Path(__file__).resolve().parents[1]
+MC_KW = dict(controller="lqr", sensors="fsc+gyro", duration_s=310.0)
 
 
 def median_time(fn, repeats: int) -> float:
@@ -49,30 +58,102 @@ def ours(repeats: int, mc_seeds: int, jobs: int) -> dict:
     from fgs_verify.sim.loop import run_loop
     from fgs_verify.spec import load_model
 
-    model = load_model("superbit", ROOT)
-    plan = prepare_scenario(model, controller="lqr", sensors="fsc+gyro", duration_s=310.0)
-    d = draw_disturbance(plan, 1).focal_plane_arcsec
-    inputs = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
-                                streams=random_streams(1), with_gyro=True)
+    out: dict = {}
+    for name in ("gigabit", "superbit"):
+        model = load_model(name, ROOT)
+        plan = prepare_scenario(model, **MC_KW)
+        d = draw_disturbance(plan, 1).focal_plane_arcsec
+        inputs = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
+                                    streams=random_streams(1), with_gyro=True)
 
-    def kernel(store: bool):
-        return run_loop(plan.dfsm, plan.controller, d, sensors="fsc+gyro", ticks_per_control=1,
-                        inputs=inputs, estimator=plan.estimator, store=store,
-                        window_start_tick=plan.window_start_tick)
+        def kernel(store: bool, plan=plan, d=d, inputs=inputs):
+            return run_loop(plan.dfsm, plan.controller, d, sensors="fsc+gyro",
+                            ticks_per_control=1, inputs=inputs, estimator=plan.estimator,
+                            store=store, window_start_tick=plan.window_start_tick)
 
-    kernel(False)  # warm-up: numba cache load
-    out = {"kernel_310s_fsc_gyro_lqr_s": median_time(lambda: kernel(False), repeats),
-           "kernel_310s_stored_s": median_time(lambda: kernel(True), repeats),
-           "run_310s_with_inputs_s": median_time(lambda: run_plan(plan, 2, store_signals=False),
-                                                 repeats)}
-    seeds = list(range(mc_seeds))
-    kw = dict(controller="lqr", sensors="fsc+gyro", duration_s=310.0)
-    simulate_batch(model, seeds=seeds[:2], jobs=jobs, **kw)
-    out[f"mc_{mc_seeds}_seeds_jobs{jobs}_s"] = median_time(
-        lambda: simulate_batch(model, seeds=seeds, jobs=jobs, **kw), max(1, repeats // 3))
-    out["residual_std_mas_lqr_fsc_gyro"] = [run_plan(plan, 1, store_signals=False).metrics[k]
-                                            for k in ("residual_std_mas_x", "residual_std_mas_y")]
+        kernel(False)  # warm-up: numba cache load
+        run_plan(plan, 2, store_signals=False)
+        out[f"{name}_kernel_310s_s"] = median_time(lambda: kernel(False), repeats)
+        out[f"{name}_kernel_310s_stored_s"] = median_time(lambda: kernel(True), repeats)
+        out[f"{name}_run_310s_with_inputs_s"] = median_time(
+            lambda plan=plan: run_plan(plan, 2, store_signals=False), repeats)
+        seeds = list(range(mc_seeds))
+        simulate_batch(model, seeds=seeds[:2], jobs=jobs, **MC_KW)
+        for j in sorted({1, jobs}):
+            out[f"{name}_mc_{mc_seeds}_jobs{j}_s"] = median_time(
+                lambda j=j, model=model, seeds=seeds: simulate_batch(model, seeds=seeds, jobs=j,
+                                                                     **MC_KW),
+                max(1, repeats // 3))
+        out[f"{name}_residual_std_mas_lqr_fsc_gyro"] = [
+            run_plan(plan, 1, store_signals=False).metrics[k]
+            for k in ("residual_std_mas_x", "residual_std_mas_y")]
     return out
+
+
+_PEAK = """
+import json, resource, sys
+from fgs_verify.sim import simulate_batch
+from fgs_verify.spec import load_model
+n, jobs = int(sys.argv[1]), int(sys.argv[2])
+res = simulate_batch(load_model("gigabit", sys.argv[3]), seeds=list(range(n)), jobs=jobs,
+                     controller="lqr", sensors="fsc+gyro", duration_s=310.0)
+assert len(res) == n
+print(json.dumps({"self_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+                  "workers_mib": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024}))
+"""
+
+
+def peak_memory(counts: list[int], jobs: int) -> dict:
+    """Peak RSS (MiB) of a metrics-only GigaBIT batch of each seed count, fresh process."""
+    out = {}
+    for n in counts:
+        for j in sorted({1, jobs}):
+            r = subprocess.run([sys.executable, "-c", _PEAK, str(n), str(j), str(ROOT)],
+                               check=True, capture_output=True, text=True)
+            peak = json.loads(r.stdout.strip().splitlines()[-1])
+            out[f"peak_rss_{n}_seeds_jobs{j}_mib"] = max(peak["self_mib"], peak["workers_mib"])
+    return out
+
+
+_COLD = """
+import json, sys, time
+t0 = time.perf_counter()
+from fgs_verify.seeds import random_streams
+from fgs_verify.sim.api import draw_disturbance, prepare_scenario
+from fgs_verify.sim.inputs import draw_sensor_inputs
+from fgs_verify.sim.loop import run_loop
+from fgs_verify.spec import load_model
+model = load_model("gigabit", sys.argv[1])
+out = {"import_s": time.perf_counter() - t0}
+plans = {c: prepare_scenario(model, controller=c, sensors="fsc+gyro", duration_s=12.0)
+         for c in ("lqr", "pid")}
+t = time.perf_counter()
+d = draw_disturbance(plans["lqr"], 1).focal_plane_arcsec
+inp = draw_sensor_inputs(model.spec.sensors, d, base_rate_hz=1000, streams=random_streams(1),
+                         with_gyro=True)
+out["inputs_s"] = time.perf_counter() - t
+for key, ctl, flag in (("lqr_variant_and_sensor_code_s", "lqr", True),
+                       ("pid_variant_s", "pid", True), ("general_variant_s", "lqr", False)):
+    p = plans[ctl]
+    t = time.perf_counter()
+    run_loop(p.dfsm, p.controller, d, sensors="fsc+gyro", ticks_per_control=1, inputs=inp,
+             estimator=p.estimator, window_start_tick=p.window_start_tick, specialise=flag)
+    out[key] = time.perf_counter() - t
+print(json.dumps(out))
+"""
+
+
+def cold_compile() -> dict:
+    """Compile times from an empty numba cache, in the order a session meets them."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        r = subprocess.run([sys.executable, "-c", _COLD, str(ROOT)], env=env, check=True,
+                           capture_output=True, text=True)
+        cold = json.loads(r.stdout.strip().splitlines()[-1])
+        r = subprocess.run([sys.executable, "-c", _COLD, str(ROOT)], env=env, check=True,
+                           capture_output=True, text=True)
+        warm = json.loads(r.stdout.strip().splitlines()[-1])
+    return {f"cold_{k}": v for k, v in cold.items()} | {f"warm_{k}": v for k, v in warm.items()}
 
 
 def cli_process(repeats: int) -> float:
@@ -83,7 +164,7 @@ def cli_process(repeats: int) -> float:
                        repeats)
 
 
-def peers(peer_dir: Path, repeats: int, control_span_s: float) -> dict:
+def peers(peer_dir: Path, repeats: int, control_span_s: float, mc_seeds: int) -> dict:
     sys.path.insert(0, str(peer_dir))  # the peers import each other lazily: keep it there
     import impl_numba
     import reference_sim as ref
@@ -98,6 +179,13 @@ def peers(peer_dir: Path, repeats: int, control_span_s: float) -> dict:
                lambda: impl_numba.simulate_stats(p, model, ctrl, inp), repeats),
            "peer_inputs_s": median_time(
                lambda: ref.make_inputs(p, 310.0, 2, "full", "realistic", 1.0), 3)}
+
+    def peer_mc():  # the peer's Monte Carlo: its inputs and its kernel, seed by seed
+        for s in range(mc_seeds):
+            impl_numba.simulate_stats(p, model, ctrl,
+                                      ref.make_inputs(p, 310.0, s, "full", "realistic", 1.0))
+
+    out[f"peer_numba_mc_{mc_seeds}_s"] = median_time(peer_mc, max(1, repeats // 3))
     out["peer_numpy_s"] = median_time(lambda: ref.simulate("numpy", p, model, ctrl, inp), 1)
     short = ref.make_inputs(p, control_span_s, 1, "full", "realistic", 1.0)
     t = median_time(lambda: ref.simulate("python-control", p, model, ctrl, short), 1)
@@ -115,6 +203,57 @@ def peers(peer_dir: Path, repeats: int, control_span_s: float) -> dict:
     return out
 
 
+def _row(name: str, v: float, target: float | None, unit: str = "s") -> str:
+    if unit == "MiB":
+        return f"{name:58s}{v:9.1f} MiB"
+    tgt = ""
+    if target is not None:
+        tgt = f"<= {target * 1e3:g} ms" if target < 1 else f"<= {target:g} s"
+    flag = "" if target is None else ("  ok" if v <= target else "  MISSED")
+    return f"{name:58s}{v * 1e3:9.1f} ms{tgt:>12s}{flag}"
+
+
+def report(res: dict, a) -> None:
+    n, j = a.mc_seeds, a.jobs
+    print(f"{'measurement':58s}{'median':>12s}{'target':>12s}")
+    for name, label in (("gigabit", "GigaBIT"), ("superbit", "SuperBIT")):
+        k = res[f"{name}_kernel_310s_s"]
+        print(_row(f"{label}: kernel, 310 s fsc+gyro LQR, metrics only", k, 0.010))
+        print(_row(f"{label}: kernel, same, signals stored", res[f"{name}_kernel_310s_stored_s"],
+                   None))
+        run = res[f"{name}_run_310s_with_inputs_s"]
+        print(_row(f"{label}: one run incl. inputs ({run / k:.2f}x the kernel)", run, 0.015))
+        mc_target = 1.0 if name == "superbit" else 1.2
+        for jj in sorted({1, j}):
+            print(_row(f"{label}: Monte Carlo {n} seeds incl. inputs, jobs={jj}",
+                       res[f"{name}_mc_{n}_jobs{jj}_s"], mc_target if jj == j else None))
+    for key in sorted(k for k in res if k.startswith("peak_rss_")):
+        print(_row(key.replace("_", " "), res[key], None, "MiB"))
+    for key in sorted(k for k in res if k.startswith("cold_") or k.startswith("warm_")):
+        print(_row(key.replace("_", " "), res[key], None))
+    print(_row("fgs-verify simulate --duration 300 (process)", res["cli_simulate_300s_process_s"],
+               3.0))
+    if "peer_numba_stored_s" not in res:
+        return
+    k = res["gigabit_kernel_310s_s"]
+    print(f"\n{'peer (../shared/bench, same machine, same run)':58s}{'median':>12s}"
+          f"{'ratio peer/ours':>18s}")
+    rows = [("numba kernel, trajectories stored", "peer_numba_stored_s",
+             res["gigabit_kernel_310s_stored_s"]),
+            ("numba kernel, statistics only", "peer_numba_stats_s", k),
+            (f"numba peer Monte Carlo, {n} seeds incl. inputs (vs ours jobs=1)",
+             f"peer_numba_mc_{n}_s", res[f"gigabit_mc_{n}_jobs1_s"]),
+            (f"numba peer Monte Carlo, {n} seeds incl. inputs (vs ours jobs={j})",
+             f"peer_numba_mc_{n}_s", res[f"gigabit_mc_{n}_jobs{j}_s"]),
+            ("per-step numpy loop", "peer_numpy_s", k),
+            (f"python-control input_output_response (x310/{a.control_span:g} s)",
+             "peer_python_control_s_scaled", k),
+            ("numba peer whole process (300 s)", "peer_numba_process_s",
+             res["cli_simulate_300s_process_s"])]
+    for name, key, ours_v in rows:
+        print(f"{name:58s}{res[key] * 1e3:9.1f} ms{res[key] / ours_v:16.2f}x")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeats", type=int, default=7, help="repeats per timing (median)")
@@ -124,40 +263,23 @@ def main(argv: list[str] | None = None) -> int:
                     help="folder with the peer reference_sim.py")
     ap.add_argument("--control-span", type=float, default=31.0,
                     help="seconds simulated by the python-control peer (scaled to 310 s)")
+    ap.add_argument("--memory", action="store_true",
+                    help="also measure peak RSS of 100- and 1000-seed batches (slow)")
+    ap.add_argument("--cold", action="store_true",
+                    help="also measure cold compile times from an empty numba cache (slow)")
     ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
     a = ap.parse_args(argv)
     res = ours(a.repeats, a.mc_seeds, a.jobs)
     res["cli_simulate_300s_process_s"] = cli_process(max(3, a.repeats // 2))
+    if a.memory:
+        res.update(peak_memory([100, 1000], a.jobs))
+    if a.cold:
+        res.update(cold_compile())
     print("ours:", json.dumps(res, default=float), flush=True)
     peer_dir = Path(a.peer_dir)
     if (peer_dir / "reference_sim.py").is_file():
-        res.update(peers(peer_dir, a.repeats, a.control_span))
-    k = res["kernel_310s_fsc_gyro_lqr_s"]
-    rows = [("kernel, 310 s fsc+gyro LQR, metrics only", k, 0.010),
-            ("kernel, same, signals stored", res["kernel_310s_stored_s"], None),
-            ("one run incl. input generation", res["run_310s_with_inputs_s"], None),
-            (f"Monte Carlo {a.mc_seeds} seeds, jobs={a.jobs}, incl. inputs",
-             res[f"mc_{a.mc_seeds}_seeds_jobs{a.jobs}_s"], 5.0),
-            ("fgs-verify simulate --duration 300 (process)", res["cli_simulate_300s_process_s"],
-             3.0)]
-    print(f"{'measurement':52s}{'median':>12s}{'target':>10s}")
-    for name, v, target in rows:
-        tgt = (f"<= {target * 1e3:g} ms" if target < 1 else f"<= {target:g} s") if target else ""
-        flag = "" if target is None else ("  ok" if v <= target else "  MISSED")
-        print(f"{name:52s}{v * 1e3:10.1f} ms{tgt:>10s}{flag}")
-    if "peer_numba_stored_s" in res:
-        print(f"\n{'peer (../shared/bench, same machine, same run)':52s}{'median':>12s}"
-              f"{'ratio peer/ours':>18s}")
-        for name, key, ours_v in [
-                ("numba kernel, trajectories stored", "peer_numba_stored_s",
-                 res["kernel_310s_stored_s"]),
-                ("numba kernel, statistics only", "peer_numba_stats_s", k),
-                ("per-step numpy loop", "peer_numpy_s", k),
-                (f"python-control input_output_response (x310/{a.control_span:g} s)",
-                 "peer_python_control_s_scaled", k),
-                ("numba peer whole process (300 s)", "peer_numba_process_s",
-                 res["cli_simulate_300s_process_s"])]:
-            print(f"{name:52s}{res[key] * 1e3:10.1f} ms{res[key] / ours_v:16.2f}x")
+        res.update(peers(peer_dir, a.repeats, a.control_span, a.mc_seeds))
+    report(res, a)
     if a.json:
         Path(a.json).write_text(json.dumps(res, indent=2, default=float))
     return 0

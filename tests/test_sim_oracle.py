@@ -132,8 +132,9 @@ def test_both_readings_of_the_p_law(setup, law, gain):
 @pytest.mark.parametrize("name", ["p", "pid", "lqr"])
 @pytest.mark.parametrize("sensors", ["ideal", "fsc", "fsc+gyro"])
 def test_specialised_tick_loops_equal_the_general_loop(name, sensors):
-    """The loops specialised for the shipped controller shapes (taken for metrics-only runs)
-    give the general loop's results bit for bit (they only drop structurally zero terms)."""
+    """The loops specialised for the shipped controller shapes give the general loop's
+    results bit for bit (they only drop structurally zero terms), metrics only or with the
+    per-tick signals stored."""
     from dataclasses import fields
 
     from fgs_verify.seeds import random_streams
@@ -144,11 +145,14 @@ def test_specialised_tick_loops_equal_the_general_loop(name, sensors):
     d = draw_disturbance(plan, 3).focal_plane_arcsec
     inp = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
                              streams=random_streams(3), with_gyro=True)
-    # specialised (metrics only), general (metrics only), general with the signals stored
+    # specialised / general, metrics only / with the signals stored
     runs = [run_loop(plan.dfsm, plan.controller, d, sensors=sensors, ticks_per_control=1,
                      inputs=inp, estimator=plan.estimator,
                      window_start_tick=plan.window_start_tick, specialise=flag, store=store)
-            for flag, store in ((True, False), (False, False), (True, True))]
+            for flag, store in ((True, False), (False, False), (True, True), (False, True))]
+    for name in ("residual_arcsec", "command_rad", "estimate_arcsec"):
+        assert getattr(runs[2], name).shape == (d.shape[0], 2)
+        np.testing.assert_array_equal(getattr(runs[2], name), getattr(runs[3], name))
     for other in runs[1:]:
         np.testing.assert_array_equal(runs[0].frames_arcsec, other.frames_arcsec)
         assert runs[0].saturated_updates == other.saturated_updates

@@ -1,9 +1,10 @@
-"""A small on-disk cache for design results (LQR gains), keyed by the design inputs.
+"""A small on-disk cache for design results (LQR gains, IIR filters), keyed by their inputs.
 
-python-control takes ~1.8 s to import on this machine, which would dominate a 300 s
-``fgs-verify simulate``; a design is therefore computed once and reused while its inputs
-(matrices, weights, format version) are bit-identical. The cache lives in
-``$FGS_VERIFY_CACHE_DIR`` or ``~/.cache/fgs-verify``; deleting it is always safe.
+python-control takes ~1.8 s to import on this machine and ``scipy.signal`` ~1.4 s, which
+would dominate a 300 s ``fgs-verify simulate``; a design is therefore computed once and
+reused while its inputs (matrices, weights, frequencies, format version) are bit-identical.
+The cache lives in ``$FGS_VERIFY_CACHE_DIR`` or ``~/.cache/fgs-verify``; deleting it is
+always safe.
 """
 
 from __future__ import annotations
@@ -25,9 +26,10 @@ def cache_dir() -> Path:
     return Path(env) if env else Path.home() / ".cache" / "fgs-verify"
 
 
-def design_key(*arrays: np.ndarray) -> str:
-    """SHA-256 over the format tag and the float64 bytes and shapes of ``arrays``."""
-    h = hashlib.sha256(CACHE_FORMAT.encode())
+def design_key(*arrays: np.ndarray, tag: str = CACHE_FORMAT) -> str:
+    """SHA-256 over the format ``tag`` (one per kind of design) and the float64 bytes and
+    shapes of ``arrays``."""
+    h = hashlib.sha256(tag.encode())
     for a in arrays:
         a = np.ascontiguousarray(a, dtype=np.float64)
         h.update(str(a.shape).encode())
@@ -56,3 +58,17 @@ def store(key: str, **arrays: np.ndarray) -> None:
         os.replace(tmp, folder / f"{key}.npz")
     except OSError:
         pass
+
+
+def cached_design(tag: str, inputs: tuple[float, ...], design, *, use_cache: bool = True
+                  ) -> dict[str, np.ndarray]:
+    """``design()`` (a dict of arrays) for the float ``inputs``, from the cache when there."""
+    key = design_key(np.asarray(inputs, dtype=np.float64), tag=tag)
+    if use_cache:
+        hit = load(key)
+        if hit is not None:
+            return hit
+    out = {k: np.asarray(v, dtype=np.float64) for k, v in design().items()}
+    if use_cache:
+        store(key, **out)
+    return out

@@ -25,8 +25,13 @@ common yaw/roll gain scale the source so that the focal-plane standard deviation
 The source is then projected at the requested elevation (:mod:`projection`), so another
 elevation gives a different focal-plane RMS. ``rate_arcsec_per_s`` is the time derivative
 (exact derivative of the cubic spline that carries the base-rate series to ``rate_hz``).
-Cost: filters at the base rate (~50 Hz, ``scipy.signal.lfilter``) plus a compiled (numba)
-spline evaluation, no Python per-sample loops.
+
+Cost: everything that does not depend on the seed (filters, their stationary laws, gains,
+base rate) is a :class:`JitterModel`, made once per (spec, rate) and carried by a simulation
+plan to its workers; per seed, compiled loops draw and filter the noise at the base rate
+(~50 Hz), fit the spline (:mod:`.spline`, scipy's not-a-knot spline, same bits) and evaluate
+the projected series straight into the output. ``t_s``, ``rate_arcsec_per_s`` and
+``gondola_arcsec`` are computed on first access (the simulator needs none of them).
 """
 
 from __future__ import annotations
@@ -36,21 +41,20 @@ from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
 
 import numpy as np
-from numba import njit
 
+from ..arrays import frozen_array
 from ..spec.disturbance import DisturbanceSpec, GondolaWeights
 from ..units import deg_to_rad
 from .processes import (
     StationaryFilter,
+    add_filtered_noise,
     butterworth_lowpass,
-    draw_stationary,
+    filter_noise,
     first_order_lowpass,
     resonator,
 )
 from .projection import AXIS_MAPS, projection_matrix
-from ..arrays import frozen_array
-
-
+from .spline import Spline
 
 
 @dataclass(frozen=True)
@@ -63,25 +67,40 @@ class JitterSeries:
             arcsec, columns (x, y).
         rate_arcsec_per_s: (N, 2) time derivative of ``focal_plane_arcsec``.
         field_rotation_arcsec: (N,) rotation about the boresight (not correctable by the FSM).
-        gondola_arcsec: (N, 3) the source, columns (yaw, pitch, roll); evaluated on first
-            access (the simulator does not need it).
+        gondola_arcsec: (N, 3) the source, columns (yaw, pitch, roll).
         elevation_deg: the elevation used for the projection.
         rate_hz: sample rate.
         gains: (pitch gain, yaw/roll gain) that scaled the unit-weight components, arcsec.
+
+    ``t_s``, ``rate_arcsec_per_s`` and ``gondola_arcsec`` are evaluated on first access.
     """
 
-    t_s: np.ndarray
     focal_plane_arcsec: np.ndarray
-    rate_arcsec_per_s: np.ndarray
     field_rotation_arcsec: np.ndarray
     elevation_deg: float
     rate_hz: float
     gains: tuple[float, float]
-    _source: _Spline = field(repr=False, compare=False)
+    _fit: Spline = field(repr=False, compare=False)
+    _scale: np.ndarray | None = field(repr=False, compare=False)  # (3, 3) gains, exact mode
+    _projection: np.ndarray = field(repr=False, compare=False)    # (3, 3)
+
+    @cached_property
+    def _source(self) -> Spline:
+        return self._fit if self._scale is None else self._fit.mapped(self._scale)
+
+    @cached_property
+    def t_s(self) -> np.ndarray:
+        return frozen_array(np.arange(self.focal_plane_arcsec.shape[0], dtype=float)
+                            / self.rate_hz)
+
+    @cached_property
+    def rate_arcsec_per_s(self) -> np.ndarray:
+        n = self.focal_plane_arcsec.shape[0]
+        return frozen_array(self._source.mapped(self._projection[:2]).evaluate(n, True)[1])
 
     @cached_property
     def gondola_arcsec(self) -> np.ndarray:
-        return frozen_array(self._source.evaluate(self.t_s.shape[0])[0])
+        return frozen_array(self._source.evaluate(self.focal_plane_arcsec.shape[0])[0])
 
 
 def n_samples(duration_s: float, rate_hz: float) -> int:
@@ -161,73 +180,93 @@ def base_rate_hz(spec: DisturbanceSpec, rate_hz: float) -> tuple[float, int]:
 
 
 @dataclass(frozen=True)
-class _Spline:
-    """Cubic spline through base-rate samples, evaluated on the m-times finer grid.
+class JitterModel:
+    """The seed-independent part of a jitter generator for one (spec, output rate).
 
-    ``coef`` (n_b - 1, 4, c): per-interval power coefficients (u^3, u^2, u, 1), u = t - knot;
-    ``last`` / ``last_der`` (c,): value and slope at the final knot. Evaluation is a compiled
-    (numba) Horner loop written straight into the (n, c) output: the output size, not Python,
-    sets the cost.
+    ``components``: per component ``(b, a, sqrt_P, weights (3,))`` of its unit-variance
+    filter at ``base_hz`` (see :mod:`.processes`) and its (yaw, pitch, roll) weights;
+    ``gains``: (pitch, yaw/roll) for ``expected`` normalisation, None for ``exact``
+    (fitted per realisation against ``targets`` = (elevation axis, cross-elevation axis)
+    std at the calibration elevation). Small, picklable arrays: a simulation plan carries it
+    to its workers, which then never build filters (nor import scipy).
     """
 
-    coef: np.ndarray
-    last: np.ndarray
-    last_der: np.ndarray
+    rate_hz: float
     base_hz: float
     m: int
+    components: tuple[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], ...]
+    gains: tuple[float, float] | None
+    targets: tuple[float, float]
+    calibration_elevation_deg: float
+    default_elevation_deg: float
+    focal_plane_axes: str
 
-    @classmethod
-    def fit(cls, y_base: np.ndarray, base_hz: float, m: int) -> _Spline:
-        from scipy.interpolate import CubicSpline
-
-        cs = CubicSpline(np.arange(y_base.shape[0]) / base_hz, y_base, axis=0)
-        return cls(np.ascontiguousarray(cs.c.transpose(1, 0, 2)), y_base[-1].copy(),
-                   np.asarray(cs(cs.x[-1], 1)), base_hz, m)
-
-    def mapped(self, matrix: np.ndarray) -> _Spline:
-        """The spline of ``y @ matrix.T`` (a linear map of the channels)."""
-        # elementwise sums, not ``@``: a BLAS call here starts OpenBLAS threads that fight
-        # over the cores when Monte Carlo workers run in parallel (measured 2.3x slower)
-        coef = sum(self.coef[..., k, None] * matrix[:, k] for k in range(matrix.shape[1]))
-        return _Spline(coef, matrix @ self.last, matrix @ self.last_der, self.base_hz, self.m)
-
-    def evaluate(self, n: int, derivative: bool = False
-                 ) -> tuple[np.ndarray, np.ndarray | None]:
-        """(n, c) values at k / (m base_hz), k = 0..n-1, and their time derivatives (or None)."""
-        u = np.arange(self.m) / self.m / self.base_hz
-        val, der = _eval_spline(self.coef, u, self.last, self.last_der, n, derivative)
-        return val, (der if derivative else None)
+    def n_base(self, n: int) -> int:
+        """Base-rate samples covering ``n`` output samples."""
+        return -(-(n - 1) // self.m) + 1
 
 
-@njit(cache=True)
-def _eval_spline(coef, u, last, last_der, n, derivative):  # pragma: no cover - compiled
-    """Horner evaluation of per-interval cubics; row k = i m + j uses interval i, offset u[j]."""
-    n_int, _, nch = coef.shape
-    m = u.shape[0]
-    val = np.empty((n, nch))
-    der = np.empty((n if derivative else 0, nch))
-    for i in range(n_int):
-        k0 = i * m
-        j_end = min(m, n - k0)
-        if j_end <= 0:
-            break
-        for c in range(nch):
-            a3, a2, a1, a0 = coef[i, 0, c], coef[i, 1, c], coef[i, 2, c], coef[i, 3, c]
-            for j in range(j_end):
-                uu = u[j]
-                val[k0 + j, c] = ((a3 * uu + a2) * uu + a1) * uu + a0
-            if derivative:
-                b2, b1 = 3.0 * a3, 2.0 * a2
-                for j in range(j_end):
-                    uu = u[j]
-                    der[k0 + j, c] = (b2 * uu + b1) * uu + a1
-    k = n_int * m
-    if k < n:
-        for c in range(nch):
-            val[k, c] = last[c]
-            if derivative:
-                der[k, c] = last_der[c]
-    return val, der
+def jitter_model(spec: DisturbanceSpec, rate_hz: float) -> JitterModel:
+    """The :class:`JitterModel` of ``spec`` at ``rate_hz`` (cached per spec content and rate)."""
+    return _jitter_model_cached(spec.model_dump_json(), float(rate_hz))
+
+
+@lru_cache(maxsize=32)
+def _jitter_model_cached(spec_json: str, rate_hz: float) -> JitterModel:
+    spec = DisturbanceSpec.model_validate_json(spec_json)
+    base_hz, m = base_rate_hz(spec, rate_hz)
+    comps = tuple((f.b, f.a, f.sqrt_P, np.asarray(w.as_tuple(), dtype=float))
+                  for _, f, w in component_filters(spec, base_hz))
+    gains = None if spec.rms_normalisation == "exact" else expected_gains(spec, base_hz)
+    return JitterModel(rate_hz, base_hz, m, comps, gains, _targets_el_xel(spec),
+                       float(spec.calibration_elevation), float(spec.default_elevation_deg),
+                       spec.focal_plane_axes)
+
+
+def _draw_source(model: JitterModel, n: int, rng: np.random.Generator
+                 ) -> tuple[Spline, np.ndarray | None, tuple[float, float]]:
+    """The fitted source spline, the (3, 3) gain map still to apply (exact mode, else None)
+    and the gains, for ``n`` output samples; all of ``rng``'s use for one realisation."""
+    n_base = model.n_base(n)
+    raw = np.zeros((n_base, 3))
+    for b, a, sqrt_p, w in model.components:
+        # always 3 channels: fixed stream use; the states first, then the noise
+        z0 = rng.standard_normal((3, sqrt_p.shape[0])) @ sqrt_p.T
+        if a.shape[0] <= 3:   # orders 1 and 2: every component spec can make
+            add_filtered_noise(rng, b, a, z0, w, raw)
+        else:
+            y = np.empty((3, raw.shape[0]))
+            filter_noise(rng, b, a, z0, y)
+            raw += y.T * w
+    if model.gains is None:
+        fit = Spline.fit(raw, model.base_hz, model.m)
+        cal = projection_matrix(model.calibration_elevation_deg, "x_el_y_xel")[:2]
+        # std per channel on contiguous rows (a (2, n) series): 3x faster than axis=0
+        s_el, s_xel = np.std(fit.evaluate_mapped(n, cal, by_channel=True), axis=1)
+        t_el, t_xel = model.targets
+        gains = (t_el / s_el, t_xel / s_xel)
+        return fit, np.diag([gains[1], gains[0], gains[1]]), gains
+    gains = model.gains
+    raw *= np.array([gains[1], gains[0], gains[1]])
+    return Spline.fit(raw, model.base_hz, model.m), None, gains
+
+
+def jitter_from_model(model: JitterModel, *, duration_s: float, elevation_deg: float | None,
+                      rng: np.random.Generator) -> JitterSeries:
+    """One realisation of ``model`` over [0, duration_s] (see :func:`generate_jitter`)."""
+    elev = model.default_elevation_deg if elevation_deg is None else float(elevation_deg)
+    if not 0.0 <= elev <= 90.0:
+        raise ValueError(f"elevation_deg must be within [0, 90] deg, got {elev}")
+    n = n_samples(duration_s, model.rate_hz)
+    fit, scale, gains = _draw_source(model, n, rng)
+    proj = projection_matrix(elev, model.focal_plane_axes)
+    fp = fit.evaluate_mapped(n, proj[:2], scale)
+    rot = fit.evaluate_mapped(n, proj[2:], scale, by_channel=True)[0]
+    return JitterSeries(focal_plane_arcsec=frozen_array(fp),
+                        field_rotation_arcsec=frozen_array(rot), elevation_deg=elev,
+                        rate_hz=float(model.rate_hz),
+                        gains=(float(gains[0]), float(gains[1])), _fit=fit, _scale=scale,
+                        _projection=proj)
 
 
 def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
@@ -250,34 +289,5 @@ def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,
         raise ValueError(f"duration_s must be > 0, got {duration_s!r}")
     if not (math.isfinite(rate_hz) and rate_hz > 0):
         raise ValueError(f"rate_hz must be > 0, got {rate_hz!r}")
-    elev = spec.default_elevation_deg if elevation_deg is None else float(elevation_deg)
-    if not 0.0 <= elev <= 90.0:
-        raise ValueError(f"elevation_deg must be within [0, 90] deg, got {elev}")
-    n = n_samples(duration_s, rate_hz)
-    base_hz, m = base_rate_hz(spec, rate_hz)
-    n_base = -(-(n - 1) // m) + 1
-    raw = np.zeros((n_base, 3))
-    for _, filt, w in component_filters(spec, base_hz):
-        y = draw_stationary(filt, n_base, 3, rng)  # always 3 channels: fixed stream use
-        raw += y.T * np.asarray(w.as_tuple())
-    if spec.rms_normalisation == "exact":
-        spline = _Spline.fit(raw, base_hz, m)
-        cal = projection_matrix(spec.calibration_elevation, "x_el_y_xel")[:2]
-        # std per channel on a transposed (contiguous) copy: 3x faster than axis=0 on (n, 2)
-        s_el, s_xel = np.std(np.ascontiguousarray(spline.mapped(cal).evaluate(n)[0].T), axis=1)
-        t_el, t_xel = _targets_el_xel(spec)
-        gains = (t_el / s_el, t_xel / s_xel)
-        spline = spline.mapped(np.diag([gains[1], gains[0], gains[1]]))
-    else:
-        gains = expected_gains(spec, base_hz)
-        raw *= np.array([gains[1], gains[0], gains[1]])
-        spline = _Spline.fit(raw, base_hz, m)
-    proj = projection_matrix(elev, spec.focal_plane_axes)
-    fp, rate = spline.mapped(proj[:2]).evaluate(n, derivative=True)
-    rot = spline.mapped(proj[2:]).evaluate(n)[0][:, 0]
-    t = np.arange(n, dtype=float) / rate_hz
-    return JitterSeries(t_s=frozen_array(t), focal_plane_arcsec=frozen_array(fp),
-                        rate_arcsec_per_s=frozen_array(rate),
-                        field_rotation_arcsec=frozen_array(rot),
-                        elevation_deg=elev, rate_hz=float(rate_hz),
-                        gains=(float(gains[0]), float(gains[1])), _source=spline)
+    return jitter_from_model(jitter_model(spec, rate_hz), duration_s=duration_s,
+                             elevation_deg=elevation_deg, rng=rng)

@@ -1,9 +1,11 @@
 """Stationary filtered-noise processes: unit white noise through a discrete IIR filter.
 
 Each component of the jitter is ``y = H(z) w`` with ``w`` i.i.d. N(0, 1). The filter is run
-with ``scipy.signal.lfilter`` (transposed direct form II) starting from a state drawn from its
-*stationary* covariance, so the series has no start-up transient and its variance is exactly
-the stationary one from sample 0. The state space of lfilter's DF-II-T form, for
+in transposed direct form II (``scipy.signal.lfilter``'s recursion, written out in a numba loop
+that draws ``w`` from the generator as it goes: the same numbers and the same bits as
+``lfilter``, without the (n_channels, n_samples) noise array) starting from a state drawn from
+its *stationary* covariance, so the series has no start-up transient and its variance is
+exactly the stationary one from sample 0. The state space of lfilter's DF-II-T form, for
 ``a = [1, a1..an]`` and ``b = [b0..bn]``::
 
     z[k+1] = A z[k] + B w[k],   y[k] = C z[k] + D w[k]
@@ -18,8 +20,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
-import scipy.signal
+from numba import njit
 
 
 @dataclass(frozen=True)
@@ -90,6 +91,8 @@ def make_stationary(b, a) -> StationaryFilter:
     a = np.pad(a, (0, n - len(a)))
     if np.any(np.abs(np.roots(a)) >= 1.0):
         raise ValueError("filter is not stable (a pole on or outside the unit circle)")
+    import scipy.linalg  # design time only (a Monte Carlo worker gets the filters made)
+
     A, B, D = _state_space(b, a)
     P = scipy.linalg.solve_discrete_lyapunov(A, np.outer(B, B))
     var = float(P[0, 0] + D ** 2)
@@ -103,13 +106,35 @@ def make_stationary(b, a) -> StationaryFilter:
     return StationaryFilter(b=b, a=a, A=A, B=B, D=D, P=P, sqrt_P=sqrt_p)
 
 
+def _iir(tag: str, inputs: tuple[float, ...], design) -> tuple[np.ndarray, np.ndarray]:
+    """scipy's ``(b, a)`` of a filter design, through the on-disk design cache: a worker
+    or a warm CLI run then does not import ``scipy.signal`` (~1.4 s) for two numbers."""
+    from importlib.metadata import version
+
+    from ..control.cache import cached_design
+
+    def ba():
+        b, a = design()
+        return {"b": b, "a": a}
+
+    # scipy's version in the key: another scipy may round its designs differently
+    got = cached_design(f"{tag}-scipy-{version('scipy')}", inputs, ba)
+    return got["b"], got["a"]
+
+
 def resonator(frequency_hz: float, quality_factor: float, rate_hz: float) -> StationaryFilter:
     """2nd-order band-pass resonator (``scipy.signal.iirpeak``: -3 dB width f/Q)."""
     if not 0.0 < frequency_hz < 0.5 * rate_hz:
         raise ValueError(f"line at {frequency_hz} Hz is not below the Nyquist frequency "
                          f"{0.5 * rate_hz} Hz of rate {rate_hz} Hz")
-    b, a = scipy.signal.iirpeak(frequency_hz, quality_factor, fs=rate_hz)
-    return make_stationary(b, a)
+
+    def design():
+        import scipy.signal
+
+        return scipy.signal.iirpeak(frequency_hz, quality_factor, fs=rate_hz)
+
+    return make_stationary(*_iir("iirpeak-v1", (frequency_hz, quality_factor, rate_hz),
+                                 design))
 
 
 def first_order_lowpass(corner_hz: float, rate_hz: float) -> StationaryFilter:
@@ -123,8 +148,19 @@ def butterworth_lowpass(bandwidth_hz: float, rate_hz: float) -> StationaryFilter
     if not 0.0 < bandwidth_hz < 0.5 * rate_hz:
         raise ValueError(f"broadband bandwidth {bandwidth_hz} Hz must be below the Nyquist "
                          f"frequency {0.5 * rate_hz} Hz of rate {rate_hz} Hz")
-    b, a = scipy.signal.butter(2, bandwidth_hz, fs=rate_hz)
-    return make_stationary(b, a)
+
+    def design():
+        import scipy.signal
+
+        return scipy.signal.butter(2, bandwidth_hz, fs=rate_hz)
+
+    return make_stationary(*_iir("butter2-v1", (bandwidth_hz, rate_hz), design))
+
+
+def initial_states(filt: StationaryFilter, n_channels: int,
+                   rng: np.random.Generator) -> np.ndarray:
+    """(n_channels, order) filter states drawn from the stationary law (first use of ``rng``)."""
+    return rng.standard_normal((n_channels, filt.order)) @ filt.sqrt_P.T
 
 
 def draw_stationary(filt: StationaryFilter, n_samples: int, n_channels: int,
@@ -134,7 +170,56 @@ def draw_stationary(filt: StationaryFilter, n_samples: int, n_channels: int,
     Draws, in this order, the initial states (n_channels, order) then the white noise
     (n_channels, n_samples) from ``rng``.
     """
-    z0 = rng.standard_normal((n_channels, filt.order)) @ filt.sqrt_P.T
-    w = rng.standard_normal((n_channels, n_samples))
-    y, _ = scipy.signal.lfilter(filt.b, filt.a, w, axis=-1, zi=z0)
-    return y
+    z0 = initial_states(filt, n_channels, rng)
+    out = np.empty((n_channels, n_samples))
+    filter_noise(rng, filt.b, filt.a, z0, out)
+    return out
+
+
+@njit(cache=True)
+def filter_noise(rng, b, a, z0, out):  # pragma: no cover - compiled
+    """``out[c] = lfilter(b, a, w_c, zi=z0[c])`` with ``w`` (C, n) drawn now from ``rng``
+    (row by row: the order of ``rng.standard_normal((C, n))``); ``a[0] == 1``, ``len(b) ==
+    len(a) >= 2``. The recursion and its operation order are lfilter's (DF-II-T)."""
+    order = a.shape[0] - 1
+    z = np.empty(order)
+    for c in range(z0.shape[0]):
+        for i in range(order):
+            z[i] = z0[c, i]
+        for k in range(out.shape[1]):
+            x = rng.standard_normal()
+            y = z[0] + b[0] * x
+            for i in range(order - 1):
+                z[i] = z[i + 1] + x * b[i + 1] - y * a[i + 1]
+            z[order - 1] = x * b[order] - y * a[order]
+            out[c, k] = y
+
+
+@njit(cache=True)
+def add_filtered_noise(rng, b, a, z0, weights, acc):  # pragma: no cover - compiled
+    """``acc[:, c] += weights[c] * y_c`` for the realisations ``y`` (C, n) that
+    :func:`filter_noise` would return (same draws, same bits), without storing them;
+    ``acc`` (n, C); orders 1 and 2 (every component the generator makes), the state in
+    scalars."""
+    order = a.shape[0] - 1
+    b0, b1 = b[0], b[1]
+    a1 = a[1]
+    b2 = b[2] if order == 2 else 0.0
+    a2 = a[2] if order == 2 else 0.0
+    for c in range(z0.shape[0]):
+        wc = weights[c]
+        s0 = z0[c, 0]
+        s1 = z0[c, 1] if order == 2 else 0.0
+        if order == 2:
+            for k in range(acc.shape[0]):
+                x = rng.standard_normal()
+                y = s0 + b0 * x
+                s0 = s1 + x * b1 - y * a1
+                s1 = x * b2 - y * a2
+                acc[k, c] = acc[k, c] + y * wc
+        else:
+            for k in range(acc.shape[0]):
+                x = rng.standard_normal()
+                y = s0 + b0 * x
+                s0 = x * b1 - y * a1
+                acc[k, c] = acc[k, c] + y * wc

@@ -26,6 +26,7 @@ Angles are arcsec on the sky, wavelengths nm, lengths m.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -167,8 +168,17 @@ class RadialPsf:
             scale_arcsec=min(p.scale_arcsec for p in psfs))
 
 
-def _panel_nodes(breaks: list[float], n: int) -> tuple[np.ndarray, np.ndarray]:
+@functools.lru_cache(maxsize=16)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``leggauss(n)`` once per ``n`` (it costs ~1 ms and PSFs ask for it thousands of
+    times); read-only, the callers only scale it."""
     x, w = np.polynomial.legendre.leggauss(n)
+    x.flags.writeable = w.flags.writeable = False
+    return x, w
+
+
+def _panel_nodes(breaks: list[float], n: int) -> tuple[np.ndarray, np.ndarray]:
+    x, w = _gauss_legendre(n)
     nodes, weights = [], []
     for a, b in itertools.pairwise(breaks):
         nodes.append(0.5 * (b - a) * x + 0.5 * (b + a))

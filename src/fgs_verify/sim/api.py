@@ -7,33 +7,44 @@
 
 The run length is ``duration_s``; metrics cover the exposure window
 ``[settle_s, duration_s]`` (``settle_s`` defaults to the model's ``control.settle_s``).
-Everything deterministic (plant, controller, estimator) is built once by
-:func:`prepare_scenario`; each seed then only draws its random inputs and runs the kernel.
+Everything deterministic (plant, controller, estimator, the jitter filters, the gyro grid) is
+built once by :func:`prepare_scenario` (memoised on the model content and the scenario
+arguments, so callers that ask per batch of seeds get the same plan); each seed then only
+draws its random inputs and runs the kernel. A :class:`ScenarioPlan` pickles small (its
+per-tick grids are rebuilt where it is used), so executors build it once in the parent and
+call :func:`run_plan` in their workers.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+import hashlib
+import threading
+from collections import OrderedDict
+from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
 from ..control import CONTROLLERS, DiscreteController, build_controller
+from ..disturbance.jitter import JitterModel, jitter_from_model, jitter_model
 from ..errors import BuildError, SimulationError
 from ..estimation import EstimatorDesign, design_estimator
 from ..estimation.design import bias_walk_equivalent
 from ..plant.fsm import DiscreteFsm, build_fsm
-from ..seeds import random_streams
+from ..seeds import RandomStreams, random_streams
 from ..spec import LoadedModel, ModelSpec
+from ..spec.limits import MAX_DURATION_S, run_length_problem  # noqa: F401 (re-exported)
 from ..units import MAS_PER_ARCSEC, rad_to_mrad
-from .inputs import Disturbance, draw_sensor_inputs
+from .allocator import keep_freed_memory
+from .inputs import Disturbance, SensorTiming, draw_sensor_inputs, sensor_timing
 from .kernel import SENSOR_MODES
 from .loop import run_loop
 from .result import Signal, SimResult
 
 
-#: Longest run accepted (s): at 1 kHz one hour is 3.6 M ticks, ~0.5 GB with signals stored.
-MAX_DURATION_S = 3600.0
+# MAX_DURATION_S (s) and the tick limit are shared with validation: spec/limits.py
 
 
 @dataclass(frozen=True)
@@ -51,6 +62,30 @@ class ScenarioPlan:
     elevation_deg: float | None
     disturbance: str
     warnings: tuple[str, ...]
+    #: the jitter generator's seed-independent part (synthetic disturbance), from ``spec``
+    jitter: JitterModel | None = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # derived here, so ``dataclasses.replace(plan, ...)`` keeps it consistent
+        jm = (jitter_model(self.spec.disturbance, float(self.base_rate_hz))
+              if self.disturbance == "synthetic" else None)
+        object.__setattr__(self, "jitter", jm)
+
+    @cached_property
+    def sensor_timing(self) -> SensorTiming | None:
+        """The gyro grid of the run (fsc+gyro), built on first use in each process."""
+        if self.sensors != "fsc+gyro":
+            return None
+        return sensor_timing(self.spec.sensors, self.n_ticks, self.base_rate_hz)
+
+    def __getstate__(self) -> dict:
+        # per-tick grids stay behind: a worker rebuilds them once (cheaper than shipping)
+        state = dict(self.__dict__)
+        state.pop("sensor_timing", None)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
 
     @property
     def base_rate_hz(self) -> int:
@@ -75,14 +110,57 @@ def _spec_of(model: LoadedModel | ModelSpec) -> ModelSpec:
     return spec
 
 
+#: Prepared scenarios kept by :func:`prepare_scenario` (least recently used dropped first).
+PLAN_CACHE_SIZE = 16
+_PLANS: OrderedDict[str, ScenarioPlan] = OrderedDict()
+_PLANS_LOCK = threading.Lock()
+
+
+def _plan_key(spec: ModelSpec, args: tuple) -> str:
+    """SHA-256 of the model's canonical JSON (a frozen, validated spec) and the arguments."""
+    h = hashlib.sha256(spec.model_dump_json().encode())
+    h.update(repr(args).encode())
+    return h.hexdigest()
+
+
 def prepare_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors: str,
                      duration_s: float, elevation_deg: float | None = None,
                      disturbance: str = "synthetic", settle_s: float | None = None,
                      use_cache: bool = True) -> ScenarioPlan:
-    """Build plant, controller and estimator for a scenario (see :func:`simulate_scenario`)."""
+    """Build plant, controller and estimator for a scenario (see :func:`simulate_scenario`).
+
+    Memoised: the same model content and arguments return the same (immutable) plan from a
+    small LRU of :data:`PLAN_CACHE_SIZE` entries, so preparing per batch of seeds costs a
+    hash, not a design. ``use_cache=False`` (no on-disk LQR cache) always builds anew.
+    """
+    spec = _spec_of(model)
+    args = (controller, sensors, duration_s, elevation_deg, disturbance, settle_s)
+    try:  # one key for 310, 310.0 and np.float64(310.0)
+        key = _plan_key(spec, (str(controller), str(sensors), float(duration_s),
+                               None if elevation_deg is None else float(elevation_deg),
+                               str(disturbance), None if settle_s is None else float(settle_s)))
+    except (TypeError, ValueError):
+        key = None       # not numbers: _prepare says what is wrong
+    if not use_cache or key is None:
+        return _prepare(spec, *args, use_cache=use_cache)
+    with _PLANS_LOCK:
+        plan = _PLANS.get(key)
+        if plan is not None:
+            _PLANS.move_to_end(key)
+            return plan
+    plan = _prepare(spec, *args, use_cache=True)
+    with _PLANS_LOCK:
+        _PLANS[key] = plan
+        while len(_PLANS) > PLAN_CACHE_SIZE:
+            _PLANS.popitem(last=False)
+    return plan
+
+
+def _prepare(spec: ModelSpec, controller: str, sensors: str, duration_s: float,
+             elevation_deg: float | None, disturbance: str, settle_s: float | None, *,
+             use_cache: bool) -> ScenarioPlan:
     from ..optics.los import build_los_model
 
-    spec = _spec_of(model)
     if controller not in CONTROLLERS:
         raise BuildError(f"unknown controller {controller!r}; choose one of "
                          f"{', '.join(CONTROLLERS)}")
@@ -91,10 +169,10 @@ def prepare_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors
                          f"{', '.join(SENSOR_MODES)}")
     if not (np.isfinite(duration_s) and duration_s > 0):
         raise BuildError(f"duration_s must be > 0, got {duration_s!r}")
-    if duration_s > MAX_DURATION_S:
-        raise BuildError(f"duration_s = {duration_s:g} s is longer than the simulator's limit of "
-                         f"{MAX_DURATION_S:g} s (memory grows with duration x base rate); "
-                         "split the run or use a shorter window")
+    too_long = run_length_problem(duration_s, spec.control.base_rate_hz)
+    if too_long:
+        raise BuildError(f"{too_long} (memory grows with duration x base rate); split the "
+                         "run or use a shorter window")
     if elevation_deg is not None and not (np.isfinite(elevation_deg)
                                           and 0.0 <= elevation_deg <= 90.0):
         raise BuildError(f"elevation_deg must be within [0, 90] deg, got {elevation_deg!r}")
@@ -128,15 +206,15 @@ def prepare_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors
                         warnings)
 
 
-def draw_disturbance(plan: ScenarioPlan, seed: int) -> Disturbance:
-    """The disturbance of one run: synthetic (stream ``jitter``) or replayed telemetry."""
+def draw_disturbance(plan: ScenarioPlan, seed: int,
+                     streams: RandomStreams | None = None) -> Disturbance:
+    """The disturbance of one run: synthetic (stream ``jitter`` of ``streams``, default
+    ``random_streams(seed)``) or replayed telemetry."""
     n, rate = plan.n_ticks, plan.base_rate_hz
     if plan.disturbance == "synthetic":
-        from ..disturbance import generate_jitter
-
-        jit = generate_jitter(plan.spec.disturbance, duration_s=plan.duration_s,
-                              rate_hz=float(rate), elevation_deg=plan.elevation_deg,
-                              rng=random_streams(seed)["jitter"])
+        streams = random_streams(seed) if streams is None else streams
+        jit = jitter_from_model(plan.jitter, duration_s=plan.duration_s,
+                                elevation_deg=plan.elevation_deg, rng=streams["jitter"])
         if jit.focal_plane_arcsec.shape[0] != n:
             raise SimulationError(f"jitter has {jit.focal_plane_arcsec.shape[0]} samples, "
                                   f"expected {n}")
@@ -156,13 +234,15 @@ def draw_disturbance(plan: ScenarioPlan, seed: int) -> Disturbance:
 def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
              record_estimator: bool = False) -> SimResult:
     """One seed of a prepared scenario."""
+    keep_freed_memory()  # the next run reuses this run's arrays (see sim/allocator.py)
     streams = random_streams(seed)
-    dist = draw_disturbance(plan, seed)
+    dist = draw_disturbance(plan, seed, streams)
     d = dist.focal_plane_arcsec
     inputs = None
     if plan.sensors != "ideal":
         inputs = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
-                                    streams=streams, with_gyro=plan.sensors == "fsc+gyro")
+                                    streams=streams, with_gyro=plan.sensors == "fsc+gyro",
+                                    timing=plan.sensor_timing)
     k0 = plan.window_start_tick
     out = run_loop(plan.dfsm, plan.controller, d, sensors=plan.sensors,
                    ticks_per_control=plan.spec.control.ticks_per_control, inputs=inputs,
@@ -181,8 +261,8 @@ def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
     metrics["saturated_fraction"] = out.saturated_updates / max(out.controller_updates, 1)
     metrics["exposure_window_s"] = max(win.n_ticks - 1, 0) / plan.base_rate_hz
     metrics["field_rotation_std_arcsec"] = (
-        float(np.std(dist.field_rotation_arcsec[k0:])) if dist.field_rotation_arcsec is not None
-        else float("nan"))
+        float(np.std(dist.field_rotation_arcsec[k0:]))
+        if dist.field_rotation_arcsec is not None else float("nan"))
     metrics["fsc_frames_used"] = float(out.frames_used)
     signals: dict[str, Signal] = {}
     frames: dict[str, Signal] = {}
@@ -234,8 +314,25 @@ def simulate_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensor
     return run_plan(plan, seed, store_signals=store_signals)
 
 
-def _run_seed(args: tuple[ScenarioPlan, int, bool]) -> SimResult:
-    plan, seed, store = args
+def warm_copy(plan: ScenarioPlan) -> ScenarioPlan:
+    """A short synthetic copy of ``plan`` (settle + 1 s): running it compiles, or loads from
+    numba's cache, every compiled function ``plan``'s runs use (same types, small arrays),
+    e.g. in a parent process before it forks its workers."""
+    return dataclasses.replace(plan, duration_s=min(plan.duration_s, plan.settle_s + 1.0),
+                               disturbance="synthetic")
+
+
+#: The plan of the batch a worker process runs (set once per worker by the pool initialiser).
+_WORKER_PLAN: tuple[ScenarioPlan, bool] | None = None
+
+
+def _init_worker(plan: ScenarioPlan, store: bool) -> None:
+    global _WORKER_PLAN
+    _WORKER_PLAN = (plan, store)
+
+
+def _run_worker_seed(seed: int) -> SimResult:
+    plan, store = _WORKER_PLAN
     return run_plan(plan, seed, store_signals=store)
 
 
@@ -244,7 +341,10 @@ def simulate_batch(model: LoadedModel | ModelSpec, *, seeds: list[int], jobs: in
     """Run the same scenario for every seed, in ``seeds`` order, on ``jobs`` processes.
 
     Each seed's randomness comes only from the seed, so the results are bit-identical
-    whatever ``jobs`` is. Signals are not stored by default (Monte Carlo needs metrics).
+    whatever ``jobs`` is. Signals are not stored by default (Monte Carlo needs metrics); then
+    the runs stream: each keeps only its metrics, so memory does not grow with the number of
+    seeds. The plan goes to each worker once (not per seed), after the parent has loaded the
+    compiled code the runs use (inherited by the forked workers: none compiles again).
     """
     if jobs < 1:
         raise BuildError(f"jobs must be >= 1, got {jobs}")
@@ -252,12 +352,16 @@ def simulate_batch(model: LoadedModel | ModelSpec, *, seeds: list[int], jobs: in
         if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or s < 0:
             raise BuildError(f"seeds must be non-negative integers, got {s!r}")
     plan = prepare_scenario(model, **same_kwargs)
-    work = [(plan, int(s), store_signals) for s in seeds]
+    seeds = [int(s) for s in seeds]
     if jobs == 1 or len(seeds) < 2:
-        return [_run_seed(w) for w in work]
+        return [run_plan(plan, s, store_signals=store_signals) for s in seeds]
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
+    run_plan(warm_copy(plan), 0, store_signals=store_signals)
     ctx = multiprocessing.get_context("fork")
-    with ProcessPoolExecutor(max_workers=min(jobs, len(seeds)), mp_context=ctx) as pool:
-        return list(pool.map(_run_seed, work, chunksize=max(1, len(work) // (4 * jobs))))
+    workers = min(jobs, len(seeds))
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
+                             initargs=(plan, store_signals)) as pool:
+        return list(pool.map(_run_worker_seed, seeds,
+                             chunksize=max(1, len(seeds) // (4 * workers))))
