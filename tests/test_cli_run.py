@@ -79,7 +79,9 @@ def test_simulation_case_runs_through_the_real_simulator(proj, tmp_path):
         doc.pop("generated_at")
         docs.append(doc)
     c = docs[0]["cases"][0]
-    assert c["id"] == "VC-FGS-010-02" and c["verdict"] in ("pass", "fail"), c["reason"]
+    # 2 of the 45 runs the confidence rule needs: a capped case never passes by running less
+    assert c["id"] == "VC-FGS-010-02" and c["verdict"] == "inconclusive", c["reason"]
+    assert "capped at 2 of 45 runs" in c["reason"]
     assert 0.0 < c["value"] < 1000.0 and c["unit"] == "mas"
     assert c["seeds"] == [1000, 1001]
     assert docs[0]["summary"]["simulations"] == 2
@@ -90,7 +92,8 @@ def test_new_requirement_and_case_validate_end_to_end(proj, capsys):
     assert main(["--project", str(proj), "new", "requirement", "GB-FGS-030"]) == 0
     assert main(["--project", str(proj), "validate"]) == 0
     err = capsys.readouterr().err
-    assert "GB-FGS-030.yaml:2:5: warning: requirement GB-FGS-030 has no verification case" in err
+    # line 3: the template starts with its yaml-language-server $schema line
+    assert "GB-FGS-030.yaml:3:5: warning: requirement GB-FGS-030 has no verification case" in err
     assert main(["--project", str(proj), "new", "case", "VC-FGS-030-01",
                  "--verifies", "GB-FGS-030#main"]) == 0
     assert main(["--project", str(proj), "validate", "--strict"]) == 0

@@ -13,6 +13,7 @@ import subprocess
 from pathlib import Path
 
 from .. import __version__
+from ..campaign.fingerprint import relative_path  # noqa: F401 (one definition, used here too)
 
 
 def git_state(root: str | Path) -> dict[str, object]:
@@ -36,15 +37,6 @@ def utc_timestamp() -> str:
     """Now, UTC, ISO 8601 to the second (``2026-12-13T12:00:00Z``)."""
     return _dt.datetime.now(_dt.UTC).replace(microsecond=0).isoformat().replace(
         "+00:00", "Z")
-
-
-def relative_path(path: str | Path, root: str | Path) -> str:
-    """``path`` relative to ``root`` when inside it (posix separators), else as given."""
-    p, r = Path(path).resolve(), Path(root).resolve()
-    try:
-        return p.relative_to(r).as_posix()
-    except ValueError:
-        return Path(path).as_posix()
 
 
 def stamp(root: str | Path, files: dict[str, str], options: dict[str, object]) -> dict:

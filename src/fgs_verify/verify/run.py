@@ -8,8 +8,6 @@ from collections.abc import Callable, Sequence
 from ..errors import BuildError
 from .metrics import MetricRegistry
 from .project import Project
-from .results import build_results
-from .runner import run_cases, select_cases
 
 
 def select_ids(project: Project, only: Sequence[str] | None) -> tuple[list[str], list[str]]:
@@ -29,6 +27,8 @@ def select_ids(project: Project, only: Sequence[str] | None) -> tuple[list[str],
     if bad:
         raise BuildError(f"--only: unknown requirement or case id {'; '.join(bad)} "
                          "('fgs-verify list' and 'fgs-verify list cases' show the ids)")
+    from .runner import select_cases
+
     cases = [c.spec.id for c in select_cases(project, only)]
     reqs = {i for i in only if i in project.requirements}
     for cid in cases:
@@ -38,24 +38,44 @@ def select_ids(project: Project, only: Sequence[str] | None) -> tuple[list[str],
 
 def run_verification(project: Project, registry: MetricRegistry | None = None, *,
                      only: Sequence[str] | None = None, jobs: int = 1,
-                     max_runs: int | None = None, progress: bool = False,
-                     simulator: Callable | None = None) -> dict:
+                     max_runs: int | None = None, progress: bool | str | None = False,
+                     simulator: Callable | None = None, executor=None, cache=None,
+                     log=None) -> dict:
     """Run the selected cases of a valid ``project``; return the results document.
 
     ``max_runs`` caps the Monte Carlo seeds per case (a quick smoke run; recorded in the
-    provenance options). Raises :class:`SpecError` if the project has errors.
+    provenance options, as are the ``overrides`` the project was loaded with). Raises
+    :class:`SpecError` if the project has errors.
+
+    ``executor`` (``campaign.executors.ExecutorSpec`` or an open ``Executor``; default serial,
+    or ``jobs`` processes), ``cache`` (``campaign.cache.ResultCache``; default None: no
+    caching) and ``progress`` (True/"bar", "lines", False) change how the simulations are
+    obtained, never the document; ``log`` (``runner.CampaignLog``) receives what ran. A
+    corrupt cache entry met on the way is noted in ``provenance.cache_notes``.
     """
+    from .results import build_results
+    from .runner import run_cases
+
     project.raise_for_errors()
     if registry is None:
         from .builtin import default_registry
         registry = default_registry()
     req_ids, case_ids = select_ids(project, only)
     cases = [project.cases[c] for c in case_ids]
+    if log is None:
+        from .runner import CampaignLog
+        log = CampaignLog()
     outcomes, scenarios = run_cases(project, registry, cases, jobs=jobs, max_runs=max_runs,
-                                    progress=progress, simulator=simulator)
-    options = {"only": sorted(only) if only else None, "max_runs": max_runs}
-    return build_results(project, outcomes, scenarios, requirement_ids=req_ids,
-                         options=options)
+                                    progress=progress, simulator=simulator,
+                                    executor=executor, cache=cache, log=log)
+    options = {"only": sorted(only) if only else None, "max_runs": max_runs,
+               "overrides": [ov.to_json() for ov in project.overrides]}
+    doc = build_results(project, outcomes, scenarios, requirement_ids=req_ids,
+                        options=options)
+    if log.corrupt:
+        doc["provenance"]["cache_notes"] = [f"corrupt cache entry recomputed: {line}"
+                                            for line in log.corrupt]
+    return doc
 
 
 def trace_rows(project: Project) -> list[dict]:

@@ -1,12 +1,13 @@
-"""Run verification cases: plan simulations, run each scenario once, evaluate metrics.
+"""Evaluate verification cases: plan the runs, get a record per simulation, judge.
 
 Order of work (one-way):
 
-1. every selected case expands into runs (seed x elevation);
-2. runs that need a simulation are grouped by :class:`ScenarioKey`; each key is simulated
-   once per seed (``simulate_batch``, ``jobs`` workers) and every case sharing it reads the
-   same ``SimResult`` (one simulation serves all cases of a scenario);
-3. each run's metric value is computed, then the case's statistic, checks and verdict.
+1. every selected case expands into runs (seed x elevation), grouped into scenarios
+   (:mod:`.planning`); one simulation per (scenario, seed) serves every case sharing it;
+2. each (scenario, seed) gets a run record (:mod:`.sim_runs`): from the result cache, or
+   simulated on the chosen executor (serial, processes, Dask), or from an injected simulator;
+3. each run's metric value is computed from its record, then the case's statistic, checks
+   and verdict.
 
 A case that crashes or yields NaN is ``error`` with the reason and the run goes on; a
 missing API or model section makes it ``not_run`` with the reason.
@@ -15,39 +16,19 @@ missing API or model section makes it ``not_run`` with the reason.
 from __future__ import annotations
 
 import dataclasses
-import importlib
 import math
-import sys
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from pathlib import Path
+from dataclasses import dataclass
 
-from .evidence import extract_series
 from .metrics import MetricInconclusive, MetricInput, MetricRegistry, MetricUnavailable
+from .planning import (SIM_SECTIONS, PlannedRun, ScenarioKey, plan_cases, scenario_products,
+                       select_cases)
 from .project import LoadedCase, Project
+from .sim_runs import CampaignLog, SimApiSimulator, callable_records, engine_records
 from .verdicts import MIN_RUNS, check_verdict, margin, statistic, worst_verdict
 
-#: Model sections a closed-loop simulation needs.
-SIM_SECTIONS = ("disturbance", "sensors", "control")
-
-
-@dataclass(frozen=True, order=True)
-class ScenarioKey:
-    """Everything that determines one simulation apart from the seed."""
-
-    model_path: str
-    controller: str
-    sensors: str
-    disturbance: str
-    duration_s: float
-    settle_s: float
-    elevation_deg: float | None
-
-    def label(self) -> str:
-        elev = "model default" if self.elevation_deg is None else f"{self.elevation_deg:g} deg"
-        return (f"{Path(self.model_path).stem}, {self.controller}, {self.sensors}, "
-                f"{self.disturbance}, {self.duration_s:g} s (settle {self.settle_s:g} s), "
-                f"elevation {elev}")
+__all__ = ["SIM_SECTIONS", "CampaignLog", "CaseOutcome", "Check", "RunOutcome",
+           "ScenarioKey", "SimApiSimulator", "run_cases", "select_cases"]
 
 
 @dataclass(frozen=True)
@@ -59,6 +40,11 @@ class RunOutcome:
     value: float | None
     status: str
     reason: str = ""
+    #: per linked criterion ``(requirement, criterion)``: the run's per-window values in the
+    #: metric's unit (pointing criteria), for the statistical verdicts
+    windows: dict | None = None
+    #: the run's PSD cross-check product (first runs of statistical RPE cases only)
+    psd: dict | None = None
 
 
 @dataclass(frozen=True)
@@ -73,6 +59,11 @@ class Check:
     verdict: str
     margin: float | None
     margin_pct: float | None
+    #: statistical criteria: the check's own value (the P_C-quantile it counts), the
+    #: Clopper-Pearson record and the pooled per-window values (empirical CDF)
+    value: float | None = None
+    statistics: dict | None = None
+    window_values: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -88,51 +79,8 @@ class CaseOutcome:
     runs: tuple[RunOutcome, ...]
     scenario_keys: tuple[ScenarioKey, ...] = ()
     evidence: dict | None = None
-
-
-@dataclass
-class SimApiSimulator:
-    """Default simulator: ``fgs_verify.sim.api.simulate_batch``, imported on first use."""
-
-    _batch: Callable | None = field(default=None, repr=False)
-
-    def unavailable_reason(self) -> str | None:
-        """None when the API exists, else why not."""
-        try:
-            self._batch = importlib.import_module("fgs_verify.sim.api").simulate_batch
-        except (ImportError, AttributeError) as exc:
-            return (f"simulation API fgs_verify.sim.api.simulate_batch is not available "
-                    f"({type(exc).__name__}: {exc})")
-        return None
-
-    def __call__(self, model, *, seeds: list[int], jobs: int, store_signals: bool = False,
-                 **kwargs) -> list:
-        if self._batch is None:
-            reason = self.unavailable_reason()
-            if reason is not None:
-                raise MetricUnavailable(reason)
-        import inspect
-
-        params = inspect.signature(self._batch).parameters
-        if "store_signals" in params:
-            kwargs["store_signals"] = store_signals
-        return list(self._batch(model, seeds=seeds, jobs=jobs, **kwargs))
-
-
-def _runs_of(case: LoadedCase, max_runs: int | None) -> list[tuple[int, float | None]]:
-    seeds = case.spec.scenario.monte_carlo.seeds
-    if max_runs is not None:
-        seeds = seeds[:max_runs]
-    return [(s, e) for e in case.spec.scenario.elevations_deg for s in seeds]
-
-
-def _key(case: LoadedCase, root: Path, elevation: float | None) -> ScenarioKey:
-    sc = case.spec.scenario
-    dist = sc.disturbance
-    if dist != "synthetic" and (root / dist).is_file():
-        dist = str(root / dist)
-    return ScenarioKey(str(case.model_path), sc.controller, sc.sensors, dist,
-                       float(sc.duration_s), float(case.spec.window.settle_s), elevation)
+    #: frequency-domain cross-check of statistical RPE criteria (see :mod:`.statistical`)
+    cross_check: list[dict] | None = None
 
 
 def _evaluate(metric, inp: MetricInput) -> tuple[float | None, str, str]:
@@ -164,7 +112,7 @@ def _case_evidence(metric, inp: MetricInput, store: dict, case_id: str) -> None:
 
 
 def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
-               keys: tuple[ScenarioKey, ...]) -> CaseOutcome:
+               keys: tuple[ScenarioKey, ...], max_runs: int | None = None) -> CaseOutcome:
     spec = case.spec
     for status in ("error", "not_run", "inconclusive"):
         bad = [r for r in runs if r.status == status]
@@ -172,6 +120,8 @@ def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
             more = f" ({len(bad)} of {len(runs)} runs)" if len(runs) > 1 else ""
             return CaseOutcome(case, unit, None, status, bad[0].reason + more, (), tuple(runs),
                                keys)
+    if case.is_statistical:
+        return _aggregate_statistical(case, unit, runs, keys, max_runs)
     value = statistic([r.value for r in runs], spec.statistic)
     checks = []
     for link in case.links:
@@ -195,138 +145,156 @@ def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
     return CaseOutcome(case, unit, value, verdict, reason, tuple(checks), tuple(runs), keys)
 
 
-def select_cases(project: Project, only: Sequence[str] | None) -> list[LoadedCase]:
-    """Cases named in ``only`` or linked to a requirement named there (all when None)."""
-    if not only:
-        return [c for _, c in sorted(project.cases.items())]
-    wanted = set(only)
-    return [c for cid, c in sorted(project.cases.items())
-            if cid in wanted or wanted & set(c.requirement_ids)]
+def _aggregate_statistical(case: LoadedCase, unit: str, runs: list[RunOutcome],
+                           keys: tuple[ScenarioKey, ...], max_runs: int | None) -> CaseOutcome:
+    """Confidence-bounded verdicts, one per linked criterion (see :mod:`.statistical`)."""
+    import numpy as np
+
+    from .statistical import cross_checks, judge_statistical
+
+    capped = max_runs if max_runs is not None and max_runs < case.runs else None
+    checks = []
+    for link in case.links:
+        ref = (link.requirement_id, link.criterion_id)
+        per_run = [np.asarray(r.windows[ref]) if r.windows and ref in r.windows
+                   else np.array([r.value]) for r in runs]
+        sc = judge_statistical(per_run, link, capped_at=capped)
+        m, pct = margin(sc.value, link.operator, link.threshold)
+        checks.append(Check(link.requirement_id, link.criterion_id, link.operator,
+                            link.threshold, link.threshold_text, sc.verdict, m, pct,
+                            sc.value, sc.statistics, tuple(sc.window_values)))
+    verdict = worst_verdict(c.verdict for c in checks)
+    binding = min(checks, key=lambda c: (c.margin_pct if c.margin_pct is not None
+                                         else c.margin))
+    decisive = next((c for c in checks if c.verdict == verdict), binding)
+    reason = decisive.statistics["explanation"]
+    if capped is not None:
+        reason += (f"; capped at {capped} of {case.runs} runs (--max-runs / --quick): a capped "
+                   "case can be inconclusive, never pass by running less")
+    return CaseOutcome(case, unit, binding.value, verdict, reason, tuple(checks), tuple(runs),
+                       keys, cross_check=cross_checks(case, runs) or None)
 
 
-def _progress(total: int, enabled: bool):
-    if not enabled or total == 0:
-        return None
-    import shutil
-
-    from tqdm import tqdm
-    size = shutil.get_terminal_size((80, 20))   # a 0x0 pty (e.g. `script`) would hide the bar
-    return tqdm(total=total, unit="sim", desc="simulating", file=sys.stderr, leave=False,
-                ncols=size.columns or 80, nrows=size.lines or 20)
+def _section_failures(project: Project, needs) -> dict:
+    out = {}
+    for key in needs:
+        model = project.models[key.model_path]
+        missing = [s for s in SIM_SECTIONS if getattr(model.spec, s, None) is None]
+        if missing:
+            out[key] = ("not_run", f"model {model.spec.name!r} has no "
+                                   f"{', '.join(repr(m) for m in missing)} section(s) yet")
+    return out
 
 
 def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[LoadedCase], *,
-              jobs: int = 1, max_runs: int | None = None, progress: bool = False,
-              simulator: Callable | None = None) -> tuple[list[CaseOutcome], dict]:
-    """Evaluate ``cases``; returns their outcomes and ``{ScenarioKey: scenario record}``."""
-    simulator = simulator or SimApiSimulator()
-    plans: dict[str, list[tuple[int | None, float | None, ScenarioKey | None]]] = {}
-    needs: dict[ScenarioKey, set[int]] = {}
-    for case in cases:
-        metric = registry[case.spec.metric]
-        if metric.needs_simulation(case.conditions):
-            plan = [(s, e, _key(case, project.root, e)) for s, e in _runs_of(case, max_runs)]
-            for s, _, k in plan:
-                needs.setdefault(k, set()).add(s)
-        else:
-            plan = [(None, e, None) for e in case.spec.scenario.elevations_deg]
-        plans[case.spec.id] = plan
+              jobs: int = 1, max_runs: int | None = None, progress: bool | str | None = False,
+              simulator: Callable | None = None, executor=None, cache=None,
+              log: CampaignLog | None = None) -> tuple[list[CaseOutcome], dict]:
+    """Evaluate ``cases``; returns their outcomes and ``{ScenarioKey: scenario record}``.
 
+    ``executor``: an ``ExecutorSpec`` / open ``Executor`` (default: serial, or ``jobs``
+    processes when ``jobs`` > 1); ``cache``: a ``ResultCache`` or None (no caching);
+    ``progress``: True / "bar", "lines" or False; ``simulator``: an injected simulator
+    (in-process, uncached; see :mod:`.sim_runs`); ``log`` receives what ran.
+    """
+    log = log if log is not None else CampaignLog()
+    plans, needs = plan_cases(project, registry, cases, max_runs)
+    products = scenario_products(project, cases, plans)
     failures: dict[ScenarioKey, tuple[str, str]] = {}
+    if simulator is not None:
+        reason = getattr(simulator, "unavailable_reason", lambda: None)() if needs else None
+        if not reason:
+            failures = _section_failures(project, needs)
+        todo = {k: v for k, v in needs.items() if k not in failures}
+        records, more = callable_records(project, todo, simulator, jobs=jobs,
+                                         progress=progress, log=log, products=products)
+    else:
+        failures = _section_failures(project, needs)
+        todo = {k: v for k, v in needs.items() if k not in failures}
+        if executor is None:
+            from ..campaign.executors import ExecutorSpec
+            executor = ExecutorSpec("processes", jobs) if jobs > 1 else ExecutorSpec()
+        records, more = engine_records(project, todo, executor=executor, cache=cache,
+                                       progress=progress, log=log, products=products)
+    failures.update(more)
+
     scenarios: dict[ScenarioKey, dict] = {}
-    reason = getattr(simulator, "unavailable_reason", lambda: None)() if needs else None
-    bar = _progress(sum(len(v) for v in needs.values()), progress)
     outcomes_by_run: dict[tuple[str, int | None, float | None], RunOutcome] = {}
     evidence: dict[str, dict] = {}
-    for key in sorted(needs, key=lambda k: (k.model_path, k.controller, k.sensors,
-                                            k.disturbance, k.duration_s, k.settle_s,
-                                            -1.0 if k.elevation_deg is None else k.elevation_deg)):
-        seeds = sorted(needs[key])
-        scenarios[key] = {"seeds": seeds, "simulations": 0, "evidence": None, "status": "ok"}
-        model = project.models[key.model_path]
-        missing = [s for s in SIM_SECTIONS if getattr(model.spec, s, None) is None]
-        if reason:
-            failures[key] = ("not_run", reason)
-        elif missing:
-            failures[key] = ("not_run", f"model {model.spec.name!r} has no "
-                                        f"{', '.join(repr(m) for m in missing)} section(s) yet")
-        if key in failures:
-            scenarios[key]["status"] = failures[key][0]
-            if bar:
-                bar.update(len(seeds))
-            continue
-        # The first seed keeps its signals (evidence plots); the others only their metrics.
-        # With a progress bar the rest goes in batches of ``jobs`` seeds so the bar moves
-        # per simulation, not once per scenario (results do not depend on the batching).
-        rest = seeds[1:]
-        step = max(1, jobs) if bar else max(1, len(rest))
-        parts = [(seeds[:1], True)] + [(rest[i:i + step], False)
-                                       for i in range(0, len(rest), step)]
-        for part, store in parts:
-            if not part:
-                continue
-            try:
-                results = simulator(model, seeds=part, jobs=jobs, store_signals=store,
-                                    controller=key.controller,
-                                    sensors=key.sensors, duration_s=key.duration_s,
-                                    elevation_deg=key.elevation_deg,
-                                    disturbance=key.disturbance, settle_s=key.settle_s)
-                if len(results) != len(part):
-                    raise RuntimeError(f"simulator returned {len(results)} results for "
-                                       f"{len(part)} seeds")
-            except MetricUnavailable as exc:
-                failures[key] = ("not_run", str(exc))
-                break
-            except Exception as exc:  # reported as the cases' error
-                failures[key] = ("error", f"simulation failed: {type(exc).__name__}: {exc}")
-                break
-            finally:
-                if bar:
-                    bar.update(len(part))
-            scenarios[key]["simulations"] += len(part)
-            for seed, res in zip(part, results, strict=True):
-                if scenarios[key]["evidence"] is None:
-                    scenarios[key]["evidence"] = extract_series(res)
-                _evaluate_sim_runs(project, registry, cases, plans, key, seed, res,
+    for key, seeds in needs.items():
+        first = records.get((key, seeds[0]))
+        scenarios[key] = {"seeds": seeds,
+                          "simulations": sum((key, s) in records for s in seeds),
+                          "evidence": first.products.get("evidence") if first else None,
+                          "status": failures[key][0] if key in failures else "ok"}
+        for seed in seeds:
+            rec = records.get((key, seed))
+            if rec is not None:
+                _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec,
                                    outcomes_by_run, evidence)
-        if key in failures:
-            scenarios[key]["status"] = failures[key][0]
-    if bar:
-        bar.close()
 
     outcomes = []
     for case in cases:
-        metric = registry[case.spec.metric]
-        runs, keys = [], []
-        for seed, elev, key in plans[case.spec.id]:
-            if key is None:
-                model = project.models[case.model_path]
-                inp = MetricInput(model, case.conditions, elevation_deg=elev)
-                value, status, why = _evaluate(metric, inp)
-                runs.append(RunOutcome(None, elev, value, status, why))
-                if status == "ok":
-                    _case_evidence(metric, inp, evidence, case.spec.id)
-                continue
-            keys.append(key)
-            got = outcomes_by_run.get((case.spec.id, seed, elev))
-            if got is None:
-                status, why = failures.get(key, ("error", "simulation result missing"))
-                got = RunOutcome(seed, elev, None, status, why)
-            runs.append(got)
-        outcome = _aggregate(case, metric.unit, runs, tuple(dict.fromkeys(keys)))
+        outcome = _case_outcome(project, registry, case, plans[case.spec.id], outcomes_by_run,
+                                failures, evidence, max_runs)
         outcomes.append(dataclasses.replace(outcome, evidence=evidence.get(case.spec.id)))
     return outcomes, scenarios
 
 
-def _evaluate_sim_runs(project, registry, cases, plans, key, seed, res, out,
+def _case_outcome(project, registry, case: LoadedCase, plan: list[PlannedRun],
+                  outcomes_by_run, failures, evidence, max_runs=None) -> CaseOutcome:
+    metric = registry[case.spec.metric]
+    runs, keys = [], []
+    for seed, elev, key in plan:
+        if key is None:
+            model = project.models[case.model_path]
+            inp = MetricInput(model, case.conditions, elevation_deg=elev)
+            value, status, why = _evaluate(metric, inp)
+            runs.append(RunOutcome(None, elev, value, status, why))
+            if status == "ok":
+                _case_evidence(metric, inp, evidence, case.spec.id)
+            continue
+        keys.append(key)
+        got = outcomes_by_run.get((case.spec.id, seed, elev))
+        if got is None:
+            status, why = failures.get(key, ("error", "simulation result missing"))
+            got = RunOutcome(seed, elev, None, status, why)
+        runs.append(got)
+    return _aggregate(case, metric.unit, runs, tuple(dict.fromkeys(keys)), max_runs)
+
+
+def _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec, out,
                        evidence: dict) -> None:
     model = project.models[key.model_path]
     for case in cases:
         for s, e, k in plans[case.spec.id]:
             if k == key and s == seed:
                 metric = registry[case.spec.metric]
-                inp = MetricInput(model, case.conditions, sim=res, seed=seed, elevation_deg=e)
+                windows, first, psd = _run_windows(case, rec, metric.unit)
+                inp = MetricInput(model, case.conditions, sim=rec, seed=seed, elevation_deg=e,
+                                  windows=first)
                 value, status, why = _evaluate(metric, inp)
-                out[(case.spec.id, seed, e)] = RunOutcome(seed, e, value, status, why)
+                out[(case.spec.id, seed, e)] = RunOutcome(seed, e, value, status, why,
+                                                          windows, psd)
                 if status == "ok":
                     _case_evidence(metric, inp, evidence, case.spec.id)
+
+
+def _run_windows(case: LoadedCase, rec, unit: str):
+    """(per-link per-window values in the metric unit, the first link's values in arcsec
+    for the metric, the run's PSD product) of a pointing case's run; Nones otherwise."""
+    from .statistical import PSD_PREFIX, in_metric_unit, request_of
+
+    products = getattr(rec, "products", None) or {}
+    windows, first = {}, None
+    for link in case.links:
+        req = request_of(link.criterion)
+        if req is None or req.name not in products:
+            continue
+        axis = link.criterion.axis or "both-max"
+        values = products[req.name][axis]
+        first = values if first is None else first
+        windows[(link.requirement_id, link.criterion_id)] = in_metric_unit(values, unit)
+        windows[("rpe-xy", req.name)] = (products[req.name]["x"], products[req.name]["y"])
+    psd = next((v for n, v in products.items() if n.startswith(PSD_PREFIX)), None)
+    return (windows or None), first, psd

@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""Speed of verification campaigns: the result cache and the executors (issue 12 targets).
+
+Measures (medians over repeats, whole ``fgs-verify`` processes, on this machine):
+
+1. ``fgs-verify run`` on a copy of the shipped project, every report format, with an empty
+   result cache (a fresh ``--cache-dir`` each time: every run is simulated, figures drawn)
+   and again with the warm cache and nothing changed (every run read back, figures from
+   the figure cache). Target: warm <= 25 % of cold, report rendering included. The numba
+   and LQR design caches are warm in both (a first run fills them; they are not the
+   result cache);
+2. ``fgs-verify simulate --runs N`` (a Monte Carlo of the superbit LQR fsc+gyro scenario,
+   310 s each) on ``--executor processes --jobs 2`` and on a 2-worker Dask ``LocalCluster``
+   (``--executor dask --jobs 2``), start-up of the workers included. Target: Dask <= 1.3x
+   processes. ``serial`` is shown for scale.
+
+Usage: ``python benchmarks/bench_campaign.py [--repeats 3] [--seeds 100] [--quick]
+[--json FILE]``. The figures depend on the machine and its load: quote medians from a
+quiet machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+ENV = {**os.environ, "PYTHONWARNINGS": "ignore"}
+
+
+def timed(cmd: list[str]) -> float:
+    t0 = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, env=ENV, check=False)
+    elapsed = time.perf_counter() - t0
+    if proc.returncode not in (0, 1):
+        raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode}):\n"
+                         f"{proc.stderr.decode()[-2000:]}")
+    return elapsed
+
+
+def fgs(*args: str) -> list[str]:
+    return [sys.executable, "-m", "fgs_verify", *args]
+
+
+def bench_cache(work: Path, repeats: int, max_runs: int | None) -> dict:
+    project = work / "project"
+    for name in ("requirements", "verification", "models"):
+        shutil.copytree(ROOT / name, project / name)
+    extra = ["--max-runs", str(max_runs)] if max_runs else []
+
+    def run(out: str, cache: Path) -> float:
+        return timed(fgs("--project", str(project), "run", "--out", str(work / out),
+                         "--no-progress", "--cache-dir", str(cache), *extra))
+
+    run("prime", work / "prime-cache")           # numba / LQR caches warm for both sides
+    cold = [run("cold", work / f"cold-{i}") for i in range(repeats)]
+    warm_cache = work / "warm-cache"
+    run("fill", warm_cache)
+    warm = [run("warm", warm_cache) for _ in range(repeats)]
+    c, w = statistics.median(cold), statistics.median(warm)
+    return {"cold_s": c, "warm_s": w, "ratio": w / c, "target": 0.25,
+            "cold_all_s": cold, "warm_all_s": warm}
+
+
+def bench_executors(repeats: int, seeds: int) -> dict:
+    base = ["--project", str(ROOT), "simulate", "--model", "superbit", "--controller", "lqr",
+            "--sensors", "fsc+gyro", "--runs", str(seeds), "--json"]
+    out = {}
+    timed(fgs(*base, "--executor", "serial", "--runs", "2"))     # compile caches warm
+    for label, extra in (("serial", ["--executor", "serial"]),
+                         ("processes x2", ["--executor", "processes", "--jobs", "2"]),
+                         ("dask LocalCluster x2", ["--executor", "dask", "--jobs", "2"])):
+        out[label] = statistics.median(timed(fgs(*base, *extra)) for _ in range(repeats))
+    out["dask_over_processes"] = out["dask LocalCluster x2"] / out["processes x2"]
+    out["target"] = 1.3
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--seeds", type=int, default=100, help="Monte Carlo seeds (default 100)")
+    ap.add_argument("--quick", action="store_true",
+                    help="1 repeat, 20 seeds, --max-runs 3 (checks the script works)")
+    ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON")
+    args = ap.parse_args()
+    repeats, seeds = (1, 20) if args.quick else (args.repeats, args.seeds)
+    with tempfile.TemporaryDirectory(prefix="bench-campaign-") as tmp:
+        cache = bench_cache(Path(tmp), repeats, 3 if args.quick else None)
+    execs = bench_executors(repeats, seeds)
+    print(f"fgs-verify run, all reports (median of {repeats}):")
+    print(f"  empty result cache   {cache['cold_s']:8.2f} s")
+    print(f"  warm, nothing changed{cache['warm_s']:8.2f} s   ratio {cache['ratio']:.2f} "
+          f"(target <= {cache['target']})")
+    print(f"simulate --runs {seeds} (whole process, median of {repeats}):")
+    for label in ("serial", "processes x2", "dask LocalCluster x2"):
+        print(f"  {label:<22}{execs[label]:8.2f} s")
+    print(f"  dask / processes      {execs['dask_over_processes']:8.2f}   "
+          f"(target <= {execs['target']})")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"run_cache": cache, "monte_carlo": execs,
+                                               "seeds": seeds, "repeats": repeats},
+                                              indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

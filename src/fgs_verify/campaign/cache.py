@@ -1,0 +1,155 @@
+"""Content-addressed store of run records (``.fgs-verify/cache/`` by default).
+
+Layout: ``<dir>/runs/<k[:2]>/<k>.json``, ``k`` the hex of a run key (see
+:func:`fgs_verify.campaign.engine.run_key`), each file a :mod:`~fgs_verify.campaign.record`;
+``<dir>/figures/`` holds the report's rendered figures (content-addressed by
+:mod:`fgs_verify.report.figures`), cleared with the runs.
+The folder carries a ``CACHEDIR.TAG`` (backup tools skip it) and a ``.gitignore`` of ``*``.
+
+Location: ``--cache-dir DIR``, else ``$FGS_VERIFY_CACHE_DIR``, else
+``<project>/.fgs-verify/cache`` (:func:`resolve_cache_dir`).
+
+Safety:
+
+* writes go to a temporary file in the target folder, then ``os.replace`` — atomic on POSIX
+  and Windows — so a reader sees the old file, the new one, or none; two processes writing
+  the same key write the same bytes (records are deterministic), so concurrent runs
+  sharing a cache never corrupt it;
+* every read checks the record's digest and key: a corrupt entry is reported
+  (:attr:`ResultCache.corrupt`), removed and treated as a miss — never trusted.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+from .record import CorruptRecord, RunRecord, decode, encode
+
+#: Environment variable naming the cache folder.
+ENV_VAR = "FGS_VERIFY_CACHE_DIR"
+#: Default folder, relative to the project.
+DEFAULT_RELATIVE = Path(".fgs-verify") / "cache"
+
+_TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
+        "# This file is a cache directory tag created by fgs-verify (run results).\n"
+        "# For information about cache directory tags see https://bford.info/cachedir/\n")
+
+
+def resolve_cache_dir(cli_value: str | os.PathLike | None, project_root: str | Path) -> Path:
+    """``cli_value``, else ``$FGS_VERIFY_CACHE_DIR``, else ``<project>/.fgs-verify/cache``."""
+    if cli_value:
+        return Path(cli_value)
+    env = os.environ.get(ENV_VAR, "").strip()
+    return Path(env) if env else Path(project_root) / DEFAULT_RELATIVE
+
+
+@dataclass(frozen=True)
+class CacheInfo:
+    """What ``fgs-verify cache info`` prints: run records, figure files, bytes of both."""
+
+    location: Path
+    entries: int
+    size_bytes: int
+    figures: int = 0
+
+
+class ResultCache:
+    """Run records by key (a ``sha256:`` digest or its hex)."""
+
+    def __init__(self, root: str | Path):
+        self.root = Path(root)
+        self.corrupt: list[str] = []    # one line per corrupt entry met (path: reason)
+
+    @staticmethod
+    def _hex(key: str) -> str:
+        return key.split(":", 1)[1] if key.startswith("sha256:") else key
+
+    @property
+    def figures_dir(self) -> Path:
+        """Where the report keeps its rendered figures (``render_reports(figure_cache_dir=)``)."""
+        return self.root / "figures"
+
+    def path_for(self, key: str) -> Path:
+        """The file of ``key`` (it may not exist)."""
+        h = self._hex(key)
+        return self.root / "runs" / h[:2] / f"{h}.json"
+
+    def get(self, key: str) -> RunRecord | None:
+        """The record of ``key``, or None (missing, unreadable or corrupt)."""
+        path = self.path_for(key)
+        try:
+            data = path.read_bytes()
+        except FileNotFoundError:
+            return None
+        except OSError as exc:
+            self.corrupt.append(f"{path}: unreadable ({exc.strerror or exc})")
+            return None
+        try:
+            return decode(data, key)
+        except CorruptRecord as exc:
+            self.corrupt.append(f"{path}: {exc}")
+            try:
+                path.unlink()
+            except OSError:
+                pass
+            return None
+
+    def put(self, key: str, record: RunRecord) -> None:
+        """Store ``record`` under ``key`` atomically (temp file + ``os.replace``)."""
+        path = self.path_for(key)
+        self._ensure_root()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(encode(key, record))
+            os.replace(tmp, path)
+        except BaseException:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+            raise
+
+    def _ensure_root(self) -> None:
+        tag = self.root / "CACHEDIR.TAG"
+        if tag.is_file():
+            return
+        self.root.mkdir(parents=True, exist_ok=True)
+        for name, text in (("CACHEDIR.TAG", _TAG), (".gitignore", "*\n")):
+            target = self.root / name
+            if not target.exists():
+                fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=self.root)
+                with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                    fh.write(text)
+                os.replace(tmp, target)
+
+    def _entries(self) -> list[Path]:
+        runs = self.root / "runs"
+        return sorted(runs.glob("*/*.json")) if runs.is_dir() else []
+
+    def _figures(self) -> list[Path]:
+        d = self.figures_dir
+        return sorted(p for p in d.iterdir() if p.is_file()) if d.is_dir() else []
+
+    def info(self) -> CacheInfo:
+        """Location, number of run records and figures, their total size."""
+        entries, figures = self._entries(), self._figures()
+        size = 0
+        for p in entries + figures:
+            try:
+                size += p.stat().st_size
+            except OSError:
+                pass
+        return CacheInfo(self.root, len(entries), size, len(figures))
+
+    def clear(self) -> int:
+        """Remove every run record and figure; returns how many run records there were."""
+        n = len(self._entries())
+        shutil.rmtree(self.root / "runs", ignore_errors=True)
+        shutil.rmtree(self.figures_dir, ignore_errors=True)
+        return n

@@ -1,0 +1,183 @@
+"""What changed between two results documents (``fgs-verify diff BASE NEW``).
+
+:func:`diff_results` returns a JSON-able dict:
+
+* ``requirements``: ``changed`` (status base -> new, ``regressed`` when it was ``verified``
+  and is not now), ``added``, ``removed``;
+* ``cases``: ``changed`` (verdict, value, binding margin and its delta, in the case's unit;
+  margin % points), ``added``, ``removed``;
+* ``inputs``: the input files that differ, with the changed fields when both documents
+  recorded contents (``inputs`` section), else by file digest (``provenance.files``);
+  ``code``: a simulation code / environment change; ``options``: run options that differ;
+* ``regressions`` (requirement ids) and ``exit_code`` (1 when any requirement regressed).
+
+:func:`format_text` and :func:`format_markdown` render it; the markdown (a heading and
+pipe tables) fits a CI job summary or a pull-request comment.
+"""
+
+from __future__ import annotations
+
+from .fingerprint import identity_mismatch
+from .status import input_changes
+
+
+def _by_id(items) -> dict[str, dict]:
+    return {i["id"]: i for i in items or []}
+
+
+def _num(x) -> float | None:
+    return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else None
+
+
+def _requirements(base: dict, new: dict) -> dict:
+    b, n = _by_id(base.get("requirements")), _by_id(new.get("requirements"))
+    changed = []
+    for rid in sorted(set(b) & set(n)):
+        if b[rid]["status"] != n[rid]["status"]:
+            changed.append({"id": rid, "title": n[rid].get("title", ""),
+                            "base": b[rid]["status"], "new": n[rid]["status"],
+                            "regressed": b[rid]["status"] == "verified"})
+    return {"changed": changed,
+            "added": [{"id": i, "status": n[i]["status"]} for i in sorted(set(n) - set(b))],
+            "removed": [{"id": i, "status": b[i]["status"]} for i in sorted(set(b) - set(n))]}
+
+
+def _cases(base: dict, new: dict) -> dict:
+    b, n = _by_id(base.get("cases")), _by_id(new.get("cases"))
+    changed = []
+    for cid in sorted(set(b) & set(n)):
+        x, y = b[cid], n[cid]
+        keys = ("verdict", "value", "margin", "margin_pct")
+        if all(x.get(k) == y.get(k) for k in keys):
+            continue
+        mb, mn = _num(x.get("margin")), _num(y.get("margin"))
+        pb, pn = _num(x.get("margin_pct")), _num(y.get("margin_pct"))
+        changed.append({"id": cid, "unit": y.get("unit", ""), "base_verdict": x["verdict"],
+                        "new_verdict": y["verdict"], "base_value": x.get("value"),
+                        "new_value": y.get("value"), "base_margin": mb, "new_margin": mn,
+                        "margin_delta": mn - mb if mb is not None and mn is not None else None,
+                        "margin_pct_delta": pn - pb if pb is not None and pn is not None
+                        else None})
+    return {"changed": changed,
+            "added": [{"id": i, "verdict": n[i]["verdict"]} for i in sorted(set(n) - set(b))],
+            "removed": [{"id": i, "verdict": b[i]["verdict"]} for i in sorted(set(b) - set(n))]}
+
+
+def _inputs(base: dict, new: dict) -> list[dict]:
+    if "inputs" in base and "inputs" in new:
+        return [{"path": path, "fields": [c.field for c in cs]}
+                for path, cs in input_changes(base["inputs"], new["inputs"]).items()]
+    fb = base.get("provenance", {}).get("files", {})
+    fn = new.get("provenance", {}).get("files", {})
+    out = []
+    for path in sorted(set(fb) | set(fn)):
+        if fb.get(path) != fn.get(path):
+            what = "added" if path not in fb else "removed" if path not in fn else "content"
+            out.append({"path": path, "fields": [what]})
+    return out
+
+
+def diff_results(base: dict, new: dict) -> dict:
+    """See the module docstring."""
+    reqs = _requirements(base, new)
+    pb, pn = base.get("provenance", {}), new.get("provenance", {})
+    cb, cn = pb.get("simulation_code"), pn.get("simulation_code")
+    ob, on = pb.get("options", {}), pn.get("options", {})
+    regressions = [r["id"] for r in reqs["changed"] if r["regressed"]]
+    return {
+        "base": {"generated_at": base.get("generated_at"), "commit": pb.get("git", {}).get(
+            "commit")},
+        "new": {"generated_at": new.get("generated_at"), "commit": pn.get("git", {}).get(
+            "commit")},
+        "requirements": reqs, "cases": _cases(base, new), "inputs": _inputs(base, new),
+        "code": identity_mismatch(cb, cn) if cb and cn else "",
+        "options": {k: {"base": ob.get(k), "new": on.get(k)}
+                    for k in sorted(set(ob) | set(on)) if ob.get(k) != on.get(k)},
+        "regressions": regressions, "exit_code": 1 if regressions else 0,
+    }
+
+
+def _g(x) -> str:
+    return "—" if x is None else f"{x:.4g}" if isinstance(x, float) else str(x)
+
+
+def _signed(x) -> str:
+    return "—" if x is None else f"{x:+.4g}"
+
+
+def _headline(d: dict) -> str:
+    n = len(d["regressions"])
+    if n:
+        return f"{n} requirement(s) regressed: {', '.join(d['regressions'])}"
+    if any(d["requirements"][k] or d["cases"][k] for k in ("changed", "added", "removed")):
+        return "no regression"
+    return "no requirement or case changed"
+
+
+def format_text(d: dict, base_name: str, new_name: str) -> str:
+    """Plain text for a terminal."""
+    lines = [f"fgs-verify diff {base_name} -> {new_name}: {_headline(d)}"]
+    r = d["requirements"]
+    for ch in r["changed"]:
+        tag = "REGRESSED" if ch["regressed"] else "changed"
+        lines.append(f"  {tag:<10} {ch['id']:<14} {ch['base']} -> {ch['new']}")
+    lines += [f"  {'added':<10} {a['id']:<14} {a['status']}" for a in r["added"]]
+    lines += [f"  {'removed':<10} {a['id']:<14} (was {a['status']})" for a in r["removed"]]
+    c = d["cases"]
+    if c["changed"] or c["added"] or c["removed"]:
+        lines.append("cases:")
+    for ch in c["changed"]:
+        unit = f" {ch['unit']}" if ch["unit"] else ""
+        lines.append(f"  {ch['id']:<16} {ch['base_verdict']} -> {ch['new_verdict']}   value "
+                     f"{_g(ch['base_value'])} -> {_g(ch['new_value'])}{unit}   margin "
+                     f"{_signed(ch['base_margin'])} -> {_signed(ch['new_margin'])}{unit} "
+                     f"(delta {_signed(ch['margin_delta'])}{unit})")
+    lines += [f"  {a['id']:<16} added ({a['verdict']})" for a in c["added"]]
+    lines += [f"  {a['id']:<16} removed (was {a['verdict']})" for a in c["removed"]]
+    if d["inputs"] or d["code"] or d["options"]:
+        lines.append("inputs changed:")
+    lines += [f"  {i['path']}: {', '.join(i['fields'])}" for i in d["inputs"]]
+    if d["code"]:
+        lines.append(f"  simulation code / environment: {d['code']}")
+    lines += [f"  option {k}: {v['base']!r} -> {v['new']!r}" for k, v in d["options"].items()]
+    return "\n".join(lines)
+
+
+def _cell(text) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _table(head: list[str], rows: list[list]) -> list[str]:
+    out = ["| " + " | ".join(head) + " |", "|" + "|".join(" --- " for _ in head) + "|"]
+    out += ["| " + " | ".join(_cell(x) for x in row) + " |" for row in rows]
+    return out + [""]
+
+
+def format_markdown(d: dict, base_name: str, new_name: str) -> str:
+    """GitHub-flavoured markdown: a heading, then pipe tables."""
+    lines = [f"### fgs-verify diff: {_headline(d)}", "",
+             f"`{base_name}` → `{new_name}`", ""]
+    r = d["requirements"]
+    rows = [[ch["id"], ch["base"], ch["new"], "**regressed**" if ch["regressed"] else "changed"]
+            for ch in r["changed"]]
+    rows += [[a["id"], "—", a["status"], "added"] for a in r["added"]]
+    rows += [[a["id"], a["status"], "—", "removed"] for a in r["removed"]]
+    if rows:
+        lines += _table(["Requirement", "Base", "New", "Change"], rows)
+    c = d["cases"]
+    rows = [[ch["id"], ch["base_verdict"], ch["new_verdict"],
+             f"{_g(ch['base_value'])} → {_g(ch['new_value'])} {ch['unit']}".strip(),
+             f"{_signed(ch['margin_delta'])} {ch['unit']}".strip(),
+             _signed(ch["margin_pct_delta"])] for ch in c["changed"]]
+    rows += [[a["id"], "—", a["verdict"], "added", "—", "—"] for a in c["added"]]
+    rows += [[a["id"], a["verdict"], "—", "removed", "—", "—"] for a in c["removed"]]
+    if rows:
+        lines += _table(["Case", "Base verdict", "New verdict", "Value", "Margin Δ",
+                         "Margin Δ (% points)"], rows)
+    rows = [[f"`{i['path']}`", ", ".join(f"`{f}`" for f in i["fields"])] for i in d["inputs"]]
+    if d["code"]:
+        rows.append(["simulation code / environment", _cell(d["code"])])
+    rows += [[f"option `{k}`", f"{v['base']!r} → {v['new']!r}"] for k, v in d["options"].items()]
+    if rows:
+        lines += ["**Inputs changed**", ""] + _table(["Input", "Changed"], rows)
+    return "\n".join(lines).rstrip() + "\n"

@@ -1,0 +1,354 @@
+"""Executors: run picklable tasks in-process, on local processes, or on a Dask cluster.
+
+::
+
+    with open_executor("processes", jobs=2) as ex:          # or "serial", "dask"
+        ex.warm_up(warm_fn, arg)                              # once per worker (optional)
+        results = ex.map(fn, tasks, keys=None, on_done=None)  # list, in task order
+
+* ``serial`` — in this process, one task after the other (tests, debugging, one core);
+* ``processes`` — a ``ProcessPoolExecutor`` of ``jobs`` workers forked from a fork server
+  that imported the simulation once (``spawn`` where there is no fork server): never a
+  fork of this possibly threaded process, thread limits set before numpy loads.
+  A worker that dies takes the pool with it: the unfinished tasks are resubmitted to a new
+  pool (up to :data:`RESUBMITS` times);
+* ``dask`` — ``distributed.Client(scheduler)`` for an existing cluster (``--scheduler`` or
+  ``$DASK_SCHEDULER_ADDRESS``), else a ``LocalCluster(n_workers=jobs, threads_per_worker=1,
+  processes=True)`` started and stopped here. Tasks are submitted with explicit keys and
+  ``pure=False`` (identical arguments are never silently merged, a rerun is never a stale
+  scheduler-side hit); a lost worker's tasks are rescheduled by the scheduler on the
+  others, and a task is retried :data:`RETRIES` times. Warm-up runs as a ``WorkerPlugin``,
+  so workers that join later warm up too.
+
+``fn`` must be a module-level function and tasks picklable; ``on_done(index, result)`` is
+called in this process as each task finishes (progress). Results never depend on the
+executor: a task's result is a function of the task alone.
+
+Dask is an optional extra: without it ``--executor dask`` fails with
+:class:`ExecutorUnavailable` (exit 2) naming ``pip install "fgs-verify[dask]"``.
+"""
+
+from __future__ import annotations
+
+import os
+import pickle
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import BuildError, FgsVerifyError
+
+EXECUTORS = ("serial", "processes", "dask")
+INSTALL_HINT = 'pip install "fgs-verify[dask]"'
+#: Environment variable naming a Dask scheduler (as in Dask itself).
+SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+#: Task retries on Dask (worker-side failures; a lost worker's tasks are rescheduled anyway).
+RETRIES = 2
+#: Times a broken process pool is replaced and its unfinished tasks resubmitted.
+RESUBMITS = 2
+#: Thread-count variables set to 1 in workers (one process per core; no oversubscription).
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+               "NUMBA_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+
+
+class ExecutorUnavailable(BuildError):
+    """The executor asked for cannot be used here (missing extra, unreachable scheduler)."""
+
+
+class ExecutorFailed(FgsVerifyError):
+    """Tasks could not be completed (workers kept dying); exit 3."""
+
+
+def limit_threads() -> None:
+    """One thread per worker process for BLAS / OpenMP / numba (environment first, so a
+    numpy loaded afterwards obeys; numba's pool is also capped at run time)."""
+    for var in THREAD_VARS:
+        os.environ[var] = "1"
+    try:
+        import numba
+
+        numba.set_num_threads(1)
+    except Exception:  # numba missing or its pool already fixed: nothing to cap
+        pass
+
+
+def _init_worker(payload: bytes | None) -> None:
+    """Process-pool initializer: thread limits, then the pickled warm-up ``(fn, args)``
+    (unpickled only now, after the limits, since unpickling imports numpy)."""
+    limit_threads()
+    if payload:
+        fn, args = pickle.loads(payload)
+        fn(*args)
+
+
+def _mp_context():
+    """A fork server that has imported the simulation (:mod:`._preload`) where available
+    (workers start in milliseconds, from a clean single-threaded process), else spawn."""
+    import multiprocessing
+
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        ctx = multiprocessing.get_context("forkserver")
+        ctx.set_forkserver_preload(["fgs_verify.campaign._preload"])
+        return ctx
+    return multiprocessing.get_context("spawn")
+
+
+class Executor:
+    """Base: :meth:`map` in task order, optional :meth:`warm_up`, context manager."""
+
+    kind = "serial"
+
+    def __enter__(self) -> Executor:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Release workers (idempotent)."""
+
+    def warm_up(self, fn: Callable, *args: Any) -> None:
+        """Run ``fn(*args)`` once on every worker before tasks (no-op in-process)."""
+
+    @property
+    def workers(self) -> int:
+        return 1
+
+    def describe(self) -> str:
+        """``serial`` / ``processes x2`` / ``dask tcp://... (2 workers)`` for messages."""
+        return self.kind
+
+    def map(self, fn: Callable, tasks: Sequence, *, keys: Sequence[str] | None = None,
+            on_done: Callable[[int, Any], None] | None = None) -> list:
+        """``[fn(t) for t in tasks]``; ``on_done(i, result)`` as each finishes."""
+        out = []
+        for i, task in enumerate(tasks):
+            out.append(fn(task))
+            if on_done:
+                on_done(i, out[-1])
+        return out
+
+
+class SerialExecutor(Executor):
+    """In this process."""
+
+
+class ProcessExecutor(Executor):
+    """``jobs`` spawned worker processes (see the module docstring)."""
+
+    kind = "processes"
+
+    def __init__(self, jobs: int):
+        self.jobs = jobs
+        self._pool = None
+        self._payload: bytes | None = None
+
+    @property
+    def workers(self) -> int:
+        return self.jobs
+
+    def describe(self) -> str:
+        return f"processes x{self.jobs}"
+
+    def warm_up(self, fn: Callable, *args: Any) -> None:
+        if self._pool is None:   # the initializer of the pool about to be made
+            self._payload = pickle.dumps((fn, args))
+
+    def _new_pool(self):
+        from concurrent.futures import ProcessPoolExecutor
+
+        return ProcessPoolExecutor(max_workers=self.jobs, mp_context=_mp_context(),
+                                   initializer=_init_worker, initargs=(self._payload,))
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+    def map(self, fn, tasks, *, keys=None, on_done=None) -> list:
+        from concurrent.futures import as_completed
+        from concurrent.futures.process import BrokenProcessPool
+
+        out: list = [None] * len(tasks)
+        pending = set(range(len(tasks)))
+        for attempt in range(RESUBMITS + 1):
+            if self._pool is None:
+                self._pool = self._new_pool()
+            futures = {self._pool.submit(fn, tasks[i]): i for i in sorted(pending)}
+            try:
+                for fut in as_completed(futures):
+                    i = futures[fut]
+                    out[i] = fut.result()
+                    pending.discard(i)
+                    if on_done:
+                        on_done(i, out[i])
+                return out
+            except BrokenProcessPool as exc:
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = None
+                if attempt == RESUBMITS:
+                    raise ExecutorFailed(f"worker processes died {attempt + 1} times "
+                                         f"({len(pending)} task(s) unfinished): {exc}") from None
+        return out
+
+
+class DaskExecutor(Executor):
+    """A Dask cluster: existing (``scheduler``) or a ``LocalCluster`` of ``jobs`` workers."""
+
+    kind = "dask"
+
+    def __init__(self, jobs: int, scheduler: str | None):
+        self.jobs, self.scheduler = jobs, scheduler
+        self.client = self.cluster = self._config = None
+
+    def __enter__(self) -> DaskExecutor:
+        try:
+            import distributed
+        except ImportError:
+            raise ExecutorUnavailable(f"--executor dask needs Dask: {INSTALL_HINT}") from None
+        if self.scheduler:
+            try:
+                self.client = distributed.Client(self.scheduler, timeout="20s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise ExecutorUnavailable(f"cannot reach the Dask scheduler at "
+                                          f"{self.scheduler}: {exc}") from None
+        else:   # short-lived: no dashboard (its start-up costs more than it shows)
+            import logging
+
+            import dask
+
+            # Workers forked from a fork server that imported distributed and the simulation
+            # once (as the process pool's) start in well under a second instead of spawning
+            # fresh interpreters; the setting is undone on close.
+            self._config = dask.config.set(
+                {"distributed.worker.multiprocessing-method": "forkserver"})
+            from distributed.utils import get_mp_context
+
+            get_mp_context().set_forkserver_preload(["distributed",
+                                                     "fgs_verify.campaign._preload"])
+            self.cluster = distributed.LocalCluster(
+                n_workers=self.jobs, threads_per_worker=1, processes=True,
+                dashboard_address=None, silence_logs=logging.ERROR,
+                env=dict.fromkeys(THREAD_VARS, "1"))
+            self.client = distributed.Client(self.cluster)
+        from ._dask_plugin import CallPlugin
+
+        self.client.register_plugin(CallPlugin(limit_threads, ()), name="fgs-verify-threads")
+        return self
+
+    @property
+    def workers(self) -> int:
+        return len(self.client.scheduler_info(n_workers=-1)["workers"]) if self.client else 0
+
+    def describe(self) -> str:
+        where = "LocalCluster" if self.cluster is not None else self.scheduler
+        dash = None
+        if self.cluster is None:   # an existing cluster's dashboard, when it has one
+            try:
+                dash = self.client.dashboard_link
+            except Exception:
+                dash = None
+        return (f"dask {where} ({self.workers} workers)"
+                + (f", dashboard {dash}" if dash else ""))
+
+    def warm_up(self, fn, *args) -> None:
+        from ._dask_plugin import CallPlugin
+
+        self.client.register_plugin(CallPlugin(fn, args), name="fgs-verify-warmup")
+
+    def close(self) -> None:
+        if self.client is not None:
+            self.client.close()
+            self.client = None
+        if self.cluster is not None:
+            self.cluster.close()
+            self.cluster = None
+        if self._config is not None:
+            self._config.__exit__(None, None, None)
+            self._config = None
+
+    def map(self, fn, tasks, *, keys=None, on_done=None) -> list:
+        import uuid
+
+        import distributed
+
+        if not tasks:
+            return []
+        if keys is None:
+            run = uuid.uuid4().hex[:12]
+            keys = [f"fgs-verify-{run}-{i}" for i in range(len(tasks))]
+        futures = self.client.map(fn, list(tasks), key=list(keys), pure=False,
+                                  retries=RETRIES)
+        where = {}
+        for i, f in enumerate(futures):
+            where.setdefault(f.key, []).append(i)
+        out: list = [None] * len(tasks)
+        try:
+            for fut in distributed.as_completed(futures):
+                try:
+                    result = fut.result()
+                except distributed.KilledWorker as exc:
+                    raise ExecutorFailed(f"Dask task {fut.key} failed on every worker it "
+                                         f"was given to ({exc})") from None
+                for i in where.pop(fut.key, []):
+                    out[i] = result
+                    if on_done:
+                        on_done(i, result)
+        finally:
+            for f in futures:
+                f.release()
+        return out
+
+
+@dataclass(frozen=True)
+class ExecutorSpec:
+    """A validated executor choice; :meth:`open` makes the executor (a context manager)."""
+
+    kind: str = "serial"
+    jobs: int = 1
+    scheduler: str | None = None
+
+    def open(self) -> Executor:
+        if self.kind == "serial":
+            return SerialExecutor()
+        if self.kind == "processes":
+            return ProcessExecutor(self.jobs)
+        return DaskExecutor(self.jobs, self.scheduler)
+
+
+def resolve_executor(kind: str | None = None, jobs: int | None = None,
+                     scheduler: str | None = None, environ=None) -> ExecutorSpec:
+    """The executor for the options given (:class:`BuildError`, exit 2, when they clash).
+
+    ``kind`` None: ``dask`` with a scheduler, ``processes`` when ``jobs`` > 1, else
+    ``serial``. ``scheduler`` None with ``dask``: ``$DASK_SCHEDULER_ADDRESS``, else a
+    LocalCluster. ``jobs`` None: 1 for serial, the number of CPUs for local pools."""
+    environ = os.environ if environ is None else environ
+    if kind is not None and kind not in EXECUTORS:
+        raise BuildError(f"unknown executor {kind!r}; choose one of {', '.join(EXECUTORS)}")
+    if jobs is not None and (isinstance(jobs, bool) or jobs < 1):
+        raise BuildError(f"--jobs must be >= 1, got {jobs}")
+    if kind is None:
+        kind = "dask" if scheduler else ("processes" if jobs and jobs > 1 else "serial")
+    if scheduler and kind != "dask":
+        raise BuildError(f"--scheduler needs --executor dask (got --executor {kind})")
+    if kind == "serial" and jobs not in (None, 1):
+        raise BuildError("--jobs > 1 needs --executor processes or dask (serial runs one "
+                         "simulation at a time)")
+    if kind == "dask" and not scheduler:
+        scheduler = environ.get(SCHEDULER_ENV, "").strip() or None
+    if kind == "dask":
+        import importlib.util
+
+        if importlib.util.find_spec("distributed") is None:
+            raise ExecutorUnavailable(f"--executor dask needs Dask: {INSTALL_HINT}")
+    if jobs is None:
+        jobs = 1 if kind == "serial" else max(1, os.cpu_count() or 1)
+    return ExecutorSpec(kind, int(jobs), scheduler)
+
+
+def open_executor(kind: str | None = "serial", jobs: int | None = None,
+                  scheduler: str | None = None) -> Executor:
+    """``resolve_executor(...).open()``: use as ``with open_executor(...) as ex:``."""
+    return resolve_executor(kind, jobs, scheduler).open()
+

@@ -1,0 +1,71 @@
+"""Options of every command that runs simulations: executor, workers, Dask scheduler, cache.
+
+::
+
+    add_executor_arguments(parser)      # --executor, --jobs, --scheduler
+    spec = executor_from_args(args)     # ExecutorSpec (exit 2 on a bad combination)
+    with spec.open() as ex: ex.map(fn, tasks)   # or pass spec to campaign.engine.run_scenarios
+
+    add_cache_arguments(parser)         # --cache-dir, --no-cache
+    cache = cache_from_args(args, project_dir)   # ResultCache or None
+"""
+
+from __future__ import annotations
+
+EXECUTOR_HELP = (
+    "where the simulations run: serial (this process), processes (--jobs local worker "
+    "processes), dask (an existing Dask cluster given by --scheduler or "
+    "$DASK_SCHEDULER_ADDRESS, else a local Dask cluster of --jobs workers; needs "
+    'pip install "fgs-verify[dask]"). Default: serial, processes when --jobs > 1, dask '
+    "with --scheduler. Results are identical bit for bit on every executor")
+
+
+def add_executor_arguments(p, *, what: str = "simulations") -> None:
+    """``--executor``, ``--jobs``, ``--scheduler`` (see :data:`EXECUTOR_HELP`)."""
+    p.add_argument("--executor", choices=("serial", "processes", "dask"), default=None,
+                   help=EXECUTOR_HELP)
+    p.add_argument("--jobs", metavar="N", type=int, default=None,
+                   help=f"worker processes for the {what} (processes, or a local Dask "
+                        "cluster; default: 1 for serial, else the number of CPUs); results "
+                        "do not depend on N")
+    p.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                   help="address of a running Dask scheduler (e.g. tcp://10.0.0.5:8786; "
+                        "implies --executor dask; default $DASK_SCHEDULER_ADDRESS). Its "
+                        "workers need the same fgs-verify, numpy and numba installed")
+
+
+def executor_from_args(args):
+    """The :class:`~fgs_verify.campaign.executors.ExecutorSpec` the options ask for."""
+    from ..campaign.executors import resolve_executor
+
+    return resolve_executor(getattr(args, "executor", None), getattr(args, "jobs", None),
+                            getattr(args, "scheduler", None))
+
+
+def add_cache_arguments(p) -> None:
+    """``--cache-dir DIR`` and ``--no-cache``."""
+    p.add_argument("--cache-dir", metavar="DIR", default=None,
+                   help="result cache folder (default: $FGS_VERIFY_CACHE_DIR, else "
+                        "<project>/.fgs-verify/cache); runs whose model, scenario, seed, "
+                        "code and library versions are unchanged are read from it instead "
+                        "of simulated")
+    p.add_argument("--no-cache", action="store_true",
+                   help="simulate every run; read and write no cache")
+
+
+def cache_from_args(args, project_dir):
+    """The :class:`~fgs_verify.campaign.cache.ResultCache` to use, or None (``--no-cache``)."""
+    if getattr(args, "no_cache", False):
+        return None
+    from ..campaign.cache import ResultCache, resolve_cache_dir
+
+    return ResultCache(resolve_cache_dir(getattr(args, "cache_dir", None), project_dir))
+
+
+def progress_from_args(args) -> str | None:
+    """``"bar"`` on a terminal, ``"lines"`` otherwise, None with ``--no-progress``."""
+    if getattr(args, "no_progress", False):
+        return None
+    from ..campaign.progress import default_mode
+
+    return default_mode()
