@@ -8,8 +8,9 @@ method: analysis
 status: approved
 tags: [fgs, pointing, exposure]
 notes: >-
-  Read as: the evaluation window is at least 310 s long and GB-FGS-010 holds over it (drift
-  terms such as gyro bias count inside the window).
+  Read as: the evaluation window is at least 310 s long and GB-FGS-010 holds over it, in the
+  same ECSS terms (RPE over 310 s windows, both axes, P_C = 95 % at 90 % confidence, mixed
+  interpretation; drift terms such as gyro bias count inside the window).
 criteria:
   - id: window
     description: the evaluation window (after settling) is at least 310 s
@@ -17,8 +18,15 @@ criteria:
     operator: ">="
     threshold: 310 s
   - id: stability
-    description: GB-FGS-010's stability over a window of at least 310 s
-    metric: los_residual_std
+    description: >-
+      GB-FGS-010's stability over 310 s windows: RPE, larger axis, < 30 mas for 95 % of
+      exposures with 90 % confidence
+    metric: pointing_index
+    index: RPE
+    window_s: 310
+    axis: both-max
+    interpretation: mixed
+    probability: 0.95
+    confidence: 0.90
     operator: "<"
     threshold: 30 mas
-    conditions: {axis: both-max, min_window_s: 310}

@@ -64,7 +64,8 @@ def test_bad_input_exit_codes(capsys, tmp_path):
     code, _, err = run(capsys, "simulate", "--model", "nosuchmodel", "--duration", "5")
     assert code == 2 and "not found" in err
     # a missing model has no place inside a file: no made-up line:col
-    assert err.startswith("nosuchmodel: error: model 'nosuchmodel' not found; available in ")
+    assert err.startswith("nosuchmodel: error: model 'nosuchmodel' not found (in ")
+    assert "built-in: gigabit, superbit" in err
     code, _, err = run(capsys, "simulate", "--model", "superbit", "--duration", "5",
                        "--settle", "9")
     assert code == 2 and "settle_s" in err

@@ -1,10 +1,12 @@
 id: VC-FGS-010-01
 title: GigaBIT LOS stability, LQR with realistic FSC + gyro sensors, Monte Carlo
 description: >-
-  Closed-loop MIL of the GigaBIT FGS over a 310 s exposure window (10 s settling excluded),
-  20 independent disturbance/noise realisations; the 95th percentile of the larger axis's
-  residual std is compared with the threshold. Also verifies GB-FGS-020's stability over
-  the >= 310 s window from the same simulations.
+  Closed-loop MIL of the GigaBIT FGS over a 310 s exposure window (10 s settling excluded);
+  as many independent disturbance/noise realisations as the confidence rule needs (runs:
+  auto = 45 for 95 %/90 % with none failing). Each run's RPE over its 310 s window (the
+  larger axis) is compared with the bound; the verdict is the one-sided Clopper-Pearson
+  bound on the fraction of runs meeting it. Also verifies GB-FGS-020's stability from the
+  same simulations.
 verifies: [GB-FGS-010, GB-FGS-020#stability]
 scenario:
   model: gigabit
@@ -12,10 +14,9 @@ scenario:
   sensors: fsc+gyro
   disturbance: synthetic
   duration_s: 320.0
-  monte_carlo: {runs: 20, seed: 1000}
+  monte_carlo: {runs: auto, seed: 1000}
 window: {settle_s: 10.0}
-metric: los_residual_std
-statistic: p95
+metric: pointing_index
 role: verdict
 assumptions:
   - Realistic sensors from models/gigabit.yaml (FSC rate, latency, quantisation and noise; gyro ARW and bias), fused by the Kalman filter.

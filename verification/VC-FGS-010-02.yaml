@@ -10,10 +10,9 @@ scenario:
   sensors: ideal
   disturbance: synthetic
   duration_s: 320.0
-  monte_carlo: {runs: 5, seed: 1000}
+  monte_carlo: {runs: auto, seed: 1000}
 window: {settle_s: 10.0}
-metric: los_residual_std
-statistic: max
+metric: pointing_index
 role: informative
 assumptions:
   - Ideal sensors (no noise, latency or quantisation), as in the paper's MIL figure.

@@ -10,7 +10,7 @@ scenario:
   sensors: fsc+gyro
   disturbance: synthetic
   duration_s: 320.0
-  monte_carlo: {runs: 20, seed: 1000}
+  monte_carlo: {runs: 45, seed: 1000}
 window: {settle_s: 10.0}
 metric: exposure_window
 statistic: min

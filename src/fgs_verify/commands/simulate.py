@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_model_argument, print_json
+from .common import add_model_argument, add_set_argument, overrides_json, print_json
+from .executor_args import add_executor_arguments
 
 CONTROLLER_CHOICES = ("p", "pid", "lqr")
 SENSOR_CHOICES = ("ideal", "fsc", "fsc+gyro")
@@ -13,6 +14,7 @@ SENSOR_CHOICES = ("ideal", "fsc", "fsc+gyro")
 def add_scenario_arguments(p: argparse.ArgumentParser) -> None:
     """Options shared by ``simulate`` and ``compare``."""
     add_model_argument(p)
+    add_set_argument(p)
     p.add_argument("--sensors", choices=SENSOR_CHOICES, default=None,
                    help="feedback: ideal = true centroid at the control rate (the paper's "
                         "MIL); fsc = star camera alone (late, quantised, noisy frames); "
@@ -51,6 +53,16 @@ def register(sub) -> None:
     p.add_argument("--controller", choices=CONTROLLER_CHOICES, default=None,
                    help="controller (default: the model's control.default_controller)")
     add_scenario_arguments(p)
+    p.add_argument("--save", metavar="FILE.npz", default=None,
+                   help="also write the run's time series to FILE.npz (time_s, residual, "
+                        "estimate, knowledge error = estimate - residual, input jitter, all "
+                        "arcsec; base rate, settle, model/controller/sensors/seed metadata) "
+                        "for 'fgs-verify pointing analyze'")
+    p.add_argument("--runs", type=int, default=1, metavar="N",
+                   help="Monte Carlo: N runs with seeds --seed .. --seed+N-1 (default 1); "
+                        "prints each run's metrics and their mean, std, min, p95, max "
+                        "(mas, mrad, saturated fraction 0..1)")
+    add_executor_arguments(p, what="Monte Carlo runs")
     p.set_defaults(func=_simulate)
 
 
@@ -63,9 +75,9 @@ def scenario_kwargs(args: argparse.Namespace, spec) -> dict:
 
 def load_sim_model(args: argparse.Namespace):
     from ..errors import BuildError
-    from ..spec import load_model
+    from .common import load_cli_model
 
-    loaded = load_model(args.model, args.project)
+    loaded = load_cli_model(args)
     if loaded.spec.control is None:
         raise BuildError(f"{loaded.path}: the model has no 'control' section")
     if args.seed < 0:
@@ -99,6 +111,11 @@ def header_json(r) -> dict:
             "elevation_deg": r.elevation_deg, "disturbance": r.disturbance,
             "base_rate_hz": r.base_rate_hz, "controller_rate_hz": r.controller_rate_hz,
             "warnings": list(r.warnings)}
+
+
+def overrides_lines(args: argparse.Namespace) -> list[str]:
+    """One text line naming the ``--set`` overrides (none when there are none)."""
+    return [f"overrides: {', '.join(args.overrides)}"] if getattr(args, "overrides", None) else []
 
 
 def header_lines(r) -> list[str]:
@@ -136,23 +153,38 @@ def format_table(results: list) -> str:
 def _simulate(args: argparse.Namespace) -> int:
     from ..sim import simulate_scenario
 
+    save = getattr(args, "save", None)
+    if save is not None and not save.lower().endswith(".npz"):
+        from ..errors import BuildError
+
+        raise BuildError(f"--save {save}: use a .npz file name")
     loaded = load_sim_model(args)
     controller = args.controller or loaded.spec.control.default_controller
-    r = simulate_scenario(loaded, controller=controller, store_signals=bool(args.plot),
+    if args.runs != 1 or args.executor or args.jobs or args.scheduler:
+        from .simulate_mc import monte_carlo_command
+
+        return monte_carlo_command(args, loaded, controller, scenario_kwargs(args, loaded.spec))
+    r = simulate_scenario(loaded, controller=controller,
+                          store_signals=bool(args.plot or save),
                           **scenario_kwargs(args, loaded.spec))
     written = []
+    if save is not None:
+        from ..pointing.series import save_simulation
+
+        save = str(save_simulation(r, save))
     if args.plot:
         from ..sim.plots import plot_results
 
         written = plot_results([r], args.plot, stem=f"simulate_{r.model}_{r.controller}")
     if args.json:
         print_json({**header_json(r), **result_json(r),
-                    "figures": [str(p) for p in written]})
+                    "figures": [str(p) for p in written], "overrides": overrides_json(args),
+                    "saved": save})
         return 0
-    print("\n".join(header_lines(r)))
+    print("\n".join(header_lines(r) + overrides_lines(args)))
     print(format_table([r]))
     for w in r.warnings:
         print(f"warning: {w}")
-    for p in written:
+    for p in [*written, *([save] if save else [])]:
         print(f"wrote {p}")
     return 0

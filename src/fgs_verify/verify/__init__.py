@@ -10,14 +10,32 @@ Public API::
     trace_rows(project) -> list[dict]                     # matrix without running
 """
 
-from .builtin import default_registry
-from .metrics import (Metric, MetricInconclusive, MetricInput, MetricRegistry,
-                      MetricUnavailable, NoConditions)
-from .project import LoadedCase, LoadedRequirement, Project, load_project
-from .results import build_results, exit_code_for
-from .run import run_verification, select_ids, trace_rows
+from typing import TYPE_CHECKING
 
-__all__ = ["LoadedCase", "LoadedRequirement", "Metric", "MetricInconclusive", "MetricInput",
-           "MetricRegistry", "MetricUnavailable", "NoConditions", "Project", "build_results",
-           "default_registry", "exit_code_for", "load_project", "run_verification",
-           "select_ids", "trace_rows"]
+from .._lazy import lazy_exports
+
+#: Public name -> submodule. Imported on first use (PEP 562), so that ``validate`` loads the
+#: schemas and the project loader but not the runner, results or their numpy imports.
+_EXPORTS = {
+    "default_registry": "builtin",
+    "Metric": "metrics", "MetricInconclusive": "metrics", "MetricInput": "metrics",
+    "MetricRegistry": "metrics", "MetricUnavailable": "metrics", "NoConditions": "metrics",
+    "LoadedCase": "project", "LoadedRequirement": "project", "Project": "project",
+    "load_project": "project",
+    "build_results": "results", "exit_code_for": "results",
+    "run_verification": "run", "select_ids": "run", "trace_rows": "run",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, globals())
+
+
+if TYPE_CHECKING:   # for type checkers and IDEs: the eager imports
+    from .builtin import default_registry  # noqa: F401
+    from .metrics import (Metric, MetricInconclusive, MetricInput,  # noqa: F401
+                          MetricRegistry, MetricUnavailable, NoConditions)
+    from .project import LoadedCase, LoadedRequirement, Project, load_project  # noqa: F401
+    from .results import build_results, exit_code_for  # noqa: F401
+    from .run import run_verification, select_ids, trace_rows  # noqa: F401

@@ -19,6 +19,7 @@ from .. import units
 from ..spec.base import FiniteFloat, PositiveFloat, StrictModel
 from .metrics import (Metric, MetricInconclusive, MetricInput, MetricRegistry,
                       MetricUnavailable, NoConditions)
+from .schema import POINTING_METRIC
 
 Axis = Literal["x", "y", "both-max"]
 Band = Annotated[list[Annotated[float, Field(gt=0.0, allow_inf_nan=False)]],
@@ -195,6 +196,16 @@ def _los_p2v(inp: MetricInput) -> float:
     return _axis_metric(inp, "residual_p2v_mas", inp.conditions.axis)
 
 
+def _pointing_worst(inp: MetricInput) -> float:
+    """The run's worst window of the criterion's pointing index, mas."""
+    if inp.windows is None:
+        raise MetricUnavailable("no pointing index values for this run (the criterion needs "
+                                "index and window_s)")
+    if len(inp.windows) == 0:
+        raise MetricInconclusive("no complete window of the index in this run")
+    return units.arcsec_to_mas(float(max(inp.windows)))
+
+
 def _max_command(inp: MetricInput) -> float:
     return _axis_metric(inp, "max_command_mrad", inp.conditions.axis)
 
@@ -310,6 +321,12 @@ def default_registry() -> MetricRegistry:
         Metric("los_residual_p2v", "mas",
                "LOS residual peak-to-valley over the exposure window. " + sim_std,
                _los_p2v, LosConditions, _sim_always),
+        Metric(POINTING_METRIC, "mas",
+               "ECSS pointing error index stated by the criterion (index, window_s, "
+               "placement, axis): APE, MPE, RPE, PDE on the LOS residual, AKE, MKE, RKE, KDE "
+               "on the estimation error, per window; a run's value is its worst window, and "
+               "with probability/confidence the verdict counts windows and runs "
+               "(ECSS-E-ST-60-10C). " + sim_std, _pointing_worst, NoConditions, _sim_always),
         Metric("exposure_window", "s",
                "Length of the evaluation (exposure) window after the settling time. " + sim_std,
                lambda inp: _sim_metric(inp, "exposure_window_s"), NoConditions, _sim_always),

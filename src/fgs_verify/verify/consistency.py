@@ -10,18 +10,32 @@ from ..units import convert, parse_quantity
 from .project import Project
 from .provenance import relative_path
 
-#: The metric whose threshold is the LOS jitter allocation (per axis) the budget checks.
+#: The metric whose threshold is the LOS jitter allocation (per axis) the budget checks,
+#: and the pointing index (per-axis windowed RMS) that states the same allocation.
 ALLOCATION_METRIC = "los_residual_std"
+ALLOCATION_INDEX = "RPE"
 DEFAULT_ALLOCATION_ARCSEC = 0.03
+
+
+def _is_allocation(crit) -> bool:
+    """A per-axis LOS stability bound: the residual std, or the RPE index on one axis or the
+    larger of the two (a radial bound is not a per-axis allocation)."""
+    if crit.operator not in ("<", "<="):
+        return False
+    if crit.metric == ALLOCATION_METRIC:
+        return True
+    return (getattr(crit, "index", None) == ALLOCATION_INDEX
+            and (crit.axis or "both-max") in ("x", "y", "both-max"))
 
 
 def stability_allocation(project: Project) -> tuple[float, str]:
     """(allocation per axis in arcsec, where it comes from): the tightest ``<``/``<=``
-    threshold on :data:`ALLOCATION_METRIC` among the requirements, else 0.03"."""
+    per-axis stability threshold among the requirements (:func:`_is_allocation`), else
+    0.03"."""
     best: tuple[float, str] | None = None
     for rid, req in sorted(project.requirements.items()):
         for crit in req.spec.criteria:
-            if crit.metric != ALLOCATION_METRIC or crit.operator not in ("<", "<="):
+            if not _is_allocation(crit):
                 continue
             try:
                 value = convert(parse_quantity(crit.threshold), "arcsec")

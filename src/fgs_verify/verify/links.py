@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -11,7 +12,7 @@ from pydantic import ValidationError
 
 from .. import units
 from ..errors import Issue, SpecError
-from ..spec.loader import load_model, resolve_model_path
+from ..spec.loader import is_model_path, load_model, resolve_model_path
 from ..spec.validation import _describe
 from ..spec.yaml_source import YamlDocument
 from .metrics import Metric, MetricRegistry
@@ -169,8 +170,36 @@ def _merge_conditions(spec: CaseSpec, doc: YamlDocument, linked, metric: Metric,
         return None
 
 
+def _monte_carlo_runs(spec: CaseSpec, doc: YamlDocument, criteria: list,
+                      issues: list[Issue]) -> int:
+    """The case's runs per elevation: ``monte_carlo.runs``, or for ``auto`` the zero-failure
+    count of its statistical criteria (the most demanding one); checks that statistical and
+    plain criteria are not mixed and that a statistic is not stated for statistical ones."""
+    stat = [c for c in criteria if c.is_statistical]
+    if stat and len(stat) != len(criteria):
+        issues.append(doc.issue(("verifies",), "the case links criteria with probability/"
+                                               "confidence and criteria without; split the "
+                                               "case (their verdicts are made differently)"))
+    if stat and spec.statistic != "value":
+        issues.append(doc.issue(("statistic",), f"statistic {spec.statistic!r} does not apply: "
+                                                "the linked criteria state probability and "
+                                                "confidence (the verdict is the Clopper-Pearson "
+                                                "bound over the runs); remove 'statistic'"))
+    runs = spec.scenario.monte_carlo.runs
+    if runs != "auto":
+        return int(runs)
+    if not stat:
+        issues.append(doc.issue(("scenario", "monte_carlo", "runs"),
+                                "runs: auto needs a linked criterion with probability and "
+                                "confidence (it takes the zero-failure run count they need)"))
+        return 1
+    from ..pointing.sizing import zero_failure_runs   # standard library only
+
+    return max(zero_failure_runs(c.probability, c.confidence) for c in stat)
+
+
 def _check_scenario(spec: CaseSpec, doc: YamlDocument, needs_sim: bool,
-                    issues: list[Issue]) -> None:
+                    issues: list[Issue], runs: int = 1, statistical: bool = False) -> None:
     sc = spec.scenario
     if needs_sim:
         for name in ("controller", "sensors", "duration_s"):
@@ -181,40 +210,74 @@ def _check_scenario(spec: CaseSpec, doc: YamlDocument, needs_sim: bool,
             issues.append(doc.issue(("window", "settle_s"),
                                     f"window.settle_s = {spec.window.settle_s:g} s leaves no "
                                     f"window in scenario.duration_s = {sc.duration_s:g} s"))
-    n_runs = (sc.monte_carlo.runs if needs_sim else 1) * len(sc.elevations_deg)
-    if spec.statistic == "value" and n_runs > 1:
+    n_runs = (runs if needs_sim else 1) * len(sc.elevations_deg)
+    if spec.statistic == "value" and n_runs > 1 and not statistical:
         issues.append(doc.issue(("statistic",), f"statistic 'value' needs exactly one run, "
                                                 f"but the case has {n_runs} (seeds x "
                                                 "elevations); use mean, median, p95, max or min"))
 
 
-def _check_disturbance(root: Path, spec: CaseSpec, doc: YamlDocument,
-                       issues: list[Issue]) -> None:
-    """A replayed disturbance must name an existing telemetry file (project-relative or
-    absolute), found now rather than as a case error after the other simulations ran."""
+def case_disturbance_path(spec: CaseSpec, doc: YamlDocument) -> Path | None:
+    """The telemetry file a case replays (relative paths from the case file's folder), or
+    None for the synthetic disturbance."""
     dist = spec.scenario.disturbance
     if dist == "synthetic":
-        return
-    path = Path(dist) if Path(dist).is_absolute() else root / dist
-    if not path.is_file():
+        return None
+    p = Path(dist)
+    return p if p.is_absolute() else Path(os.path.normpath(Path(doc.path).parent / p))
+
+
+def _check_disturbance(spec: CaseSpec, doc: YamlDocument, issues: list[Issue]) -> str | None:
+    """A replayed disturbance must name an existing telemetry file, found now rather than as
+    a case error after the other simulations ran; returns its path."""
+    path = case_disturbance_path(spec, doc)
+    if path is None:
+        return None
+    try:
+        ok = path.is_file()
+    except OSError as exc:   # e.g. a name too long for the file system
+        ok, why = False, f" ({exc.strerror or exc})"
+    else:
+        why = ""
+    if not ok:
         issues.append(doc.issue(("scenario", "disturbance"),
-                                f"disturbance {dist!r} is neither 'synthetic' nor a telemetry "
-                                f"file (looked for {path}; paths are relative to the project "
-                                "folder)"))
+                                f"disturbance {spec.scenario.disturbance[:80]!r} is neither "
+                                f"'synthetic' nor a telemetry file{why} (looked for "
+                                f"{str(path)[:200]}; a relative path starts from the case "
+                                "file's folder)"))
+        return None
+    return str(path)
+
+
+def _inside(path: Path, root: Path) -> bool:
+    """True when ``path`` (normalised, links not followed) lies inside ``root``."""
+    try:
+        Path(os.path.abspath(path)).relative_to(os.path.abspath(root))
+    except ValueError:
+        return False
+    return True
 
 
 def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list[Issue],
-                     models: dict, model_hashes: dict) -> str | None:
+                     models: dict, model_hashes: dict, overrides=()) -> str | None:
     from .project import sha256_file
+    ref = spec.scenario.model
+    case_dir = Path(doc.path).parent
+    if is_model_path(ref) and not Path(ref).is_absolute() and not _inside(case_dir / ref, root):
+        issues.append(doc.issue(("scenario", "model"),
+                                f"model path {ref[:80]!r} leads outside the project; name a "
+                                "model (models/NAME.yaml or a built-in) or a file inside the "
+                                "project, relative to this case file"))
+        return None
     try:
-        path = resolve_model_path(spec.scenario.model, root)
+        path = resolve_model_path(ref, root, relative_to=case_dir)
     except SpecError as exc:
         issues.append(doc.issue(("scenario", "model"), exc.issues[0].message))
         return None
     key = str(path)
     if key not in models and key not in model_hashes:
         try:
-            models[key] = load_model(path, root)
+            models[key] = load_model(path, root, overrides=overrides)
         except SpecError as exc:
             issues.extend(exc.issues)
         model_hashes[key] = sha256_file(path)
@@ -223,10 +286,12 @@ def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list
 
 def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: MetricRegistry,
                  issues: list[Issue], models: dict, model_hashes: dict,
-                 broken: set[str] = frozenset()) -> dict[str, Any]:
-    """Check ``spec`` against everything else; return the LoadedCase fields it resolves."""
+                 broken: set[str] = frozenset(), overrides=()) -> dict[str, Any]:
+    """Check ``spec`` against everything else; return the LoadedCase fields it resolves
+    (``overrides``: ``--set`` values applied to the case's model)."""
     from .project import ResolvedLink
-    model_path = _load_case_model(root, spec, doc, issues, models, model_hashes)
+    model_path = _load_case_model(root, spec, doc, issues, models, model_hashes, overrides)
+    disturbance_path = None
     if spec.metric not in registry:
         issues.append(doc.issue(("metric",), registry.unknown_message(spec.metric)))
         return {"model_path": model_path}
@@ -237,14 +302,22 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
         value = _check_criterion(req, req.spec.criteria.index(crit), crit, metric, issues)
         if value is not None:
             links.append(ResolvedLink(req.spec.id, crit.id, crit.operator, value,
-                                      crit.threshold))
+                                      crit.threshold, crit))
     conditions = _merge_conditions(spec, doc, linked, metric, issues,
                                    complete=len(linked) == len(spec.verifies))
+    runs = _monte_carlo_runs(spec, doc, [crit for _, crit, _ in linked], issues)
     if conditions is not None:
         needs_sim = metric.needs_simulation(conditions)
-        _check_scenario(spec, doc, needs_sim, issues)
+        _check_scenario(spec, doc, needs_sim, issues, runs,
+                        statistical=any(c.is_statistical for _, c, _ in linked))
+        if needs_sim and model_path in models and spec.scenario.duration_s is not None:
+            from ..spec.limits import run_length_problem   # the simulator's tick limit
+            too_long = run_length_problem(spec.scenario.duration_s,
+                                          models[model_path].spec.control.base_rate_hz)
+            if too_long:
+                issues.append(doc.issue(("scenario", "duration_s"), too_long))
         if needs_sim:
-            _check_disturbance(root, spec, doc, issues)
+            disturbance_path = _check_disturbance(spec, doc, issues)
     uncertainty = 0.0
     if spec.uncertainty is not None:
         try:
@@ -253,4 +326,5 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
             issues.append(doc.issue(("uncertainty",), str(exc).replace("threshold",
                                                                         "uncertainty")))
     return {"links": tuple(links), "conditions": conditions, "model_path": model_path,
+            "disturbance_path": disturbance_path, "runs": runs,
             "uncertainty": uncertainty}

@@ -50,6 +50,9 @@ class MetricInput:
     sim: Any = None
     seed: int | None = None
     elevation_deg: float | None = None
+    #: pointing criteria: the run's per-window magnitudes (J,), arcsec, of the criterion's
+    #: index and axis (see :mod:`fgs_verify.verify.pointing_checks`)
+    windows: Any = None
 
 
 def _never(_conditions: BaseModel) -> bool:

@@ -20,7 +20,7 @@ from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
 from .links import claimed_links, resolve_case
 from .metrics import MetricRegistry
-from .schema import CaseSpec, ObjectivesFile, RequirementSpec
+from .schema import POINTING_METRIC, CaseSpec, ObjectivesFile, RequirementSpec
 
 
 @dataclass(frozen=True)
@@ -58,6 +58,13 @@ class ResolvedLink:
     operator: str
     threshold: float
     threshold_text: str
+    #: the criterion itself (its pointing index and statistical fields)
+    criterion: Any = None
+
+    @property
+    def is_statistical(self) -> bool:
+        """True for a confidence-bounded criterion (probability and confidence given)."""
+        return self.criterion is not None and self.criterion.is_statistical
 
 
 @dataclass(frozen=True)
@@ -70,6 +77,9 @@ class LoadedCase:
     links: tuple[ResolvedLink, ...] = ()
     conditions: Any = None          # the metric's condition model instance (None if invalid)
     model_path: str | None = None   # resolved model file
+    disturbance_path: str | None = None   # replayed telemetry file (None: synthetic)
+    #: Monte Carlo runs per elevation (``runs: auto`` resolved from the statistical criteria)
+    runs: int = 1
     uncertainty: float = 0.0        # in the metric's unit
     #: (requirement, criterion) pairs the case links to, even when a link could not be
     #: resolved further (bad threshold unit, unknown metric): the coverage warnings use it.
@@ -78,6 +88,16 @@ class LoadedCase:
     @property
     def path(self) -> str:
         return self.document.path
+
+    @property
+    def seeds(self) -> list[int]:
+        """The Monte Carlo seeds of the case (``runs`` of them from ``monte_carlo.seed``)."""
+        return self.spec.scenario.monte_carlo.seeds_for(self.runs)
+
+    @property
+    def is_statistical(self) -> bool:
+        """True when the case's links are confidence-bounded criteria."""
+        return bool(self.links) and all(link.is_statistical for link in self.links)
 
     @property
     def requirement_ids(self) -> tuple[str, ...]:
@@ -96,6 +116,7 @@ class Project:
     models: dict[str, Any]          # resolved model path -> LoadedModel
     model_hashes: dict[str, str]    # resolved model path -> sha256
     issues: tuple[Issue, ...] = field(default_factory=tuple)
+    overrides: tuple = ()           # the --set overrides applied to every model (Override)
 
     @property
     def errors(self) -> list[Issue]:
@@ -162,6 +183,7 @@ def _load_requirements(root: Path, issues: list[Issue]):
     for path in sorted(folder.glob("*.yaml")):
         doc = _load(path, issues)
         if doc is None:
+            broken.add(path.stem)  # unreadable (reported): links to its id are not re-reported
             continue
         sha = sha256_file(path)
         if path.name.startswith("_"):
@@ -209,6 +231,13 @@ def _check_criteria(reqs, registry: MetricRegistry, issues: list[Issue]) -> None
                                                registry.unknown_message(crit.metric)))
                 continue
             metric = registry[crit.metric]
+            if (crit.index is None) == (crit.metric == POINTING_METRIC):
+                issues.append(r.document.issue(
+                    ("criteria", i, "index" if crit.index is not None else "metric"),
+                    f"metric {POINTING_METRIC} and a pointing index go together: "
+                    + ("give index (APE, MPE, RPE, PDE, AKE, MKE, RKE, KDE) and window_s"
+                       if crit.index is None else
+                       f"index {crit.index} needs metric: {POINTING_METRIC}")))
             try:
                 threshold_in_unit(crit.threshold, metric.unit)
             except ValueError as exc:
@@ -273,7 +302,8 @@ def _check_parents(reqs, objectives, issues: list[Issue]) -> None:
 
 
 def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
-                models: dict, model_hashes: dict, broken: set[str]) -> dict[str, LoadedCase]:
+                models: dict, model_hashes: dict, broken: set[str],
+                overrides=()) -> dict[str, LoadedCase]:
     cases: dict[str, LoadedCase] = {}
     folder = root / "verification"
     if not folder.is_dir():
@@ -291,7 +321,7 @@ def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
             _duplicate("case", spec.id, doc, ("id",), cases[spec.id].document, ("id",), issues)
             continue
         resolved = resolve_case(root, spec, doc, reqs, registry, issues, models, model_hashes,
-                                broken)
+                                broken, overrides=overrides)
         cases[spec.id] = LoadedCase(spec=spec, document=doc, sha256=sha256_file(path),
                                     claimed=claimed_links(spec, reqs), **resolved)
     return cases
@@ -306,6 +336,12 @@ def _coverage_warnings(reqs, cases, issues: list[Issue]) -> None:
         for rid, cid in c.claimed:
             covered.setdefault(rid, set()).add(cid)
     for rid, r in sorted(reqs.items()):
+        if not r.spec.criteria:   # only a draft may have none (the schema checks it)
+            issues.append(r.document.issue(("id",), f"requirement {rid} has no criteria yet "
+                                                    "(a draft; its status is not_verified "
+                                                    "until criteria and cases are added)",
+                                           "warning"))
+            continue
         if rid not in covered:
             issues.append(r.document.issue(("id",), f"requirement {rid} has no verification "
                                                     "case", "warning"))
@@ -317,9 +353,12 @@ def _coverage_warnings(reqs, cases, issues: list[Issue]) -> None:
                                                "case", "warning"))
 
 
-def load_project(project_dir: str | Path = ".", registry: MetricRegistry | None = None
-                 ) -> Project:
-    """Read and cross-check every input file under ``project_dir`` (all problems, one pass)."""
+def load_project(project_dir: str | Path = ".", registry: MetricRegistry | None = None,
+                 overrides=()) -> Project:
+    """Read and cross-check every input file under ``project_dir`` (all problems, one pass).
+
+    ``overrides`` (``--set``, :class:`~fgs_verify.spec.overrides.Override`) apply to every
+    model the cases use."""
     if registry is None:
         from .builtin import default_registry
         registry = default_registry()
@@ -330,9 +369,11 @@ def load_project(project_dir: str | Path = ".", registry: MetricRegistry | None 
     _check_criteria(reqs, registry, issues)
     models: dict[str, Any] = {}
     model_hashes: dict[str, str] = {}
-    cases = _load_cases(root, reqs, registry, issues, models, model_hashes, broken)
+    cases = _load_cases(root, reqs, registry, issues, models, model_hashes, broken,
+                        overrides)
     _coverage_warnings(reqs, cases, issues)
     seen: set[Issue] = set()
     unique = [i for i in issues if not (i in seen or seen.add(i))]
     return Project(root=root, requirements=reqs, objectives=objectives, cases=cases,
-                   models=models, model_hashes=model_hashes, issues=tuple(unique))
+                   models=models, model_hashes=model_hashes, issues=tuple(unique),
+                   overrides=tuple(overrides))

@@ -3,9 +3,12 @@ scenarios with evidence, provenance. Every renderer reads only this document.
 
 Top-level keys: ``schema``, ``schema_version``, ``generated_at`` (the only timestamp),
 ``provenance``, ``summary``, ``objectives``, ``requirements``, ``cases``, ``scenarios``,
-``matrix``, ``models`` (each model's named readings of the paper's ambiguities, Phase-A
-assumptions and warnings), ``consistency`` (the jitter budget per GB-OTA-050 band at the
-GB-FGS-010 allocation, with the requirement pairs that cannot both hold). Values of a case
+``matrix``, ``inputs`` (``{path: {kind, digest, content}}``: the validated canonical
+content of every requirement, objective, case and model file, telemetry by digest; see
+:func:`fgs_verify.campaign.fingerprint.project_inputs`), ``models`` (each model's named
+readings of the paper's ambiguities, Phase-A assumptions and warnings), ``consistency``
+(the jitter budget per GB-OTA-050 band at the GB-FGS-010 allocation, with the requirement
+pairs that cannot both hold). Values of a case
 are in the metric's ``unit``; ``checks[].margin_in_threshold_unit``
 repeats the margin in the unit the requirement wrote its threshold in.
 """
@@ -13,7 +16,6 @@ repeats the margin in the unit the requirement wrote its threshold in.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 
 from .. import units
 from .consistency import model_sections, requirement_consistency
@@ -58,7 +60,7 @@ def _case_record(o: CaseOutcome, project: Project, sids: dict) -> dict:
     return {
         "id": spec.id, "title": spec.title, "description": spec.description,
         "verifies": list(o.case.requirement_ids), "links": list(spec.verifies),
-        "metric": spec.metric, "unit": o.unit, "statistic": spec.statistic,
+        "metric": spec.metric, "unit": o.unit, "statistic": _statistic_name(o),
         "conditions": o.case.conditions.model_dump(mode="json") if o.case.conditions else {},
         "value": o.value, "verdict": o.verdict, "reason": o.reason,
         "threshold": binding.threshold if binding else None,
@@ -71,8 +73,13 @@ def _case_record(o: CaseOutcome, project: Project, sids: dict) -> dict:
                     "operator": c.operator, "threshold": c.threshold,
                     "threshold_text": c.threshold_text, "verdict": c.verdict,
                     "margin": c.margin, "margin_pct": c.margin_pct,
-                    "margin_in_threshold_unit": _threshold_unit_margin(c, o.unit)}
+                    "margin_in_threshold_unit": _threshold_unit_margin(c, o.unit),
+                    **({"value": c.value, "statistics": c.statistics}
+                       if c.statistics is not None else {})}
                    for c in o.checks],
+        "statistics": binding.statistics if binding else None,
+        "window_values": list(binding.window_values) if binding else [],
+        "cross_check": o.cross_check,
         "runs": [{"seed": r.seed, "elevation_deg": r.elevation_deg, "value": r.value,
                   "status": r.status, "reason": r.reason} for r in o.runs],
         "seeds": sorted({r.seed for r in o.runs if r.seed is not None}),
@@ -84,6 +91,30 @@ def _case_record(o: CaseOutcome, project: Project, sids: dict) -> dict:
         "model_file": relative_path(o.case.model_path, root) if o.case.model_path else None,
         "model_sha256": project.model_hashes.get(o.case.model_path),
     }
+
+
+#: Criterion fields of the ECSS pointing and statistical terms (results ``criteria[].terms``).
+TERMS = ("index", "window_s", "placement", "step_s", "separation_s", "axis", "interpretation",
+         "probability", "confidence")
+
+
+def criterion_terms(crit) -> dict:
+    """The pointing / statistical terms a criterion states (empty for a plain one)."""
+    if getattr(crit, "index", None) is None and getattr(crit, "probability", None) is None:
+        return {}
+    out = {k: getattr(crit, k) for k in TERMS if getattr(crit, k, None) is not None}
+    if crit.index is not None:
+        out.setdefault("axis", "both-max")
+    return out
+
+
+def _statistic_name(o: CaseOutcome) -> str:
+    """The case's statistic over runs; for confidence-bounded criteria the P_C-quantile of
+    the population their interpretation counts (e.g. ``p95, mixed``)."""
+    stats = next((c.statistics for c in o.checks if c.statistics), None)
+    if stats is None:
+        return o.case.spec.statistic
+    return f"p{100 * stats['probability']:g}, {stats['interpretation']}"
 
 
 def _requirement_record(rid: str, project: Project, cases: dict[str, dict]) -> dict:
@@ -99,6 +130,7 @@ def _requirement_record(rid: str, project: Project, cases: dict[str, dict]) -> d
         crits.append({"id": crit.id, "description": crit.description, "metric": crit.metric,
                       "operator": crit.operator, "threshold": crit.threshold,
                       "conditions": crit.conditions, "status": status,
+                      "terms": criterion_terms(crit),
                       "cases": [c["id"] for c in linked]})
     return {
         "id": rid, "title": r.spec.title, "statement": r.spec.statement,
@@ -169,13 +201,15 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
     for path, sha in project.model_hashes.items():
         files[relative_path(path, root)] = sha
     for c in project.cases.values():   # replayed telemetry is an input too
-        dist = c.spec.scenario.disturbance
-        tele = Path(dist) if Path(dist).is_absolute() else Path(root) / dist
-        if dist != "synthetic" and tele.is_file():
-            files[relative_path(tele, root)] = sha256_file(tele)
+        if c.disturbance_path is not None:
+            files[relative_path(c.disturbance_path, root)] = sha256_file(c.disturbance_path)
+    from ..campaign.fingerprint import code_identity, project_inputs
+
+    provenance = stamp(root, files, options)
+    provenance["simulation_code"] = code_identity()   # status: evidence made by other code
     doc = {
         "schema": SCHEMA, "schema_version": SCHEMA_VERSION, "generated_at": utc_timestamp(),
-        "provenance": stamp(root, files, options),
+        "provenance": provenance,
         "summary": {
             "requirements": {s: sum(r["status"] == s for r in requirements) for s in STATUSES},
             "cases": {v: sum(c["verdict"] == v for c in cases.values()) for v in VERDICTS},
@@ -193,6 +227,8 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
         "matrix": _matrix(requirements, cases),
         "models": model_sections(project),
         "consistency": requirement_consistency(project),
+        # validated canonical content of every input (status / diff name changed fields)
+        "inputs": project_inputs(project),
     }
     doc["summary"]["exit_code"] = exit_code_for(doc)
     return doc
