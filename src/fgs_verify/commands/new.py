@@ -13,12 +13,15 @@ from .verify_args import add_project_argument
 def register(sub) -> None:
     p = sub.add_parser(
         "new", help="write a commented template for a new requirement or verification case",
-        description="Create requirements/ID.yaml or verification/ID.yaml in the project from "
-                    "a commented template that already validates; edit it, then run "
-                    "'fgs-verify validate'. Existing files are never overwritten.")
-    p.add_argument("kind", choices=("requirement", "case"), help="what to create")
+        description="Create requirements/ID.yaml, verification/ID.yaml or trades/NAME.yaml "
+                    "in the project from a commented template that already validates; edit "
+                    "it, then run 'fgs-verify validate' (a trade: 'fgs-verify trade run "
+                    "NAME'). Existing files are never overwritten.")
+    p.add_argument("kind", choices=("requirement", "case", "trade"), help="what to create "
+                   "(trade: trades/NAME.yaml, a trade study; run it with 'fgs-verify trade run')")
     p.add_argument("id", metavar="ID", help="its id, e.g. GB-FGS-030 or VC-FGS-030-01 "
-                                            "(also the file name)")
+                                            "(also the file name); a trade's NAME, e.g. "
+                                            "gyro-vs-rate")
     p.add_argument("--verifies", metavar="REQ", nargs="+", default=None,
                    help="(case) requirement links, REQ-ID or REQ-ID#criterion "
                         "(default: GB-FGS-010 if the project has it, else none: the case "
@@ -32,12 +35,19 @@ def _new(args: argparse.Namespace) -> int:
     from ..verify import default_registry
     from ..verify.scaffold import case_template, check_id, requirement_template
 
-    problem = check_id(args.id)
+    if args.kind == "trade":
+        from ..trade.template import check_name
+    problem = check_name(args.id) if args.kind == "trade" else check_id(args.id)
     if problem:
         raise SpecError(Issue("<command line>", *NO_PLACE, problem))
     registry = default_registry()
     root = Path(args.project)
-    if args.kind == "requirement":
+    if args.kind == "trade":
+        from ..trade.template import simulation_case, trade_template
+
+        path = root / "trades" / f"{args.id}.yaml"
+        text = trade_template(args.id, simulation_case(root))
+    elif args.kind == "requirement":
         path = root / "requirements" / f"{args.id}.yaml"
         text = requirement_template(args.id, registry, parents=_objective_ids(root)[:1])
     else:
@@ -50,10 +60,17 @@ def _new(args: argparse.Namespace) -> int:
     if path.exists():
         raise SpecError(Issue(str(path), *NO_PLACE, "file exists; not overwritten (choose another "
                                                "id or edit the file)"))
+    if not text.startswith("# yaml-language-server:"):   # editors: complete and check
+        from ..verify.scaffold import schema_modeline
+        text = schema_modeline(args.kind) + text
     path.parent.mkdir(parents=True, exist_ok=True)
     with open(path, "x", encoding="utf-8") as fh:
         fh.write(text)
-    print(f"fgs-verify: wrote {path}; edit it, then run 'fgs-verify validate'", file=sys.stderr)
+    from ..interchange.schemas import ensure_project_schemas
+    ensure_project_schemas(root)   # what the $schema line points at (.fgs-verify/schemas/)
+    then = (f"fgs-verify trade run {args.id} --points 4 --runs 5" if args.kind == "trade"
+            else "fgs-verify validate")
+    print(f"fgs-verify: wrote {path}; edit it, then run '{then}'", file=sys.stderr)
     return 0
 
 

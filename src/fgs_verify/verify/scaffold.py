@@ -13,6 +13,17 @@ from .metrics import MetricRegistry
 from .schema import ID_PATTERN
 
 
+#: Where a project keeps the JSON Schemas its spec files point at (``fgs-verify schema --out``;
+#: ``fgs-verify new`` keeps it current).
+PROJECT_SCHEMA_DIR = ".fgs-verify/schemas"
+
+
+def schema_modeline(kind: str) -> str:
+    """First line of a spec file in ``<project>/<folder>/``: the YAML language server (VS
+    Code's YAML extension) loads the schema from the path relative to the file, offline."""
+    return f"# yaml-language-server: $schema=../{PROJECT_SCHEMA_DIR}/{kind}.schema.json\n"
+
+
 def check_id(ident: str) -> str | None:
     """None for a valid id, else why not."""
     if re.fullmatch(ID_PATTERN, ident):
@@ -31,7 +42,7 @@ def requirement_template(ident: str, registry: MetricRegistry,
     """YAML text of a new requirement ``ident`` flowing down from ``parents`` (default: the
     shipped science objective SCI-WL-01; pass the target project's own ids)."""
     parent_text = ", ".join(["SCI-WL-01"] if parents is None else parents)
-    return f"""\
+    return schema_modeline("requirement") + f"""\
 # Requirement {ident}. The file name must equal the id. Check with: fgs-verify validate
 id: {ident}
 title: Short title of the requirement
@@ -65,7 +76,7 @@ def case_template(ident: str, verifies: list[str], registry: MetricRegistry,
     """YAML text of a new verification case ``ident`` linked to ``verifies`` (may be empty:
     a warning until it is linked), simulating ``model`` (a name in the project's models/)."""
     links = ", ".join(verifies)
-    return f"""\
+    return schema_modeline("case") + f"""\
 # Verification case {ident}. The file name must equal the id. Check: fgs-verify validate
 id: {ident}
 title: What this case shows

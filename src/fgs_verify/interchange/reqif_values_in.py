@@ -1,0 +1,86 @@
+"""The attribute values of an imported SPEC-OBJECT as plain Python values, by LONG-NAME.
+
+STRING -> str (white space kept; a value with line breaks is normalised like XHTML),
+XHTML -> plain text (:func:`~.xhtml.xhtml_to_text`), INTEGER -> int, REAL -> float,
+BOOLEAN -> bool, DATE -> the ISO text, ENUMERATION -> the value's LONG-NAME (a list when the
+attribute is MULTI-VALUED). A value that does not parse as its type is kept as text.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from reqif.models.reqif_types import SpecObjectAttributeType as T
+
+from .reqif_read import ReqIFDocument, child
+from .xhtml import normalize_text, xhtml_to_text
+
+
+@dataclass(frozen=True)
+class Value:
+    """One attribute value of an object: its name, Python value and XML element."""
+
+    name: str
+    value: object
+    element: object
+
+
+def _enum_names(attr, definition, datatypes) -> list[str]:
+    dt = datatypes.get(definition.datatype_definition)
+    table = getattr(dt, "values_map", {}) or {}
+    out = []
+    for ref in attr.value or []:
+        ev = table.get(ref)
+        out.append((ev.long_name or ev.key or ref) if ev is not None else ref)
+    return out
+
+
+def convert(attr, definition, datatypes):
+    """The Python value of one ``SpecObjectAttribute``."""
+    kind, raw = attr.attribute_type, attr.value
+    if kind == T.XHTML:
+        node = child(attr.xml_node, "THE-VALUE") if attr.xml_node is not None else None
+        return xhtml_to_text(node) if node is not None else ""
+    if kind == T.ENUMERATION:
+        names = _enum_names(attr, definition, datatypes)
+        if definition.multi_valued or len(names) > 1:
+            return names
+        return names[0] if names else None
+    text = raw if isinstance(raw, str) else str(raw)
+    try:
+        if kind == T.INTEGER:
+            return int(text.strip())
+        if kind == T.REAL:
+            return float(text.strip())
+    except ValueError:
+        return text
+    if kind == T.BOOLEAN:
+        low = text.strip().lower()
+        return True if low in ("true", "1") else False if low in ("false", "0") else text
+    if any(c in text for c in "\n\r\t"):
+        return normalize_text(text)
+    return text
+
+
+def object_values(doc: ReqIFDocument, obj, spec_type, datatypes, issues: list) -> list[Value]:
+    """Every attribute value of ``obj`` (``spec_type`` its ReqIFSpecObjectType)."""
+    out: list[Value] = []
+    seen: set[str] = set()
+    table = spec_type.attribute_map if spec_type is not None else {}
+    for attr in obj.attributes:
+        definition = table.get(attr.definition_ref)
+        if definition is None:
+            issues.append(doc.issue(attr.xml_node, f"attribute value refers to "
+                                                   f"{attr.definition_ref!r}, which is not an "
+                                                   f"attribute of the object's type"))
+            continue
+        name = definition.long_name or definition.identifier
+        if name in seen:   # two definitions with one LONG-NAME: keep both
+            name = f"{name} ({definition.identifier})"
+        seen.add(name)
+        out.append(Value(name, convert(attr, definition, datatypes), attr.xml_node))
+    return out
+
+
+def is_empty(value) -> bool:
+    return value is None or value == "" or value == []
