@@ -18,8 +18,10 @@ from . import __version__
 from .errors import FgsVerifyError, SpecError
 
 #: Subcommand modules, in the order ``--help`` lists them.
-COMMAND_MODULES = ("model", "flight", "simulate", "compare", "optics", "validate", "run",
-                   "report", "list", "trace", "new")
+COMMAND_MODULES = ("model", "flight", "simulate", "compare", "optics", "pointing", "validate",
+                   "run", "status", "diff", "cache", "trade", "report", "list", "trace",
+                   "new", "init",
+                   "export", "import_", "schema")   # import_: `import` is a Python keyword
 
 EXIT_OK, EXIT_FAILED, EXIT_INVALID, EXIT_INTERNAL = 0, 1, 2, 3
 

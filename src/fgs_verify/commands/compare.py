@@ -12,6 +12,8 @@ from .simulate import (
     header_json,
     header_lines,
     load_sim_model,
+    overrides_json,
+    overrides_lines,
     result_json,
     scenario_kwargs,
 )
@@ -48,9 +50,9 @@ def _compare(args: argparse.Namespace) -> int:
                     "input_rms_mas": first["input_rms_mas"],
                     "input_std_mas": first["input_std_mas"],
                     "controllers": {r.controller: result_json(r) for r in results},
-                    "figures": [str(p) for p in written]})
+                    "figures": [str(p) for p in written], "overrides": overrides_json(args)})
         return 0
-    print("\n".join(header_lines(results[0])))
+    print("\n".join(header_lines(results[0]) + overrides_lines(args)))
     print(format_table(results))
     for w in sorted({w for r in results for w in r.warnings}):
         print(f"warning: {w}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from .common import add_model_argument, emit, print_json
+from .common import add_model_argument, add_set_argument, emit, overrides_json, print_json
 
 
 def _positive(text: str) -> float:
@@ -37,6 +37,7 @@ def _elevation(text: str) -> float:
 
 def _common(p: argparse.ArgumentParser) -> None:
     add_model_argument(p)
+    add_set_argument(p)
     p.add_argument("--aperture-m", type=_positive, metavar="D",
                    help="override the aperture diameter in m (e.g. 1.30, the collaboration's "
                         "alternative to the paper's 1.35 m)")
@@ -103,9 +104,9 @@ def register(sub) -> None:
 def _telescope(args):
     from ..errors import BuildError
     from ..optics.performance import with_aperture
-    from ..spec import load_model
+    from .common import load_cli_model
 
-    loaded = load_model(args.model, args.project)
+    loaded = load_cli_model(args)
     tel = loaded.spec.telescope
     if tel is None:
         raise BuildError(f"{loaded.path}: the model has no 'telescope:' section (optical design)")
@@ -121,7 +122,7 @@ def _psf(args: argparse.Namespace) -> int:
     band = (args.wavelength_nm, args.wavelength_nm) if args.wavelength_nm else tuple(args.band_nm)
     if band[0] > band[1]:
         band = (band[1], band[0])
-    data = {"model": loaded.spec.name,
+    data = {"model": loaded.spec.name, "overrides": overrides_json(args),
             **psf_summary(tel, band, args.jitter_rms_arcsec, args.statistic, args.elevation_deg)}
     if args.plot:
         from ..optics.plots import plot_psf
@@ -165,7 +166,8 @@ def _budget(args: argparse.Namespace) -> int:
 
     loaded, tel = _telescope(args)
     budget = jitter_budget(tel, args.allocation_arcsec, statistic=args.statistic)
-    data = {"model": loaded.spec.name, "aperture_m": tel.aperture_diameter_m,
+    data = {"model": loaded.spec.name, "overrides": overrides_json(args),
+            "aperture_m": tel.aperture_diameter_m,
             "obscuration": tel.obscuration_ratio, **budget.to_dict()}
     if args.plot:
         from ..optics.plots import plot_budget
@@ -200,7 +202,8 @@ def _summary(args: argparse.Namespace) -> int:
     from ..optics.summary import telescope_summary
 
     loaded, tel = _telescope(args)
-    data = {"model": loaded.spec.name, **telescope_summary(tel, args.jitter_rms_arcsec)}
+    data = {"model": loaded.spec.name, "overrides": overrides_json(args),
+            **telescope_summary(tel, args.jitter_rms_arcsec)}
     if args.json:
         print_json(data)
         return 0
