@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.signal import lfilter
 
 from fgs_verify.pointing.psd import (cross_check, default_nperseg,
@@ -103,3 +105,21 @@ def test_bad_psd_inputs():
         welch_psd([np.zeros((100, 3))], 100.0)
     with pytest.raises(ValueError):
         expected_windowed_variance(np.array([0.0, 1.0]), np.ones(3), 1.0)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(16, 3000), st.integers(0, 2**31 - 1))
+def test_one_segment_psd_equals_scipy_welch(n, seed):
+    """The numpy single-segment path equals scipy.signal.welch with nperseg = n."""
+    from scipy.fft import next_fast_len
+    from scipy.signal import welch
+
+    from fgs_verify.pointing.psd import one_segment_psd
+
+    a = np.random.default_rng(seed).normal(size=(n, 2)).cumsum(axis=0)
+    nfft = next_fast_len(n, real=True)
+    f_ref, s_ref = welch(a, fs=250.0, nperseg=n, nfft=nfft, axis=0, detrend="constant",
+                         scaling="density")
+    f, s = one_segment_psd(a, 250.0, nfft)
+    assert np.array_equal(f, f_ref)
+    assert np.allclose(s, s_ref, rtol=1e-10, atol=1e-12 * float(np.max(s_ref)))

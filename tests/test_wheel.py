@@ -41,9 +41,13 @@ def installed(tmp_path_factory):
     site = Path(_sh([str(py), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
                     base, env).stdout.strip())
     (site / "deps.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")
-    inst = _sh([sys.executable, "-m", "pip", "--python", str(py), "install", "--no-deps", "-q",
-                str(wheel)], base, env)
+    # --ignore-installed: the .pth line also shows this interpreter's own fgs-verify (a plain
+    # install in CI), which pip must neither take as installed nor uninstall
+    inst = _sh([sys.executable, "-m", "pip", "--python", str(py), "install", "--no-deps",
+                "--ignore-installed", "-q", str(wheel)], base, env)
     assert inst.returncode == 0, inst.stderr
+    where = _sh([str(py), "-c", "import fgs_verify; print(fgs_verify.__file__)"], base, env)
+    assert where.stdout.strip().startswith(str(target)), where.stdout   # the wheel's copy
     return target, wheel
 
 

@@ -56,9 +56,6 @@ def welch_psd(series: list[np.ndarray], rate_hz: float, nperseg: int | None = No
     :func:`default_nperseg` (with ``window_s``; runs shorter than it use their length).
     Returns ``f`` (F,) Hz and ``S`` (F, 2) unit²/Hz.
     """
-    from scipy.fft import next_fast_len
-    from scipy.signal import welch
-
     if not series:
         raise PointingError("no runs to estimate a PSD from")
     arrs = [np.asarray(s, dtype=float) for s in series]
@@ -71,13 +68,33 @@ def welch_psd(series: list[np.ndarray], rate_hz: float, nperseg: int | None = No
     seg = min(seg, n_min)
     f = None
     total = None
+    from scipy.fft import next_fast_len
+
     nfft = next_fast_len(seg, real=True)   # a run's length is rarely FFT-friendly (2x)
     for a in arrs:
-        fr, s = welch(a, fs=rate_hz, nperseg=seg, nfft=nfft, axis=0, detrend="constant",
-                      scaling="density")
+        if a.shape[0] == seg:   # one segment (the window spans the run): no scipy.signal
+            fr, s = one_segment_psd(a, rate_hz, nfft)
+        else:
+            from scipy.signal import welch
+
+            fr, s = welch(a, fs=rate_hz, nperseg=seg, nfft=nfft, axis=0,
+                          detrend="constant", scaling="density")
         f = fr
         total = s if total is None else total + s
     return f, total / len(arrs)
+
+
+def one_segment_psd(a: np.ndarray, rate_hz: float, nfft: int) -> tuple[np.ndarray, np.ndarray]:
+    """What ``scipy.signal.welch(a, fs, nperseg=len(a), nfft=nfft, axis=0)`` gives (periodic
+    Hann window, mean removed, one-sided density), with numpy's FFT: importing
+    scipy.signal costs about a second in each worker process, this costs milliseconds."""
+    n = a.shape[0]
+    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)     # periodic ("DFT-even") Hann
+    x = (a - a.mean(axis=0)) * w[:, None]
+    spec = np.fft.rfft(x, n=nfft, axis=0)
+    p = (spec.real ** 2 + spec.imag ** 2) / (rate_hz * float(np.sum(w * w)))
+    p[1:(nfft + 1) // 2] *= 2.0          # one-sided: double all but DC (and Nyquist)
+    return np.fft.rfftfreq(nfft, 1.0 / rate_hz), p
 
 
 def _integrate(f: np.ndarray, y: np.ndarray) -> np.ndarray:
