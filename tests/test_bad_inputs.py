@@ -110,7 +110,7 @@ SPEC_ROWS: list[Row] = [
     ("recursive-alias", lambda r: _append(r, REQ, "extra: &x [*x]\n"),
      "validate", r"{f}:16:12: error: alias \*x refers to a node that contains it"),
     ("1000-nested-lists", lambda r: _append(r, REQ, "extra: " + "[" * 1000 + "]" * 1000 + "\n"),
-     "validate", r"{f}:16:71: error: nesting deeper than 64 levels"),
+     "validate", r"{f}:16:\d+: error: nesting deeper than 64 levels"),
     ("mapping-2000-deep", lambda r: _append(r, REQ, "extra: " + "{a: " * 2000 + "1"
                                             + "}" * 2000 + "\n"),
      "validate", r"{f}:16:\d+: error: nesting deeper than 64 levels"),

@@ -107,9 +107,9 @@ def _construct_failure(node: yaml.Node, exc: Exception) -> _Located:
                                      "fix the value, or quote it to keep it as text")
 
 
-class _BoundedLoader(yaml.SafeLoader):
-    """``yaml.SafeLoader`` that enforces the spec limits while composing and locates every
-    constructor failure at its node.
+class _Limits:
+    """What a spec loader adds to PyYAML: the spec limits enforced while composing, and
+    every constructor failure located at its node (mixed into :class:`_BoundedLoader`).
 
     Composition is the only recursive stage of PyYAML, so depth is capped there. The
     expanded size of each complete node (1 + its children's) is kept so that an alias adds
@@ -118,8 +118,7 @@ class _BoundedLoader(yaml.SafeLoader):
     tiny values) stops as soon as it passes the cap, after at most that many real nodes.
     """
 
-    def __init__(self, text: str):
-        super().__init__(text)
+    def _init_limits(self) -> None:
         self._depth = 0
         self._expanded: dict[int, int] = {}  # id(node) -> expanded size (complete nodes only)
         self._total = 0  # values so far, aliases expanded
@@ -172,6 +171,30 @@ class _BoundedLoader(yaml.SafeLoader):
         except (ValueError, TypeError, KeyError, IndexError, AttributeError,
                 OverflowError) as exc:
             raise _construct_failure(node, exc) from None
+
+
+if getattr(yaml, "__with_libyaml__", False):
+    from yaml._yaml import CParser as _CParser
+
+    class _BoundedLoader(_Limits, yaml.composer.Composer, _CParser,
+                         yaml.constructor.SafeConstructor, yaml.resolver.Resolver):
+        """libyaml scans and parses (about 6x faster than PyYAML's Python scanner: most of
+        ``validate``'s time); composition and construction stay in Python, so the limits
+        and locations are the same as with the pure-Python loader below."""
+
+        def __init__(self, text: str):
+            _CParser.__init__(self, text)
+            yaml.composer.Composer.__init__(self)
+            yaml.constructor.SafeConstructor.__init__(self)
+            yaml.resolver.Resolver.__init__(self)
+            self._init_limits()
+else:   # PyYAML built without libyaml
+    class _BoundedLoader(_Limits, yaml.SafeLoader):
+        """``yaml.SafeLoader`` with the spec limits (see :class:`_Limits`)."""
+
+        def __init__(self, text: str):
+            yaml.SafeLoader.__init__(self, text)
+            self._init_limits()
 
 
 # ----------------------------------------------------------------------------- locations
@@ -234,6 +257,9 @@ def _yaml_error_issue(path: str, text: str, exc: yaml.YAMLError) -> Issue:
                    "strings, numbers, booleans) is accepted")
         else:
             msg = f"YAML error: {problem}"
+    elif "nesting depth" in problem or "max depth" in problem:   # libyaml's own cap
+        msg = (f"nesting deeper than {MAX_YAML_DEPTH} levels of mappings and lists; no spec "
+               "needs that")
     else:
         context = _one_line(getattr(exc, "context", None) or "")
         first = getattr(exc, "context_mark", None)
@@ -276,6 +302,10 @@ def parse_yaml_text(text: str, path: str) -> YamlDocument:
         data = loader.construct_document(node) if node is not None else None
     except yaml.YAMLError as exc:
         raise SpecError(_yaml_error_issue(path, text, exc)) from None
+    except UnicodeEncodeError as exc:   # a lone surrogate (e.g. from a command line)
+        line, col = _position_to_location(text, exc.start)
+        raise SpecError(Issue(path, line, col, "text is not valid Unicode (a lone surrogate "
+                                               "character); write it as UTF-8")) from None
     except _Located as exc:
         raise SpecError(Issue(path, *_mark(exc.mark), exc.message)) from None
     finally:
