@@ -77,7 +77,7 @@ def clopper_pearson(k: float, n: float, confidence: float) -> tuple[float, float
     ``confidence``: ``lower = Beta⁻¹(1 - c; k, n - k + 1)`` (0 when k = 0), ``upper =
     Beta⁻¹(c; k + 1, n - k)`` (1 when k = n). ``k`` and ``n`` may be real (effective
     counts). These are the ends of the two-sided exact interval at level ``2c - 1``."""
-    from scipy.stats import beta
+    from scipy.special import betaincinv   # Beta quantile; scipy.stats costs ~0.6 s to import
 
     _check_kn(k, n)
     if not 0.0 < confidence < 1.0:
@@ -91,13 +91,13 @@ def clopper_pearson(k: float, n: float, confidence: float) -> tuple[float, float
     elif k == n:
         lower = alpha ** (1.0 / n)          # Beta(n, 1) quantile in closed form
     else:
-        lower = float(beta.ppf(alpha, k, n - k + 1))
+        lower = float(betaincinv(k, n - k + 1, alpha))
     if k == n:
         upper = 1.0
     elif k == 0:
         upper = 1.0 - alpha ** (1.0 / n)    # Beta(1, n) quantile in closed form
     else:
-        upper = float(beta.ppf(confidence, k + 1, n - k))
+        upper = float(betaincinv(k + 1, n - k, confidence))
     return lower, upper
 
 
@@ -108,20 +108,20 @@ def _passes(k: float, n: float, probability: float, confidence: float) -> bool:
         return False
     if k == n:
         return all_pass_is_enough(n, probability, confidence)
-    from scipy.stats import beta
+    from scipy.special import betainc   # the Beta CDF
 
-    return float(beta.cdf(probability, k, n - k + 1)) <= 1.0 - confidence
+    return float(betainc(k, n - k + 1, probability)) <= 1.0 - confidence
 
 
 def _fails(k: float, n: float, probability: float, confidence: float) -> bool:
     """``upper bound < P_C``: ``Beta⁻¹(c; k+1, n-k) < P`` ⇔ ``F(P) > c``."""
-    from scipy.stats import beta
+    from scipy.special import betainc   # the Beta CDF
 
     if n <= 0 or k >= n:
         return False
     if k == 0:
         return (1.0 - probability) ** n < 1.0 - confidence
-    return float(beta.cdf(probability, k + 1, n - k)) > confidence
+    return float(betainc(k + 1, n - k, probability)) > confidence
 
 
 def runs_needed(k: float, n: float, probability: float, confidence: float,

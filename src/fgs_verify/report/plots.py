@@ -218,9 +218,11 @@ def series_payload(scenario: dict) -> dict | None:
     sigs = ev.get("signals") or {}
     if not sigs:
         return None
+    from ..verify.evidence import signal_order   # the order survives a cache round trip
+
     signals = [{"name": name, "panel": f"{s.get('group', name)} [{s.get('unit') or '-'}]",
                 "t_s": s.get("t_s", ev.get("t_s")), "values": s["values"]}
-               for name, s in sigs.items()]
+               for name, s in sorted(sigs.items(), key=lambda kv: signal_order(kv[0]))]
     return {"id": scenario["id"], "label": scenario["label"],
             "seed": (scenario.get("seeds") or ["?"])[0],
             "settle_s": scenario.get("settle_s") or 0.0, "signals": signals}

@@ -26,6 +26,7 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import reuse
 from .notes import capture_renderer_warnings
 
 #: Output names by format.
@@ -71,95 +72,70 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
     from .tables import render_csv, render_json
     from .view import build_view
 
-    notes: list[str] = []
     out: dict[str, bytes] = {}
     missing: dict[str, str] = {}
-    if "pdf" in formats:   # its import-time warnings belong in the HTML/PDF provenance too
-        from .pdf import PdfUnavailable, pdf_backend_notes
-        try:
-            notes.extend(n for n in pdf_backend_notes() if n not in notes)
-        except PdfUnavailable as exc:   # the other outputs are still made
-            missing[OUTPUTS["pdf"]] = str(exc)
-            formats = [f for f in formats if f != "pdf"]
     if "csv" in formats:
         out[OUTPUTS["csv"]] = render_csv(results).encode("utf-8")
     if "junit" in formats:
         out[OUTPUTS["junit"]] = render_junit(results)
-    if "html" in formats or "pdf" in formats:
-        media = [m for f, m in (("html", "screen"), ("pdf", "print")) if f in formats]
-        shown = _stable_time(results, figure_cache_dir)
+    backend, want_pdf = [], "pdf" in formats
+    if want_pdf:   # its import-time warnings belong in the HTML/PDF provenance too
+        known = reuse.known_backend_notes(figure_cache_dir)
+        backend = known if known is not None else _import_backend(missing)
+        want_pdf = OUTPUTS["pdf"] not in missing
+    rendering: list[str] = []   # warnings raised while rendering (figures, PDF)
+    if "html" in formats or want_pdf:
+        media = [m for f, m in (("html", "screen"), ("pdf", "print"))
+                 if f in formats and (f != "pdf" or want_pdf)]
+        shown = reuse.stable_time(results, figure_cache_dir)
         if trades:
             shown = {**shown, "trades": trades}
-        with capture_renderer_warnings(notes):
-            docs = render_documents(build_view(_with_notes(shown, notes), stale), media,
-                                    figure_cache_dir)
+
+        def documents(notes: list[str]) -> dict[str, str]:
+            with capture_renderer_warnings(rendering):
+                return render_documents(build_view(_with_notes(shown, notes), stale), media,
+                                        figure_cache_dir)
+
+        docs = documents(backend)
         if "html" in formats:
             out[OUTPUTS["html"]] = docs["screen"].encode("utf-8")
-        if "pdf" in formats:
-            out[OUTPUTS["pdf"]] = _pdf(docs["print"], notes, figure_cache_dir)
+        if want_pdf:
+            pdf = reuse.load_pdf(figure_cache_dir, docs["print"])
+            if pdf is None:
+                real = _import_backend(missing)
+                if OUTPUTS["pdf"] not in missing:
+                    reuse.store_backend_notes(figure_cache_dir, real)
+                    if real != backend:   # the machine changed since the notes were kept
+                        backend, docs = real, documents(real)
+                        if "html" in formats:
+                            out[OUTPUTS["html"]] = docs["screen"].encode("utf-8")
+                    pdf = _render_pdf(docs["print"], rendering, figure_cache_dir)
+            if pdf is not None:
+                out[OUTPUTS["pdf"]] = pdf
+    notes = list(dict.fromkeys([*backend, *rendering]))
     if "json" in formats:
         out[OUTPUTS["json"]] = render_json(_with_notes(results, notes)).encode("utf-8")
     return RenderedReports(out, notes, missing)
 
 
-def _digest(data: bytes) -> str:
-    import hashlib
+def _import_backend(missing: dict[str, str]) -> list[str]:
+    """The PDF backend's import-time notes; records why the PDF cannot be made instead."""
+    from .pdf import PdfUnavailable, pdf_backend_notes
 
-    return hashlib.sha256(data).hexdigest()
-
-
-def _stable_time(results: dict, cache_dir: str | Path | None) -> dict:
-    """``results`` with ``generated_at`` replaced, for the HTML and PDF, by the time these
-    exact results (same content apart from the timestamp) were first rendered with this
-    cache: a rerun that changes nothing then gives the same report, and the PDF comes from
-    the cache (:func:`_pdf`). results.json and junit.xml keep this run's time."""
-    if cache_dir is None or not results.get("generated_at"):
-        return results
-    import json
-
-    body = json.dumps({k: v for k, v in results.items() if k != "generated_at"},
-                      sort_keys=True, default=str).encode()
-    stamp = Path(cache_dir) / f"results-{_digest(body)[:32]}.time"
     try:
-        first = stamp.read_text(encoding="ascii").strip()
-    except (OSError, UnicodeDecodeError):
-        first = ""
-    if not first:
-        first = results["generated_at"]
-        _store(stamp, first.encode("ascii"))
-    return {**results, "generated_at": first}
+        return pdf_backend_notes()
+    except PdfUnavailable as exc:   # the other outputs are still made
+        missing[OUTPUTS["pdf"]] = str(exc)
+        return []
 
 
-def _store(path: Path, data: bytes) -> None:
-    """Write a cache file atomically; a cache that cannot be written only costs speed."""
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except OSError:
-        pass
-
-
-def _pdf(print_html: str, notes: list[str], cache_dir: str | Path | None) -> bytes:
-    """The PDF of ``print_html``, from ``cache_dir`` when the same HTML was rendered before
-    (keyed by its sha256; a damaged entry is rendered again)."""
+def _render_pdf(print_html: str, notes: list[str], cache_dir: str | Path | None) -> bytes:
+    """Render the PDF (its warnings into ``notes``) and keep it in the cache folder."""
     from .pdf import render_pdf
 
-    path = None
-    if cache_dir is not None:
-        path = Path(cache_dir) / f"report-{_digest(print_html.encode())[:32]}.pdf"
-        try:
-            data = path.read_bytes()
-            if data.startswith(b"%PDF-") and data.rstrip().endswith(b"%%EOF"):
-                return data
-        except OSError:
-            pass
     with capture_renderer_warnings(notes):
         data = render_pdf(print_html)
-    if path is not None:
-        _store(path, data)
+    reuse.store_pdf(cache_dir, print_html, data)
     return data
 
 

@@ -41,6 +41,12 @@ def _rank(name: str) -> int:
     return len(PREFERRED)
 
 
+def signal_order(name: str) -> tuple[int, str]:
+    """Where a signal goes in the evidence figure: by :data:`PREFERRED`, then by name (a
+    record read back from the cache has its keys sorted, so order must not rest on them)."""
+    return _rank(name), name
+
+
 def extract_series(sim: Any) -> dict | None:
     """``{"t_s": [...], "signals": {name: {"unit", "group", "values"}}}`` from a SimResult
     (``t_s`` per signal instead when the signals have different time bases), or None."""
@@ -49,7 +55,7 @@ def extract_series(sim: Any) -> dict | None:
         return None
     t_all = getattr(sim, "time_s", None)
     chosen: dict[str, dict] = {}
-    for name in sorted(signals, key=lambda n: (_rank(n), n)):
+    for name in sorted(signals, key=signal_order):
         if _rank(name) == len(PREFERRED) or len(chosen) >= MAX_SIGNALS:
             continue
         sig = signals[name]
