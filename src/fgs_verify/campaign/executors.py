@@ -213,23 +213,13 @@ class DaskExecutor(Executor):
                 raise ExecutorUnavailable(f"cannot reach the Dask scheduler at "
                                           f"{self.scheduler}: {exc}") from None
         else:   # short-lived: no dashboard (its start-up costs more than it shows)
-            import logging
-
             import dask
 
             # Workers forked from a fork server that imported distributed and the simulation
             # once (as the process pool's) start in well under a second instead of spawning
             # fresh interpreters; the setting is undone on close.
-            self._config = dask.config.set(
-                {"distributed.worker.multiprocessing-method": "forkserver"})
-            from distributed.utils import get_mp_context
-
-            get_mp_context().set_forkserver_preload(["distributed",
-                                                     "fgs_verify.campaign._preload"])
-            self.cluster = distributed.LocalCluster(
-                n_workers=self.jobs, threads_per_worker=1, processes=True,
-                dashboard_address=None, silence_logs=logging.ERROR,
-                env=dict.fromkeys(THREAD_VARS, "1"))
+            self._config = dask.config.set(DASK_FORKSERVER)
+            self.cluster = _local_cluster(self.jobs)
             self.client = distributed.Client(self.cluster)
         from ._dask_plugin import CallPlugin
 
@@ -300,6 +290,36 @@ class DaskExecutor(Executor):
         return out
 
 
+#: Dask configuration of a local cluster: workers forked from a preloaded fork server.
+DASK_FORKSERVER = {"distributed.worker.multiprocessing-method": "forkserver"}
+
+def _local_cluster(jobs: int):
+    """A ``LocalCluster`` of ``jobs`` single-threaded worker processes, no dashboard."""
+    import logging
+
+    import distributed
+
+    _dask_mp_context()
+    return distributed.LocalCluster(
+        n_workers=jobs, threads_per_worker=1, processes=True, dashboard_address=None,
+        silence_logs=logging.ERROR, env=dict.fromkeys(THREAD_VARS, "1"))
+
+
+def _dask_mp_context():
+    """Dask's multiprocessing context, its fork server preloading distributed and the
+    simulation (None without Dask)."""
+    try:
+        import dask
+        from distributed.utils import get_mp_context
+    except ImportError:
+        return None
+    with dask.config.set(DASK_FORKSERVER):
+        ctx = get_mp_context()
+    if ctx.get_start_method() == "forkserver":
+        ctx.set_forkserver_preload(["distributed", "fgs_verify.campaign._preload"])
+    return ctx
+
+
 @dataclass(frozen=True)
 class ExecutorSpec:
     """A validated executor choice; :meth:`open` makes the executor (a context manager)."""
@@ -314,6 +334,22 @@ class ExecutorSpec:
         if self.kind == "processes":
             return ProcessExecutor(self.jobs)
         return DaskExecutor(self.jobs, self.scheduler)
+
+    def prestart(self) -> None:
+        """Start the fork server of a process pool or of a local Dask cluster now, in the
+        background: it imports the simulation (and Dask) while this process loads the
+        project, instead of after it (~1 s each). A no-op for the serial executor, an existing
+        Dask cluster, and where there is no fork server."""
+        if self.kind == "processes":
+            ctx = _mp_context()
+        elif self.kind == "dask" and not self.scheduler:
+            ctx = _dask_mp_context()
+        else:
+            return
+        if ctx is not None and ctx.get_start_method() == "forkserver":
+            from multiprocessing import forkserver
+
+            forkserver.ensure_running()
 
 
 def resolve_executor(kind: str | None = None, jobs: int | None = None,

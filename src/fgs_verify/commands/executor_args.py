@@ -38,8 +38,10 @@ def executor_from_args(args):
     """The :class:`~fgs_verify.campaign.executors.ExecutorSpec` the options ask for."""
     from ..campaign.executors import resolve_executor
 
-    return resolve_executor(getattr(args, "executor", None), getattr(args, "jobs", None),
+    spec = resolve_executor(getattr(args, "executor", None), getattr(args, "jobs", None),
                             getattr(args, "scheduler", None))
+    spec.prestart()   # a process pool's server imports the simulation while we load
+    return spec
 
 
 def add_cache_arguments(p) -> None:

@@ -158,12 +158,19 @@ def _simulate(args: argparse.Namespace) -> int:
         from ..errors import BuildError
 
         raise BuildError(f"--save {save}: use a .npz file name")
+    monte_carlo = args.runs != 1 or args.executor or args.jobs or args.scheduler
+    executor = None
+    if monte_carlo:   # first: a pool's fork server starts importing while the model loads
+        from .executor_args import executor_from_args
+
+        executor = executor_from_args(args)
     loaded = load_sim_model(args)
     controller = args.controller or loaded.spec.control.default_controller
-    if args.runs != 1 or args.executor or args.jobs or args.scheduler:
+    if monte_carlo:
         from .simulate_mc import monte_carlo_command
 
-        return monte_carlo_command(args, loaded, controller, scenario_kwargs(args, loaded.spec))
+        return monte_carlo_command(args, loaded, controller, scenario_kwargs(args, loaded.spec),
+                                   executor)
     r = simulate_scenario(loaded, controller=controller,
                           store_signals=bool(args.plot or save),
                           **scenario_kwargs(args, loaded.spec))

@@ -10,7 +10,8 @@ from .common import overrides_json, print_json
 from .executor_args import executor_from_args, progress_from_args
 
 
-def monte_carlo_command(args: argparse.Namespace, loaded, controller: str, kw: dict) -> int:
+def monte_carlo_command(args: argparse.Namespace, loaded, controller: str, kw: dict,
+                        executor=None) -> int:
     """Run ``args.runs`` seeds from ``args.seed``; print the tables or ``--json``."""
     from ..campaign.engine import ScenarioSettings
     from ..campaign.montecarlo import (MonteCarloFailed, format_runs, format_summary,
@@ -23,7 +24,7 @@ def monte_carlo_command(args: argparse.Namespace, loaded, controller: str, kw: d
     if args.plot or getattr(args, "save", None):
         raise BuildError("--plot and --save show one run; use them without --runs, "
                          "--executor, --jobs or --scheduler")
-    executor = executor_from_args(args)
+    executor = executor or executor_from_args(args)
     settings = ScenarioSettings(controller, kw["sensors"], kw["duration_s"], kw["settle_s"],
                                 kw["elevation_deg"], kw["disturbance"])
     seeds = list(range(args.seed, args.seed + args.runs))
