@@ -290,8 +290,11 @@ class DaskExecutor(Executor):
         return out
 
 
-#: Dask configuration of a local cluster: workers forked from a preloaded fork server.
-DASK_FORKSERVER = {"distributed.worker.multiprocessing-method": "forkserver"}
+#: Dask configuration of a local cluster: workers forked from a preloaded fork server, and
+#: no statistical profiler in the workers (it samples every 10 ms: on a machine with as many
+#: workers as cores its thread takes the cycles the simulations need).
+DASK_FORKSERVER = {"distributed.worker.multiprocessing-method": "forkserver",
+                   "distributed.worker.profile.enabled": False}
 
 def _local_cluster(jobs: int):
     """A ``LocalCluster`` of ``jobs`` single-threaded worker processes, no dashboard."""
