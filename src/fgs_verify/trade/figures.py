@@ -101,10 +101,10 @@ def draw_map(doc: dict) -> bytes:
             elif b["factor"] == fx["name"]:
                 ax.plot(limit, [r["at"][fy["name"]] for r in rows], "k:", lw=1.2,
                         label=f"limit of {fx['label']} (pass edge)")
-        if fx["spacing"] == "log":
-            ax.set_xscale("log")
-        if fy["spacing"] == "log":
-            ax.set_yscale("log")
+        for spec, axis, scale in ((fx, ax.xaxis, ax.set_xscale), (fy, ax.yaxis, ax.set_yscale)):
+            if spec["spacing"] == "log":
+                scale("log")
+                _plain_log_labels(axis)
         ax.set_xlabel(_label(fx))
         ax.set_ylabel(_label(fy))
         ax.set_title(f"{doc['title']}\n{thr['requirement']} {thr['operator']} "
@@ -119,8 +119,11 @@ def _plain_log_labels(axis) -> None:
     from matplotlib.ticker import FuncFormatter
 
     axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    lo, hi = sorted(axis.get_view_interval())
+    decades = math.log10(hi / lo) if lo > 0 else 0.0
+    keep = "235" if decades < 1.5 else ("3" if decades < 2.5 else "")   # room for labels
     axis.set_minor_formatter(FuncFormatter(
-        lambda v, _: f"{v:g}" if f"{v:.0e}"[0] in "235" else ""))
+        lambda v, _: f"{v:g}" if keep and f"{v:.0e}"[0] in keep else ""))
 
 
 def _pct(doc: dict) -> str:
