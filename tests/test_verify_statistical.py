@@ -238,3 +238,14 @@ def test_runs_auto_needs_a_statistical_criterion(proj):
           sim_case("VC-FGS-010-01", "[GB-FGS-010]").replace("runs: 3", "runs: auto"))
     errors = [i.format() for i in load_project(proj).errors]
     assert any("runs: auto needs a linked criterion with probability" in e for e in errors)
+
+
+def test_a_broken_requirement_gives_one_error_not_its_knock_on_effects(tmp_path):
+    """A requirement file that does not parse is reported once: no 'unknown parent' for its
+    children, no 'runs: auto needs a statistical criterion' for the cases linking to it."""
+    from verify_builders import copy_shipped_project
+
+    proj = copy_shipped_project(tmp_path / "proj")
+    (proj / "requirements" / "GB-FGS-010.yaml").write_text("id: GB-FGS-010\nstatement: [x\n")
+    errors = [i.format() for i in load_project(proj).errors]
+    assert len(errors) == 1 and "GB-FGS-010.yaml:3:1: error: YAML syntax error" in errors[0]

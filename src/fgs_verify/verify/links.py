@@ -171,7 +171,7 @@ def _merge_conditions(spec: CaseSpec, doc: YamlDocument, linked, metric: Metric,
 
 
 def _monte_carlo_runs(spec: CaseSpec, doc: YamlDocument, criteria: list,
-                      issues: list[Issue]) -> int:
+                      issues: list[Issue], complete: bool = True) -> int:
     """The case's runs per elevation: ``monte_carlo.runs``, or for ``auto`` the zero-failure
     count of its statistical criteria (the most demanding one); checks that statistical and
     plain criteria are not mixed and that a statistic is not stated for statistical ones."""
@@ -189,6 +189,8 @@ def _monte_carlo_runs(spec: CaseSpec, doc: YamlDocument, criteria: list,
     if runs != "auto":
         return int(runs)
     if not stat:
+        if not complete:   # a link did not resolve (reported): it may be the statistical one
+            return 1
         issues.append(doc.issue(("scenario", "monte_carlo", "runs"),
                                 "runs: auto needs a linked criterion with probability and "
                                 "confidence (it takes the zero-failure run count they need)"))
@@ -305,7 +307,8 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
                                       crit.threshold, crit))
     conditions = _merge_conditions(spec, doc, linked, metric, issues,
                                    complete=len(linked) == len(spec.verifies))
-    runs = _monte_carlo_runs(spec, doc, [crit for _, crit, _ in linked], issues)
+    runs = _monte_carlo_runs(spec, doc, [crit for _, crit, _ in linked], issues,
+                             complete=len(linked) == len(spec.verifies))
     if conditions is not None:
         needs_sim = metric.needs_simulation(conditions)
         _check_scenario(spec, doc, needs_sim, issues, runs,

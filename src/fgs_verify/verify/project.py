@@ -256,7 +256,10 @@ def _close(name: str, known) -> str:
     return f"; did you mean {', '.join(repr(c) for c in close)}?" if close else ""
 
 
-def _check_parents(reqs, objectives, issues: list[Issue]) -> None:
+def _check_parents(reqs, objectives, issues: list[Issue], broken: set[str] = frozenset()
+                   ) -> None:
+    """Parents must exist (a broken requirement file is reported on its own: links to it are
+    not reported again) and form no cycle."""
     known = set(reqs) | set(objectives)
     graph: dict[str, tuple[str, ...]] = {}
     where: dict[str, tuple[YamlDocument, tuple]] = {}
@@ -264,7 +267,7 @@ def _check_parents(reqs, objectives, issues: list[Issue]) -> None:
         graph[rid] = tuple(r.spec.parents)
         where[rid] = (r.document, ("parents",))
         for i, p in enumerate(r.spec.parents):
-            if p not in known:
+            if p not in known and p not in broken:
                 issues.append(r.document.issue(
                     ("parents", i), f"unknown parent {p!r} (not a requirement or science "
                                     f"objective){_close(p, known)}"))
@@ -365,7 +368,7 @@ def load_project(project_dir: str | Path = ".", registry: MetricRegistry | None 
     root = Path(project_dir)
     issues: list[Issue] = []
     reqs, objectives, broken = _load_requirements(root, issues)
-    _check_parents(reqs, objectives, issues)
+    _check_parents(reqs, objectives, issues, broken)
     _check_criteria(reqs, registry, issues)
     models: dict[str, Any] = {}
     model_hashes: dict[str, str] = {}
