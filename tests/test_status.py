@@ -161,11 +161,18 @@ def test_other_simulation_code_makes_only_simulated_cases_stale(project, capsys)
     assert s["VC-OTA-020-01"] == ("current", [])
 
 
-def test_overrides_of_the_run_are_applied_again(tmp_path, capsys):
+def test_a_run_with_overrides_is_not_evidence_of_the_projects_models(tmp_path, capsys):
+    """--set changed the model for that run only: its results say nothing current about the
+    model in the project (the inputs still compare equal with the overrides applied again)."""
     root = small_project(tmp_path / "p", runs=2)
     results = run(root, "--set", "sensors.gyro.arw_deg_per_sqrt_h=0.004")
     code, doc = status(root, results, capsys)
-    assert code == 0, states(doc)
+    s = states(doc)
+    assert code == 1
+    simulated = [cid for cid, (state, reasons) in s.items() if cid.startswith("VC-")]
+    assert simulated and all(s[cid][0] == "stale" for cid in simulated)
+    assert all("run with --set sensors.gyro.arw_deg_per_sqrt_h=0.004" in s[cid][1][0]
+               for cid in simulated)
 
 
 def test_old_or_missing_results(project, capsys, tmp_path):

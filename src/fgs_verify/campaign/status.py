@@ -147,6 +147,12 @@ def _check_case(ctx: _Context, rec: dict) -> Freshness:
                 f.notes.append(_file_text(c))
             else:
                 f.mark("stale", _file_text(c))
+    overrides = (ctx.results.get("provenance", {}).get("options", {}) or {}).get("overrides")
+    if overrides and rec.get("model_file"):
+        sets = ", ".join(f"{o.get('path')}={o.get('value')}" if isinstance(o, dict) else str(o)
+                         for o in overrides)
+        f.mark("stale", f"run with --set {sets}: evidence of a changed {rec['model_file']}, "
+                        "not of the model in the project")
     sims = bool(rec.get("seeds"))
     if sims:
         tele = _telemetry_of(ctx, rec)
