@@ -12,7 +12,8 @@ Measures (medians over repeats, whole ``fgs-verify`` processes, on this machine)
 2. ``fgs-verify simulate --runs N`` (a Monte Carlo of the superbit LQR fsc+gyro scenario,
    310 s each) on ``--executor processes --jobs 2`` and on a 2-worker Dask ``LocalCluster``
    (``--executor dask --jobs 2``), start-up of the workers included. Target: Dask <= 1.3x
-   processes. ``serial`` is shown for scale.
+   processes. ``serial`` is shown for scale. And the same Monte Carlo on an executor already
+   open (the distribution alone, without the pool's or the cluster's start).
 
 Usage: ``python benchmarks/bench_campaign.py [--repeats 3] [--seeds 100] [--quick]
 [--json FILE]``. The figures depend on the machine and its load: quote medians from a
@@ -84,6 +85,33 @@ def bench_executors(repeats: int, seeds: int) -> dict:
     return out
 
 
+def bench_monte_carlo_phase(repeats: int, seeds: int) -> dict:
+    """The Monte Carlo alone on an executor already open (what distributing costs, without
+    the one-off start of a pool or a cluster): ``run_scenarios`` of ``seeds`` new seeds per
+    repeat, medians; the first repeat of each executor also warms its workers."""
+    from fgs_verify.campaign.engine import ScenarioRequest, ScenarioSettings, run_scenarios
+    from fgs_verify.campaign.executors import ExecutorSpec
+    from fgs_verify.campaign.progress import Progress
+    from fgs_verify.spec import load_model
+
+    model = load_model(ROOT / "models" / "superbit.yaml")
+    out = {}
+    for kind in ("processes", "dask"):
+        times = []
+        with ExecutorSpec(kind, 2).open() as ex:
+            for rep in range(repeats + 1):
+                req = ScenarioRequest(model, ScenarioSettings("lqr", "fsc+gyro", 310.0),
+                                      list(range(10_000 * (rep + 1), 10_000 * (rep + 1) + seeds)))
+                t0 = time.perf_counter()
+                run_scenarios([req], executor=ex, cache=None, progress=Progress(None),
+                              warn=lambda _line: None)
+                if rep:   # the first one warms the workers
+                    times.append(time.perf_counter() - t0)
+        out[kind] = statistics.median(times)
+    out["dask_over_processes"] = out["dask"] / out["processes"]
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
@@ -96,6 +124,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="bench-campaign-") as tmp:
         cache = bench_cache(Path(tmp), repeats, 3 if args.quick else None)
     execs = bench_executors(repeats, seeds)
+    phase = bench_monte_carlo_phase(repeats, seeds)
     print(f"fgs-verify run, all reports (median of {repeats}):")
     print(f"  empty result cache   {cache['cold_s']:8.2f} s")
     print(f"  warm, nothing changed{cache['warm_s']:8.2f} s   ratio {cache['ratio']:.2f} "
@@ -104,9 +133,15 @@ def main() -> int:
     for label in ("serial", "processes x2", "dask LocalCluster x2"):
         print(f"  {label:<22}{execs[label]:8.2f} s")
     print(f"  dask / processes      {execs['dask_over_processes']:8.2f}   "
+          f"(target <= {execs['target']}; the cluster's start is in it)")
+    print(f"the {seeds}-seed Monte Carlo on an open executor (median of {repeats}):")
+    print(f"  processes x2          {phase['processes']:8.2f} s")
+    print(f"  dask LocalCluster x2  {phase['dask']:8.2f} s")
+    print(f"  dask / processes      {phase['dask_over_processes']:8.2f}   "
           f"(target <= {execs['target']})")
     if args.json:
         Path(args.json).write_text(json.dumps({"run_cache": cache, "monte_carlo": execs,
+                                               "monte_carlo_phase": phase,
                                                "seeds": seeds, "repeats": repeats},
                                               indent=2))
     return 0
