@@ -28,40 +28,22 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 
-PLAIN_REQ = """\
+REQ = """\
 id: GB-FGS-010
-title: plain
+title: LOS stability
 statement: LOS stability.
 parents: [SCI-WL-01]
 method: analysis
 status: approved
 criteria:
   - id: main
-    metric: los_residual_std
     operator: "<"
     threshold: 30 mas
-    conditions: {axis: both-max}
-"""
+CRITERION"""
 
-ECSS_REQ = """\
-id: GB-FGS-010
-title: ecss
-statement: LOS stability.
-parents: [SCI-WL-01]
-method: analysis
-status: approved
-criteria:
-  - id: main
-    metric: pointing_index
-    index: RPE
-    window_s: WINDOW
-    axis: both-max
-    interpretation: mixed
-    probability: 0.95
-    confidence: 0.90
-    operator: "<"
-    threshold: 30 mas
-EXTRA"""
+PLAIN = "    metric: los_residual_std\n    conditions: {axis: both-max}\n"
+ECSS = ("    metric: pointing_index\n    index: RPE\n    window_s: WINDOW\n    axis: both-max\n"
+        "    interpretation: mixed\n    probability: 0.95\n    confidence: 0.90\n")
 
 CASE = """\
 id: VC-FGS-010-01
@@ -84,11 +66,12 @@ def _project(root: Path, kind: str, runs: int, duration: float) -> Path:
     shutil.copytree(REPO / "models", root / "models")
     shutil.copy(REPO / "requirements" / "_science_objectives.yaml", root / "requirements")
     if kind == "plain":
-        req, metric, stat = PLAIN_REQ, "los_residual_std", "statistic: p95\n"
+        req, metric, stat = REQ.replace("CRITERION", PLAIN), "los_residual_std", \
+            "statistic: p95\n"
     else:
         window = f"{duration - 10.0:g}" if kind == "ecss" else "10"
         extra = "    placement: sliding\n    step_s: 1.0\n" if kind == "ecss sliding" else ""
-        req = ECSS_REQ.replace("WINDOW", window).replace("EXTRA", extra)
+        req = REQ.replace("CRITERION", ECSS.replace("WINDOW", window) + extra)
         metric, stat = "pointing_index", ""
     (root / "requirements" / "GB-FGS-010.yaml").write_text(req)
     (root / "verification" / "VC-FGS-010-01.yaml").write_text(

@@ -119,20 +119,21 @@ def scenario_products(project: Project, cases: Sequence[LoadedCase],
             continue
         rpe_windows = tuple(r.window_s for link, r in pairs
                             if r is not None and link.is_statistical and r.index == "RPE")
-        for _seed, _, key in plans[case.spec.id]:
-            if key is None:
-                continue
+        psd = psd_product(rpe_windows) if rpe_windows else None
+        seeds_by_key: dict[ScenarioKey, list[int]] = {}
+        for seed, _, key in plans[case.spec.id]:
+            if key is not None:
+                seeds_by_key.setdefault(key, []).append(seed)
+        for key, seeds in seeds_by_key.items():
             rate = project.models[key.model_path].spec.control.base_rate_hz
             sp = out.setdefault(key, ScenarioProducts({}, {}))
             for r in reqs:
                 fast = uses_exposure_statistics(r, key.duration_s, key.settle_s, rate)
                 sp.products.setdefault(r.name, pointing_product(r, needs_signals=not fast))
-        if rpe_windows:
-            for key in {k for _, _, k in plans[case.spec.id] if k is not None}:
-                seeds = sorted({s for s, _, k in plans[case.spec.id] if k == key})[:PSD_RUNS]
-                psd = psd_product(rpe_windows)
-                for seed in seeds:
-                    have = out[key].seed_products.get(seed, ())
-                    if psd.name not in {p.name for p in have}:
-                        out[key].seed_products[seed] = (*have, psd)
+            if psd is None:
+                continue
+            for seed in sorted(set(seeds))[:PSD_RUNS]:
+                have = sp.seed_products.get(seed, ())
+                if psd.name not in {p.name for p in have}:
+                    sp.seed_products[seed] = (*have, psd)
     return out

@@ -43,8 +43,8 @@ class RunOutcome:
     #: per linked criterion ``(requirement, criterion)``: the run's per-window values in the
     #: metric's unit (pointing criteria), for the statistical verdicts
     windows: dict | None = None
-    #: the run's PSD cross-check product (first runs of statistical RPE cases only)
-    psd: dict | None = None
+    #: the run's PSD cross-check products (first runs of statistical RPE cases only)
+    psd: list[dict] | None = None
 
 
 @dataclass(frozen=True)
@@ -296,5 +296,5 @@ def _run_windows(case: LoadedCase, rec, unit: str):
         first = values if first is None else first
         windows[(link.requirement_id, link.criterion_id)] = in_metric_unit(values, unit)
         windows[("rpe-xy", req.name)] = (products[req.name]["x"], products[req.name]["y"])
-    psd = next((v for n, v in products.items() if n.startswith(PSD_PREFIX)), None)
-    return (windows or None), first, psd
+    psds = [v for n, v in products.items() if n.startswith(PSD_PREFIX)]
+    return (windows or None), first, (psds or None)

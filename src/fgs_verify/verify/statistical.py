@@ -217,6 +217,18 @@ def in_metric_unit(values_arcsec: np.ndarray, unit: str) -> np.ndarray:
         units.parse_quantity("1 arcsec"), unit)
 
 
+def _psds_with(runs, window_s: float) -> list[tuple[dict, int]]:
+    """(PSD product, index of ``window_s`` in it) of each run that computed one for it."""
+    found = []
+    for r in runs:
+        for p in r.psd or ():
+            hit = [i for i, w in enumerate(p.get("window_s", ())) if abs(w - window_s) < 1e-9]
+            if hit and "expected_var" in p:
+                found.append((p, hit[0]))
+                break
+    return found
+
+
 def cross_checks(case, runs) -> list[dict]:
     """The frequency-domain cross-check of each statistical RPE criterion of ``case``: the
     PSD's expected windowed RMS (mean over the runs that computed their PSD) beside the
@@ -224,10 +236,7 @@ def cross_checks(case, runs) -> list[dict]:
     PSD for the figure. ``runs``: the case's :class:`~.runner.RunOutcome` records."""
     from ..pointing.psd import compare_variances
 
-    psds = [r.psd for r in runs if r.psd and "expected_var" in r.psd]
     out: list[dict] = []
-    if not psds:
-        return out
     done: dict[str, dict] = {}
     for link in case.links:
         req = request_of(link.criterion)
@@ -236,24 +245,24 @@ def cross_checks(case, runs) -> list[dict]:
         if req.name in done:   # same index and window: one check, listing every criterion
             done[req.name]["criteria"].append(f"{link.requirement_id}#{link.criterion_id}")
             continue
+        psds = _psds_with(runs, req.window_s)
         xy = [r.windows.get(("rpe-xy", req.name)) for r in runs if r.windows]
         xy = [v for v in xy if v is not None]
-        widx = [i for i, w in enumerate(psds[0]["window_s"]) if abs(w - req.window_s) < 1e-9]
-        if not xy or not widx:
+        if not xy or not psds:
             continue
-        i = widx[0]
         sx = np.concatenate([np.asarray(x) for x, _ in xy])
         sy = np.concatenate([np.asarray(y) for _, y in xy])
         mc_var = np.array([np.mean(sx ** 2), np.mean(sy ** 2)])
-        pred = np.mean([p["expected_var"][i] for p in psds], axis=0)
-        mean_var = np.mean([p["expected_mean_var"][i] for p in psds], axis=0)
-        span = float(psds[0]["span_s"][i])
-        record = compare_variances(pred, mc_var, mean_var, req.window_s, span, sx.size)
+        pred = np.mean([p["expected_var"][i] for p, i in psds], axis=0)
+        mean_var = np.mean([p["expected_mean_var"][i] for p, i in psds], axis=0)
+        first, i = psds[0]
+        record = compare_variances(pred, mc_var, mean_var, req.window_s,
+                                   float(first["span_s"][i]), sx.size)
         record.update(criteria=[f"{link.requirement_id}#{link.criterion_id}"],
                       psd_runs=len(psds), unit="arcsec",
-                      f_hz=[float(f"{v:.6g}") for v in psds[0]["f_hz"]],
+                      f_hz=[float(f"{v:.6g}") for v in first["f_hz"]],
                       psd_arcsec2_per_hz=[[float(f"{v:.6g}") for v in row] for row in
-                                          np.mean([p["psd_arcsec2_per_hz"] for p in psds],
+                                          np.mean([p["psd_arcsec2_per_hz"] for p, _ in psds],
                                                   axis=0)])
         done[req.name] = record
         out.append(record)
