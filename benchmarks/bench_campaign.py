@@ -15,6 +15,12 @@ Measures (medians over repeats, whole ``fgs-verify`` processes, on this machine)
    processes. ``serial`` is shown for scale. And the same Monte Carlo on an executor already
    open (the distribution alone, without the pool's or the cluster's start).
 
+3. ``fgs-verify run --no-cache`` (everything simulated, drawn and rendered again; numba
+   warm): the default (local processes on both CPUs, the cases without simulations
+   evaluated meanwhile, the report's second process) against one process (``--jobs 1``,
+   ``FGS_VERIFY_RENDER_WORKER=0``: the pipeline before), alternated pair by pair, and the
+   ratio. Target (issue 14): <= 6 s.
+
 Usage: ``python benchmarks/bench_campaign.py [--repeats 3] [--seeds 100] [--quick]
 [--json FILE]``. The figures depend on the machine and its load: quote medians from a
 quiet machine.
@@ -37,9 +43,9 @@ ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "PYTHONWARNINGS": "ignore"}
 
 
-def timed(cmd: list[str]) -> float:
+def timed(cmd: list[str], env: dict | None = None) -> float:
     t0 = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, env=ENV, check=False)
+    proc = subprocess.run(cmd, capture_output=True, env=env or ENV, check=False)
     elapsed = time.perf_counter() - t0
     if proc.returncode not in (0, 1):
         raise SystemExit(f"{' '.join(cmd)} failed ({proc.returncode}):\n"
@@ -69,6 +75,22 @@ def bench_cache(work: Path, repeats: int, max_runs: int | None) -> dict:
     c, w = statistics.median(cold), statistics.median(warm)
     return {"cold_s": c, "warm_s": w, "ratio": w / c, "target": 0.25,
             "cold_all_s": cold, "warm_all_s": warm}
+
+
+def bench_no_cache(work: Path, repeats: int, max_runs: int | None) -> dict:
+    project = work / "project"
+    extra = ["--max-runs", str(max_runs)] if max_runs else []
+    cmd = fgs("--project", str(project), "run", "--out", str(work / "nc"), "--no-progress",
+              "--no-cache", *extra)
+    one = {**ENV, "FGS_VERIFY_RENDER_WORKER": "0"}
+    default, single = [], []
+    for _ in range(repeats):
+        default.append(timed(cmd))
+        single.append(timed([*cmd, "--jobs", "1"], env=one))
+    d, s1 = statistics.median(default), statistics.median(single)
+    ratios = sorted(a / b for a, b in zip(default, single, strict=True))
+    return {"default_s": d, "one_process_s": s1, "ratio": statistics.median(ratios),
+            "target_s": 6.0, "default_all_s": default, "one_process_all_s": single}
 
 
 def bench_executors(repeats: int, seeds: int) -> dict:
@@ -123,12 +145,18 @@ def main() -> int:
     repeats, seeds = (1, 20) if args.quick else (args.repeats, args.seeds)
     with tempfile.TemporaryDirectory(prefix="bench-campaign-") as tmp:
         cache = bench_cache(Path(tmp), repeats, 3 if args.quick else None)
+        no_cache = bench_no_cache(Path(tmp), repeats, 3 if args.quick else None)
     execs = bench_executors(repeats, seeds)
     phase = bench_monte_carlo_phase(repeats, seeds)
     print(f"fgs-verify run, all reports (median of {repeats}):")
     print(f"  empty result cache   {cache['cold_s']:8.2f} s")
     print(f"  warm, nothing changed{cache['warm_s']:8.2f} s   ratio {cache['ratio']:.2f} "
           f"(target <= {cache['target']})")
+    print(f"fgs-verify run --no-cache, all reports (median of {repeats}, alternated):")
+    print(f"  default               {no_cache['default_s']:8.2f} s   (target <= "
+          f"{no_cache['target_s']:g} s)")
+    print(f"  one process           {no_cache['one_process_s']:8.2f} s   ratio default / one "
+          f"process {no_cache['ratio']:.2f}")
     print(f"simulate --runs {seeds} (whole process, median of {repeats}):")
     for label in ("serial", "processes x2", "dask LocalCluster x2"):
         print(f"  {label:<22}{execs[label]:8.2f} s")
@@ -140,7 +168,8 @@ def main() -> int:
     print(f"  dask / processes      {phase['dask_over_processes']:8.2f}   "
           f"(target <= {execs['target']})")
     if args.json:
-        Path(args.json).write_text(json.dumps({"run_cache": cache, "monte_carlo": execs,
+        Path(args.json).write_text(json.dumps({"run_cache": cache, "run_no_cache": no_cache,
+                                               "monte_carlo": execs,
                                                "monte_carlo_phase": phase,
                                                "seeds": seeds, "repeats": repeats},
                                               indent=2))

@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
 """Speed of a simulation's random inputs, beside the library code they replaced.
 
-For one 310 s run at 1 kHz (medians over repeats, after warm-up, on this machine):
+For one 310 s run at 1 kHz (medians over repeats, after warm-up, on this machine; freed
+memory kept for reuse as in a run, ``sim.allocator``):
 
-1. the disturbance (``sim.api.draw_disturbance``) and the sensor events
-   (``sim.inputs.draw_sensor_inputs``: FSC schedule, gyro) of SuperBIT (``exact``
-   normalisation) and GigaBIT (``expected``), and the scenario preparation (``prepare``, a
-   memo hit) next to a fresh design (``use_cache=False``);
+1. the disturbance (``sim.api.draw_disturbance``: jitter, spline, the exact normalisation's
+   std, the focal plane and its values at the gyro times) and the sensor events
+   (``sim.inputs.draw_sensor_inputs``: FSC schedule, gyro, from those values, as
+   ``run_plan`` calls it) of SuperBIT (``exact`` normalisation) and GigaBIT (``expected``),
+   the field rotation's std (a metric of every run), and the scenario preparation
+   (``prepare``, a memo hit) next to a fresh design (``use_cache=False``);
 2. each compiled piece against the library call it reproduces bit for bit (same draws, same
-   numbers): scipy's ``CubicSpline`` fit, numpy normals + ``scipy.signal.lfilter``,
-   ``np.interp`` + ``np.diff`` for the gyro's true rate, the numpy gyro model. The ratio
-   library / ours is the speed-up of this issue's rewrite for that piece.
+   numbers): numpy's unit normals, scipy's ``CubicSpline`` fit, numpy
+   normals + ``scipy.signal.lfilter``, ``np.std`` of the evaluated calibration series,
+   the focal plane + ``np.interp`` at the gyro times, ``np.interp`` + ``np.diff`` for the
+   gyro's true rate, the numpy gyro model. The ratio library / ours is the speed-up of the
+   compiled piece (numba's own ``rng.standard_normal()`` loop is shown for the normals).
 
 Usage: ``python benchmarks/bench_inputs.py [--repeats 21] [--json FILE]``.
 """
@@ -38,22 +43,28 @@ def median_time(fn, repeats: int) -> float:
 
 def scenario_inputs(repeats: int) -> dict:
     from fgs_verify.seeds import random_streams
+    from fgs_verify.sim.allocator import keep_freed_memory
     from fgs_verify.sim.api import draw_disturbance, prepare_scenario
     from fgs_verify.sim.inputs import draw_sensor_inputs
     from fgs_verify.spec import load_model
 
+    keep_freed_memory()   # as run_plan does: no page faults for the per-run arrays
     out = {}
     for name in ("superbit", "gigabit"):
         model = load_model(name, ROOT)
         kw = dict(controller="lqr", sensors="fsc+gyro", duration_s=310.0)
         plan = prepare_scenario(model, **kw)
-        d = draw_disturbance(plan, 1).focal_plane_arcsec
+        dist = draw_disturbance(plan, 1)
         out[f"{name}_disturbance_s"] = median_time(lambda p=plan: draw_disturbance(p, 2),
                                                    repeats)
         out[f"{name}_sensors_s"] = median_time(
-            lambda p=plan, d=d: draw_sensor_inputs(p.spec.sensors, d, base_rate_hz=p.base_rate_hz,
-                                                   streams=random_streams(2), with_gyro=True,
-                                                   timing=p.sensor_timing), repeats)
+            lambda p=plan, dist=dist: draw_sensor_inputs(
+                p.spec.sensors, dist.focal_plane_arcsec, base_rate_hz=p.base_rate_hz,
+                streams=random_streams(2), with_gyro=True, timing=p.sensor_timing,
+                at_gyro_arcsec=dist.at_gyro_arcsec), repeats)
+        out[f"{name}_rotation_std_s"] = median_time(
+            lambda p=plan, dist=dist: dist.field_rotation_std_arcsec(p.window_start_tick),
+            repeats)
         out[f"{name}_prepare_memo_s"] = median_time(
             lambda m=model, kw=kw: prepare_scenario(m, **kw), repeats)
         out[f"{name}_prepare_fresh_s"] = median_time(
@@ -64,21 +75,41 @@ def scenario_inputs(repeats: int) -> dict:
 
 def pieces(repeats: int) -> dict:
     import scipy.signal
+    from numba import njit
     from scipy.interpolate import CubicSpline
 
     from fgs_verify.disturbance.processes import add_filtered_noise, resonator
-    from fgs_verify.disturbance.spline import fit_not_a_knot
+    from fgs_verify.disturbance.projection import projection_matrix
+    from fgs_verify.disturbance.spline import Spline, fit_not_a_knot
+    from fgs_verify.normals import standard_normals
     from fgs_verify.seeds import random_streams
     from fgs_verify.sensors import gyro_times_s, simulate_gyro
-    from fgs_verify.sim.inputs import gyro_true_rate
+    from fgs_verify.sim.inputs import gyro_true_rate, interpolation_grid
     from fgs_verify.spec import load_model
 
+    @njit
+    def numba_normals(rng, buf):
+        for k in range(buf.shape[0]):
+            buf[k] = rng.standard_normal()
+
     out = {}
+    g = np.random.default_rng(5)
+    buf = np.empty(6 * 93_001)            # a run's gyro normals
+    out["normals_numpy_s"] = median_time(lambda: g.standard_normal(out=buf), repeats)
+    out["normals_numba_s"] = median_time(lambda: numba_normals(g, buf), repeats)
+    out["normals_ours_s"] = median_time(lambda: standard_normals(g, buf), repeats)
+
     n_base = 15_501                     # 310 s at the 50 Hz base rate
     y = np.cumsum(np.random.default_rng(1).standard_normal((n_base, 3)), axis=0)
     x = np.arange(n_base) / 50.0
     out["spline_fit_scipy_s"] = median_time(lambda: CubicSpline(x, y, axis=0), repeats)
     out["spline_fit_ours_s"] = median_time(lambda: fit_not_a_knot(x, y), repeats)
+    sp = Spline.fit(y, 50.0, 20)
+    n_out = 310_001
+    cal = projection_matrix(40.0)[:2]
+    out["cal_std_numpy_s"] = median_time(
+        lambda: np.std(sp.evaluate_mapped(n_out, cal, by_channel=True), axis=1), repeats)
+    out["cal_std_ours_s"] = median_time(lambda: sp.window_std(n_out, cal), repeats)
 
     filt = resonator(0.4, 3.0, 50.0)
     rng = np.random.default_rng(2)
@@ -106,9 +137,18 @@ def pieces(repeats: int) -> dict:
         r[0] = r[1]
         return r
 
+    grid = interpolation_grid(n, 1000.0, t_g)   # seed-independent: once per scenario
     out["gyro_true_rate_numpy_s"] = median_time(numpy_true_rate, repeats)
     out["gyro_true_rate_ours_s"] = median_time(
-        lambda: gyro_true_rate(d, 1000.0, t_g, dt_g, rate), repeats)
+        lambda: gyro_true_rate(d, 1000.0, t_g, dt_g, rate, grid), repeats)
+
+    def numpy_plane():
+        fp = sp.evaluate_mapped(n, cal)
+        return fp, np.column_stack([np.interp(t_g, ticks, fp[:, a]) for a in range(2)])
+
+    out["plane_points_numpy_s"] = median_time(numpy_plane, repeats)
+    out["plane_points_ours_s"] = median_time(lambda: sp.evaluate_plane(n, cal, None, grid),
+                                             repeats)
 
     def numpy_gyro():
         g = random_streams(4)["gyro"]
@@ -141,15 +181,23 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'one 310 s run at 1 kHz':44s}{'SuperBIT':>12s}{'GigaBIT':>12s}")
     for label, key in (("disturbance (jitter, spline, projection)", "disturbance"),
                        ("sensor events (FSC schedule, gyro)", "sensors"),
+                       ("field rotation std (metric)", "rotation_std"),
                        ("prepare_scenario, memo hit", "prepare_memo"),
                        ("prepare_scenario, fresh design", "prepare_fresh")):
         print(f"{label:44s}{res[f'superbit_{key}_s'] * 1e3:9.2f} ms"
               f"{res[f'gigabit_{key}_s'] * 1e3:9.2f} ms")
     print(f"\n{'piece (same numbers as the library)':44s}{'library':>12s}{'ours':>12s}"
           f"{'speed-up':>10s}")
-    for label, lib, ours in (("spline fit, 15 501 knots x 3", "spline_fit_scipy",
+    for label, lib, ours in (("unit normals, 558 006", "normals_numpy", "normals_ours"),
+                             ("  (numba rng.standard_normal() loop)", "normals_numba",
+                              "normals_ours"),
+                             ("spline fit, 15 501 knots x 3", "spline_fit_scipy",
                               "spline_fit_ours"),
+                             ("exact normalisation std, 2 x 310 001", "cal_std_numpy",
+                              "cal_std_ours"),
                              ("resonator noise, 3 x 15 501", "filter_lfilter", "filter_ours"),
+                             ("focal plane + values at 93 001 gyro times", "plane_points_numpy",
+                              "plane_points_ours"),
                              ("gyro true rate (interp + diff)", "gyro_true_rate_numpy",
                               "gyro_true_rate_ours"),
                              ("gyro model, 93 001 x 2", "gyro_model_numpy", "gyro_model_ours")):

@@ -13,8 +13,9 @@ Measures (medians over repeats, after warm-up, on this machine):
    a fresh process, ``resource.getrusage`` of the process and of its workers): a streaming
    batch peaks within 10 % whatever the count;
 4. the cold compile of each kernel variant (``--cold``; fresh processes with an empty
-   ``NUMBA_CACHE_DIR``): the inputs, the LQR (LQI) variant with the shared sensor code, the
-   P / PID variant, the general loop;
+   ``NUMBA_CACHE_DIR``): the inputs (as a run makes them, with the field rotation's std;
+   then what SuperBIT's exact normalisation adds), the LQR (LQI) variant with the shared
+   sensor code, the P / PID variant, the general loop;
 5. ``fgs-verify simulate --duration 300`` as a whole process (warm numba / LQR caches);
 6. the peers (``reference_sim.py``: python-control ``input_output_response``, a per-step
    numpy loop, a numba kernel), imported from their folder or run as subprocesses, never
@@ -127,11 +128,20 @@ model = load_model("gigabit", sys.argv[1])
 out = {"import_s": time.perf_counter() - t0}
 plans = {c: prepare_scenario(model, controller=c, sensors="fsc+gyro", duration_s=12.0)
          for c in ("lqr", "pid")}
-t = time.perf_counter()
-d = draw_disturbance(plans["lqr"], 1).focal_plane_arcsec
+t = time.perf_counter()   # a run's inputs and its field rotation std, as run_plan makes them
+p = plans["lqr"]
+dist = draw_disturbance(p, 1)
+d = dist.focal_plane_arcsec
 inp = draw_sensor_inputs(model.spec.sensors, d, base_rate_hz=1000, streams=random_streams(1),
-                         with_gyro=True)
+                         with_gyro=True, timing=p.sensor_timing,
+                         at_gyro_arcsec=dist.at_gyro_arcsec)
+dist.field_rotation_std_arcsec(p.window_start_tick)
 out["inputs_s"] = time.perf_counter() - t
+exact = prepare_scenario(load_model("superbit", sys.argv[1]), controller="lqr",
+                         sensors="fsc+gyro", duration_s=12.0)
+t = time.perf_counter()   # what the exact normalisation adds (SuperBIT)
+draw_disturbance(exact, 1)
+out["inputs_exact_normalisation_s"] = time.perf_counter() - t
 for key, ctl, flag in (("lqr_variant_and_sensor_code_s", "lqr", True),
                        ("pid_variant_s", "pid", True), ("general_variant_s", "lqr", False)):
     p = plans[ctl]

@@ -23,3 +23,10 @@ def superbit_path() -> Path:
 @pytest.fixture(scope="session")
 def gigabit_path() -> Path:
     return REPO_ROOT / "models" / "gigabit.yaml"
+
+
+@pytest.fixture(autouse=True)
+def _report_in_one_process(monkeypatch):
+    """The reports are rendered in the test's own process (tests monkeypatch the renderers);
+    tests/test_render_worker.py checks that the second process gives the same outputs."""
+    monkeypatch.setenv("FGS_VERIFY_RENDER_WORKER", "0")

@@ -11,8 +11,8 @@ import pytest
 
 from fgs_verify.campaign.cache import ResultCache
 from fgs_verify.campaign.engine import ScenarioRequest, ScenarioSettings, run_scenarios
-from fgs_verify.campaign.executors import (ExecutorSpec, ExecutorUnavailable, SerialExecutor,
-                                           resolve_executor)
+from fgs_verify.campaign.executors import (AUTO_MIN_RUNS, ExecutorSpec, ExecutorUnavailable,
+                                           SerialExecutor, resolve_executor)
 from fgs_verify.campaign.tasks import Product
 from fgs_verify.spec import load_model
 
@@ -118,7 +118,15 @@ def test_results_from_other_code_are_refused(model, tmp_path):
 
 def test_executor_options_resolve_or_fail_clearly(monkeypatch):
     monkeypatch.delenv("DASK_SCHEDULER_ADDRESS", raising=False)
-    assert resolve_executor() == ExecutorSpec("serial", 1, None)
+    # no option: every CPU when there are several (serial below AUTO_MIN_RUNS runs)
+    assert resolve_executor(cpus=1) == ExecutorSpec("serial", 1, None)
+    auto = resolve_executor(cpus=4)
+    assert auto == ExecutorSpec("processes", 4, None, auto=True)
+    assert auto.for_runs(AUTO_MIN_RUNS) == auto
+    assert auto.for_runs(AUTO_MIN_RUNS - 1) == ExecutorSpec()
+    assert resolve_executor(jobs=1, cpus=4) == ExecutorSpec("serial", 1, None)
+    assert resolve_executor("processes", cpus=4) == ExecutorSpec("processes", 4, None)
+    assert ExecutorSpec("processes", 4).for_runs(1).kind == "processes"   # asked for: kept
     assert resolve_executor(jobs=3) == ExecutorSpec("processes", 3, None)
     assert resolve_executor(scheduler="tcp://h:1").kind == "dask"
     monkeypatch.setenv("DASK_SCHEDULER_ADDRESS", "tcp://env:8786")

@@ -76,9 +76,12 @@ def test_pre_commit_try_repo_refuses_a_broken_spec(tmp_path):
     pytest.importorskip("pre_commit")
     hook_repo = tmp_path / "hook-repo"
     hook_repo.mkdir()
-    for name in ("pyproject.toml", "README.md", "LICENSE", ".pre-commit-hooks.yaml"):
+    for name in ("pyproject.toml", "README.md", "LICENSE", "MANIFEST.in",
+                 ".pre-commit-hooks.yaml"):
         if (REPO / name).exists():
             shutil.copy(REPO / name, hook_repo / name)
+    shutil.copytree(REPO / "build_backend", hook_repo / "build_backend",   # backend-path
+                    ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(REPO / "src", hook_repo / "src", symlinks=True, ignore=shutil.ignore_patterns(
         "__pycache__", "*.egg-info", "*.nbi", "*.nbc"))
     for folder in ("models", "requirements", "verification", "trades"):   # example_project links
@@ -99,7 +102,9 @@ def test_pre_commit_try_repo_refuses_a_broken_spec(tmp_path):
 
     env = {**os.environ, "PRE_COMMIT_HOME": str(tmp_path / "pre-commit-home")}
     if not os.environ.get("FGS_VERIFY_PRECOMMIT_FULL"):
-        env.update(PIP_NO_DEPS="1", PYTHONPATH=str(_dependencies_without_fgs_verify(tmp_path)))
+        # (nor the numba kernels of the wheel and their build dependencies: validate runs none)
+        env.update(PIP_NO_DEPS="1", PYTHONPATH=str(_dependencies_without_fgs_verify(tmp_path)),
+                   FGS_VERIFY_PRECOMPILE="0")
     run = subprocess.run([sys.executable, "-m", "pre_commit", "try-repo", str(hook_repo),
                           "fgs-verify-validate", "--all-files"], cwd=project, env=env,
                          capture_output=True, text=True, timeout=900, check=False)

@@ -4,6 +4,10 @@ virtual environment, used from an empty folder (built-in models, ``init``, ``run
 The fresh environment gets its third-party dependencies through a ``.pth`` line pointing at
 this interpreter's site-packages (so the test needs no network and no second download of
 numpy & co.); fgs-verify itself comes only from the wheel.
+
+The wheel carries the numba kernels compiled on this machine (the build backend
+``build_backend/fgs_verify_build.py`` runs ``fgs_verify.sim.precompile`` once, in the one
+module-scoped build): the first run of the installed tool loads them and compiles nothing.
 """
 
 from __future__ import annotations
@@ -15,6 +19,7 @@ import sys
 import sysconfig
 import venv
 from pathlib import Path
+from typing import NamedTuple
 
 import pytest
 
@@ -26,14 +31,30 @@ def _sh(cmd: list[str], cwd: Path, env: dict, timeout: float = 600) -> subproces
     return proc
 
 
+class Installed(NamedTuple):
+    target: Path      # the fresh virtual environment
+    wheel: Path
+    build_log: str    # pip's verbose output of the build (the backend's own lines in it)
+
+
+#: What would point numba's cache away from the installed package or change its CPU key.
+_NUMBA_REDIRECTS = ("NUMBA_CACHE_DIR", "NUMBA_CACHE_LOCATOR_CLASSES", "NUMBA_CPU_NAME",
+                    "NUMBA_CPU_FEATURES", "NUMBA_DISABLE_JIT", "NUMBA_DEBUG_CACHE")
+
+
+def _clean_env() -> dict:
+    return {k: v for k, v in os.environ.items()
+            if not k.startswith("PYTHON") and k not in _NUMBA_REDIRECTS}
+
+
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
     base = tmp_path_factory.mktemp("wheel")
     dist = base / "dist"
-    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
+    env = {**_clean_env(), "FGS_VERIFY_PRECOMPILE": "1"}
     built = _sh([sys.executable, "-m", "pip", "wheel", "--no-deps",
-                 "-q", "-w", str(dist), str(REPO)], base, env)
-    assert built.returncode == 0, built.stderr
+                 "-v", "-w", str(dist), str(REPO)], base, env)
+    assert built.returncode == 0, built.stderr[-5000:]
     (wheel,) = dist.glob("fgs_verify-*.whl")
     target = base / "venv"
     venv.EnvBuilder(with_pip=False).create(target)
@@ -48,14 +69,13 @@ def installed(tmp_path_factory):
     assert inst.returncode == 0, inst.stderr
     where = _sh([str(py), "-c", "import fgs_verify; print(fgs_verify.__file__)"], base, env)
     assert where.stdout.strip().startswith(str(target)), where.stdout   # the wheel's copy
-    return target, wheel
+    return Installed(target, wheel, built.stdout + built.stderr)
 
 
 def test_wheel_carries_the_example_project(installed):
     import zipfile
 
-    _, wheel = installed
-    names = set(zipfile.ZipFile(wheel).namelist())
+    names = set(zipfile.ZipFile(installed.wheel).namelist())
     for rel in ("models/gigabit.yaml", "models/superbit.yaml", "requirements/GB-FGS-010.yaml",
                 "verification/VC-FGS-010-01.yaml"):
         assert f"fgs_verify/example_project/{rel}" in names, rel
@@ -64,10 +84,11 @@ def test_wheel_carries_the_example_project(installed):
 
 
 def test_installed_tool_works_from_an_empty_folder(installed, tmp_path):
-    target, _ = installed
+    target = installed.target
     fgs = str(target / "bin" / "fgs-verify")
-    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON")}
-    env["NUMBA_CACHE_DIR"] = str(tmp_path / "numba-cache")
+    # as on a CPU other than the builder's: the shipped kernels do not match, so numba
+    # compiles at first use and adds its entries next to them (no error, no warning)
+    env = {**_clean_env(), "NUMBA_CPU_NAME": "generic"}
     empty = tmp_path / "empty"
     empty.mkdir()
 
@@ -81,6 +102,7 @@ def test_installed_tool_works_from_an_empty_folder(installed, tmp_path):
                "--seed", "3", "--json"], empty, env)
     assert sim.returncode == 0, sim.stderr
     assert json.loads(sim.stdout)["residual_std_mas"]["x"] > 0
+    assert "Warning" not in sim.stderr, sim.stderr
 
     made = _sh([fgs, "init", "proj"], empty, env)
     assert made.returncode == 0, made.stderr
@@ -98,3 +120,51 @@ def test_installed_tool_works_from_an_empty_folder(installed, tmp_path):
     assert not any(c["verdict"] == "error" for c in res["cases"]), \
         [(c["id"], c["reason"]) for c in res["cases"] if c["verdict"] == "error"]
     assert all(c["model_file"] == "models/gigabit.yaml" for c in res["cases"])
+
+
+def _cache_log(out: str, what: str) -> list[str]:
+    """numba's ``NUMBA_DEBUG_CACHE`` lines ``[cache] data <what> ...`` about fgs_verify."""
+    return [x for x in out.splitlines()
+            if x.startswith(f"[cache] data {what}") and "fgs_verify" in x]
+
+
+def test_wheel_ships_the_kernels_and_a_first_run_compiles_nothing(installed, tmp_path):
+    import base64
+    import csv
+    import hashlib
+    import io
+    import zipfile
+
+    target, wheel, log = installed
+    assert "fgs-verify build: added the numba kernels compiled for this CPU" in log, log[-3000:]
+    zf = zipfile.ZipFile(wheel)
+    kernels = [n for n in zf.namelist() if n.endswith((".nbi", ".nbc"))]
+    assert any(n.startswith("fgs_verify/sim/__pycache__/kernel.") for n in kernels), kernels
+    assert all(n.startswith("fgs_verify/") and "/__pycache__/" in n for n in kernels)
+    record = next(n for n in zf.namelist() if n.endswith(".dist-info/RECORD"))
+    rows = {r[0]: r[1:] for r in csv.reader(io.StringIO(zf.read(record).decode())) if r}
+    assert set(rows) == set(zf.namelist())
+    for name in kernels:                      # RECORD lists them with their hash and size
+        data = zf.read(name)
+        digest = base64.urlsafe_b64encode(hashlib.sha256(data).digest()).rstrip(b"=")
+        assert rows[name] == [f"sha256={digest.decode()}", str(len(data))], name
+
+    fgs = str(target / "bin" / "fgs-verify")
+    env = {**_clean_env(), "NUMBA_DEBUG_CACHE": "1"}   # numba's cache: the installed package
+    work = tmp_path / "first"
+    work.mkdir()
+    sim = _sh([fgs, "simulate", "--model", "superbit", "--json"], work, env)   # the defaults
+    assert sim.returncode == 0, sim.stderr
+    assert _cache_log(sim.stdout, "loaded"), sim.stdout[-3000:]
+    assert all(str(target) in x for x in _cache_log(sim.stdout, "loaded"))
+    assert not _cache_log(sim.stdout, "saved"), _cache_log(sim.stdout, "saved")
+
+    made = _sh([fgs, "init", "proj"], work, env)
+    assert made.returncode == 0, made.stderr
+    # --jobs 2: the runs in worker processes, which get the plans pickled (writeable arrays:
+    # other numba signatures than the read-only ones of a plan made in-process)
+    ran = _sh([fgs, "--project", "proj", "run", "--quick", "--jobs", "2", "--no-progress",
+               "--no-cache", "--out", "out", "--format", "json", "junit"], work, env)
+    assert ran.returncode in (0, 1), ran.stderr
+    assert _cache_log(ran.stdout, "loaded"), ran.stdout[-3000:]
+    assert not _cache_log(ran.stdout, "saved"), _cache_log(ran.stdout, "saved")

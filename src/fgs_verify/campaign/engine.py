@@ -261,6 +261,8 @@ def _simulate(requests, missing: list[_Run], found: dict, partial: dict,
         progress.stage(head)
         return
     spec = executor if executor is not None else ExecutorSpec()
+    if isinstance(spec, ExecutorSpec):
+        spec = spec.for_runs(len(missing))
     ex = spec.open() if isinstance(spec, ExecutorSpec) else spec
     try:
         if isinstance(spec, ExecutorSpec):

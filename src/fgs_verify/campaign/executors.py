@@ -46,6 +46,9 @@ SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
 RETRIES = 2
 #: Times a broken process pool is replaced and its unfinished tasks resubmitted.
 RESUBMITS = 2
+#: The default executor (no --executor / --jobs) simulates at least this many runs on
+#: processes, fewer serially: a pool's start and warm-up (~0.3 s) outweigh a few 20 ms runs.
+AUTO_MIN_RUNS = 24
 #: Thread-count variables set to 1 in workers (one process per core; no oversubscription).
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                "NUMBA_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
@@ -330,6 +333,14 @@ class ExecutorSpec:
     kind: str = "serial"
     jobs: int = 1
     scheduler: str | None = None
+    #: chosen by default (no option given): a campaign of fewer than :data:`AUTO_MIN_RUNS`
+    #: runs to simulate then runs serially (a pool would cost more than it saves)
+    auto: bool = False
+
+    def for_runs(self, n_runs: int) -> ExecutorSpec:
+        """The executor for a campaign of ``n_runs`` simulations: serial when chosen by
+        default (``auto``) and ``n_runs`` < :data:`AUTO_MIN_RUNS`, else this one."""
+        return ExecutorSpec() if self.auto and n_runs < AUTO_MIN_RUNS else self
 
     def open(self) -> Executor:
         if self.kind == "serial":
@@ -356,13 +367,20 @@ class ExecutorSpec:
 
 
 def resolve_executor(kind: str | None = None, jobs: int | None = None,
-                     scheduler: str | None = None, environ=None) -> ExecutorSpec:
+                     scheduler: str | None = None, environ=None,
+                     cpus: int | None = None) -> ExecutorSpec:
     """The executor for the options given (:class:`BuildError`, exit 2, when they clash).
 
-    ``kind`` None: ``dask`` with a scheduler, ``processes`` when ``jobs`` > 1, else
-    ``serial``. ``scheduler`` None with ``dask``: ``$DASK_SCHEDULER_ADDRESS``, else a
-    LocalCluster. ``jobs`` None: 1 for serial, the number of CPUs for local pools."""
+    ``kind`` None: ``dask`` with a scheduler, ``processes`` when ``jobs`` > 1, ``serial``
+    with ``jobs`` 1; with neither, ``processes`` on every CPU (``auto``: serial for fewer
+    than :data:`AUTO_MIN_RUNS` runs) when there is more than one, else ``serial``.
+    ``scheduler`` None with ``dask``: ``$DASK_SCHEDULER_ADDRESS``, else a LocalCluster.
+    ``jobs`` None: 1 for serial, the number of CPUs (``cpus``, default ``os.cpu_count()``)
+    for local pools."""
     environ = os.environ if environ is None else environ
+    cpus = max(1, cpus if cpus is not None else (os.cpu_count() or 1))
+    if kind is None and jobs is None and not scheduler:
+        return ExecutorSpec("processes", cpus, None, auto=True) if cpus > 1 else ExecutorSpec()
     if kind is not None and kind not in EXECUTORS:
         raise BuildError(f"unknown executor {kind!r}; choose one of {', '.join(EXECUTORS)}")
     if jobs is not None and (isinstance(jobs, bool) or jobs < 1):
@@ -382,7 +400,7 @@ def resolve_executor(kind: str | None = None, jobs: int | None = None,
         if importlib.util.find_spec("distributed") is None:
             raise ExecutorUnavailable(f"--executor dask needs Dask: {INSTALL_HINT}")
     if jobs is None:
-        jobs = 1 if kind == "serial" else max(1, os.cpu_count() or 1)
+        jobs = 1 if kind == "serial" else cpus
     return ExecutorSpec(kind, int(jobs), scheduler)
 
 

@@ -16,8 +16,10 @@ EXECUTOR_HELP = (
     "where the simulations run: serial (this process), processes (--jobs local worker "
     "processes), dask (an existing Dask cluster given by --scheduler or "
     "$DASK_SCHEDULER_ADDRESS, else a local Dask cluster of --jobs workers; needs "
-    'pip install "fgs-verify[dask]"). Default: serial, processes when --jobs > 1, dask '
-    "with --scheduler. Results are identical bit for bit on every executor")
+    'pip install "fgs-verify[dask]"). Default: processes on every CPU when the machine '
+    "has more than one and at least 24 runs are to be simulated, else serial; processes "
+    "with --jobs > 1, serial with --jobs 1, dask with --scheduler. Results are identical "
+    "bit for bit on every executor")
 
 
 def add_executor_arguments(p, *, what: str = "simulations") -> None:
@@ -26,7 +28,7 @@ def add_executor_arguments(p, *, what: str = "simulations") -> None:
                    help=EXECUTOR_HELP)
     p.add_argument("--jobs", metavar="N", type=int, default=None,
                    help=f"worker processes for the {what} (processes, or a local Dask "
-                        "cluster; default: 1 for serial, else the number of CPUs); results "
+                        "cluster; default: the number of CPUs; 1 means serial); results "
                         "do not depend on N")
     p.add_argument("--scheduler", metavar="ADDRESS", default=None,
                    help="address of a running Dask scheduler (e.g. tcp://10.0.0.5:8786; "

@@ -50,6 +50,7 @@ def load_results(path: str | Path) -> dict:
 
 
 def _report(args: argparse.Namespace) -> int:
+    from ..report.render_worker import render_worker_for
     from ..report.writer import publish_reports
     from ..verify.provenance import stale_files
     from .run import project_trades, report_rendering
@@ -69,6 +70,8 @@ def _report(args: argparse.Namespace) -> int:
         stale = []
     for s in stale:
         print(f"fgs-verify: warning: stale result, input {s} since the run", file=sys.stderr)
-    written, rendered = publish_reports(results, out, args.formats, stale,
-                                        trades=project_trades(args.project, args.formats))
+    with render_worker_for(args.formats) as worker:
+        written, rendered = publish_reports(results, out, args.formats, stale,
+                                            trades=project_trades(args.project, args.formats),
+                                            worker=worker)
     return report_rendering(rendered, written)

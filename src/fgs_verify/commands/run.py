@@ -88,6 +88,7 @@ def report_rendering(rendered, written) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from ..errors import NO_PLACE, Issue, SpecError
+    from ..report.render_worker import render_worker_for
     from ..report.writer import publish_reports
     from ..verify import exit_code_for, load_project, run_verification, select_ids
 
@@ -105,11 +106,14 @@ def _run(args: argparse.Namespace) -> int:
         print(f"fgs-verify: {args.out}: {line}", file=sys.stderr)
     max_runs = 2 if args.quick else args.max_runs
     cache = cache_from_args(args, args.project)
-    results = run_verification(project, only=args.only, jobs=executor.jobs, max_runs=max_runs,
-                               progress=progress_from_args(args), executor=executor,
-                               cache=cache)
-    written, rendered = publish_reports(results, args.out, args.formats,
-                                        figure_cache_dir=cache.figures_dir if cache else None,
-                                        trades=project_trades(project.root, args.formats))
+    # the report's second process imports matplotlib and WeasyPrint while the cases run
+    with render_worker_for(args.formats) as worker:
+        results = run_verification(project, only=args.only, jobs=executor.jobs,
+                                   max_runs=max_runs, progress=progress_from_args(args),
+                                   executor=executor, cache=cache)
+        written, rendered = publish_reports(
+            results, args.out, args.formats,
+            figure_cache_dir=cache.figures_dir if cache else None,
+            trades=project_trades(project.root, args.formats), worker=worker)
     print_summary(results)
     return report_rendering(rendered, written) or exit_code_for(results)

@@ -37,7 +37,7 @@ def monte_carlo_command(args: argparse.Namespace, loaded, controller: str, kw: d
     head = {"model": loaded.spec.name, "controller": controller, "sensors": settings.sensors,
             "duration_s": settings.duration_s, "settle_s": settings.settle_s,
             "elevation_deg": settings.elevation_deg, "disturbance": settings.disturbance,
-            "seeds": seeds, "executor": executor.kind}
+            "seeds": seeds, "executor": executor.for_runs(len(seeds)).kind}
     if args.json:
         print_json({**head, "runs": [{"seed": r.seed, "metrics": dict(r.metrics)}
                                      for r in records],

@@ -30,8 +30,11 @@ Cost: everything that does not depend on the seed (filters, their stationary law
 base rate) is a :class:`JitterModel`, made once per (spec, rate) and carried by a simulation
 plan to its workers; per seed, compiled loops draw and filter the noise at the base rate
 (~50 Hz), fit the spline (:mod:`.spline`, scipy's not-a-knot spline, same bits) and evaluate
-the projected series straight into the output. ``t_s``, ``rate_arcsec_per_s`` and
-``gondola_arcsec`` are computed on first access (the simulator needs none of them).
+the projected series straight into the output. ``t_s``, ``rate_arcsec_per_s``,
+``field_rotation_arcsec`` and ``gondola_arcsec`` are computed on first access (the
+simulator needs none of them: the standard deviations it asks for, the exact normalisation's
+and the field rotation's, are numpy's ``np.std`` of the spline's samples computed in compiled
+passes that never store them, :meth:`.spline.Spline.window_std`).
 """
 
 from __future__ import annotations
@@ -43,13 +46,14 @@ from functools import cached_property, lru_cache
 import numpy as np
 
 from ..arrays import frozen_array
+from ..normals import NormalDraws, fill_normals
 from ..spec.disturbance import DisturbanceSpec, GondolaWeights
 from ..units import deg_to_rad
 from .processes import (
     StationaryFilter,
-    add_filtered_noise,
+    add_filtered_drawn_noise,
     butterworth_lowpass,
-    filter_noise,
+    filter_drawn_noise,
     first_order_lowpass,
     resonator,
 )
@@ -72,21 +76,35 @@ class JitterSeries:
         rate_hz: sample rate.
         gains: (pitch gain, yaw/roll gain) that scaled the unit-weight components, arcsec.
 
-    ``t_s``, ``rate_arcsec_per_s`` and ``gondola_arcsec`` are evaluated on first access.
+    ``t_s``, ``rate_arcsec_per_s``, ``field_rotation_arcsec`` and ``gondola_arcsec`` are
+    evaluated on first access.
     """
 
     focal_plane_arcsec: np.ndarray
-    field_rotation_arcsec: np.ndarray
     elevation_deg: float
     rate_hz: float
     gains: tuple[float, float]
     _fit: Spline = field(repr=False, compare=False)
     _scale: np.ndarray | None = field(repr=False, compare=False)  # (3, 3) gains, exact mode
     _projection: np.ndarray = field(repr=False, compare=False)    # (3, 3)
+    #: (K, 2) ``focal_plane_arcsec`` at the requested points (``np.interp``), or None
+    at_points_arcsec: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @cached_property
     def _source(self) -> Spline:
         return self._fit if self._scale is None else self._fit.mapped(self._scale)
+
+    @cached_property
+    def field_rotation_arcsec(self) -> np.ndarray:
+        n = self.focal_plane_arcsec.shape[0]
+        return frozen_array(self._fit.evaluate_mapped(n, self._projection[2:], self._scale,
+                                                      by_channel=True)[0])
+
+    def field_rotation_std_arcsec(self, start: int = 0) -> float:
+        """``np.std(field_rotation_arcsec[start:])`` (the same bits), arcsec, computed from
+        the spline without evaluating the series."""
+        n = self.focal_plane_arcsec.shape[0]
+        return self._fit.window_std(n, self._projection[2:], self._scale, start=start)[0]
 
     @cached_property
     def t_s(self) -> np.ndarray:
@@ -229,20 +247,24 @@ def _draw_source(model: JitterModel, n: int, rng: np.random.Generator
     and the gains, for ``n`` output samples; all of ``rng``'s use for one realisation."""
     n_base = model.n_base(n)
     raw = np.zeros((n_base, 3))
+    # always 3 channels: fixed stream use; per component the states first, then the noise
+    draws = NormalDraws(rng, sum(3 * (sqrt_p.shape[0] + n_base)
+                                 for _, _, sqrt_p, _ in model.components))
     for b, a, sqrt_p, w in model.components:
-        # always 3 channels: fixed stream use; the states first, then the noise
-        z0 = rng.standard_normal((3, sqrt_p.shape[0])) @ sqrt_p.T
+        z0 = np.empty((3, sqrt_p.shape[0]))
+        fill_normals(draws.state, draws.buf, z0.reshape(-1))
+        z0 = z0 @ sqrt_p.T
         if a.shape[0] <= 3:   # orders 1 and 2: every component spec can make
-            add_filtered_noise(rng, b, a, z0, w, raw)
+            add_filtered_drawn_noise(draws.state, draws.buf, b, a, z0, w, raw)
         else:
             y = np.empty((3, raw.shape[0]))
-            filter_noise(rng, b, a, z0, y)
+            filter_drawn_noise(draws.state, draws.buf, b, a, z0, y)
             raw += y.T * w
+    draws.finish()
     if model.gains is None:
         fit = Spline.fit(raw, model.base_hz, model.m)
         cal = projection_matrix(model.calibration_elevation_deg, "x_el_y_xel")[:2]
-        # std per channel on contiguous rows (a (2, n) series): 3x faster than axis=0
-        s_el, s_xel = np.std(fit.evaluate_mapped(n, cal, by_channel=True), axis=1)
+        s_el, s_xel = fit.window_std(n, cal)   # np.std of the series, never stored
         t_el, t_xel = model.targets
         gains = (t_el / s_el, t_xel / s_xel)
         return fit, np.diag([gains[1], gains[0], gains[1]]), gains
@@ -252,21 +274,24 @@ def _draw_source(model: JitterModel, n: int, rng: np.random.Generator
 
 
 def jitter_from_model(model: JitterModel, *, duration_s: float, elevation_deg: float | None,
-                      rng: np.random.Generator) -> JitterSeries:
-    """One realisation of ``model`` over [0, duration_s] (see :func:`generate_jitter`)."""
+                      rng: np.random.Generator,
+                      points: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                      ) -> JitterSeries:
+    """One realisation of ``model`` over [0, duration_s] (see :func:`generate_jitter`);
+    ``points`` = ``(j, h, dx)`` (K,) each: times between the samples (sample j plus dx s,
+    sample spacing h there, h = 0 for a sample's own value) at which the focal plane is also
+    wanted, linearly interpolated as ``np.interp`` does (``at_points_arcsec`` (K, 2))."""
     elev = model.default_elevation_deg if elevation_deg is None else float(elevation_deg)
     if not 0.0 <= elev <= 90.0:
         raise ValueError(f"elevation_deg must be within [0, 90] deg, got {elev}")
     n = n_samples(duration_s, model.rate_hz)
     fit, scale, gains = _draw_source(model, n, rng)
     proj = projection_matrix(elev, model.focal_plane_axes)
-    fp = fit.evaluate_mapped(n, proj[:2], scale)
-    rot = fit.evaluate_mapped(n, proj[2:], scale, by_channel=True)[0]
-    return JitterSeries(focal_plane_arcsec=frozen_array(fp),
-                        field_rotation_arcsec=frozen_array(rot), elevation_deg=elev,
+    fp, at = fit.evaluate_plane(n, proj[:2], scale, points)
+    return JitterSeries(focal_plane_arcsec=frozen_array(fp), elevation_deg=elev,
                         rate_hz=float(model.rate_hz),
                         gains=(float(gains[0]), float(gains[1])), _fit=fit, _scale=scale,
-                        _projection=proj)
+                        _projection=proj, at_points_arcsec=at)
 
 
 def generate_jitter(spec: DisturbanceSpec, *, duration_s: float, rate_hz: float,

@@ -2,11 +2,11 @@
 
 Each component of the jitter is ``y = H(z) w`` with ``w`` i.i.d. N(0, 1). The filter is run
 in transposed direct form II (``scipy.signal.lfilter``'s recursion, written out in a numba loop
-that draws ``w`` from the generator as it goes: the same numbers and the same bits as
-``lfilter``, without the (n_channels, n_samples) noise array) starting from a state drawn from
-its *stationary* covariance, so the series has no start-up transient and its variance is
-exactly the stationary one from sample 0. The state space of lfilter's DF-II-T form, for
-``a = [1, a1..an]`` and ``b = [b0..bn]``::
+that draws ``w`` from the generator as it goes, :mod:`fgs_verify.normals`: the same numbers
+and the same bits as ``lfilter``, without the (n_channels, n_samples) noise array) starting
+from a state drawn from its *stationary* covariance, so the series has no start-up transient
+and its variance is exactly the stationary one from sample 0. The state space of lfilter's
+DF-II-T form, for ``a = [1, a1..an]`` and ``b = [b0..bn]``::
 
     z[k+1] = A z[k] + B w[k],   y[k] = C z[k] + D w[k]
     A[i, 0] = -a[i+1], A[i, i+1] = 1;  B[i] = b[i+1] - a[i+1] b0;  C = e_0;  D = b0
@@ -21,6 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+
+from ..normals import NormalDraws, load, store, take
 
 
 @dataclass(frozen=True)
@@ -176,31 +178,55 @@ def draw_stationary(filt: StationaryFilter, n_samples: int, n_channels: int,
     return out
 
 
+def filter_noise(rng: np.random.Generator, b: np.ndarray, a: np.ndarray, z0: np.ndarray,
+                 out: np.ndarray) -> None:
+    """``out[c] = lfilter(b, a, w_c, zi=z0[c])`` (C, n) with the white noise ``w`` drawn now
+    from ``rng``, row by row (the numbers of ``rng.standard_normal((C, n))``); see
+    :func:`filter_drawn_noise`."""
+    draws = NormalDraws(rng, out.size)
+    filter_drawn_noise(draws.state, draws.buf, b, a, z0, out)
+    draws.finish()
+
+
+def add_filtered_noise(rng: np.random.Generator, b: np.ndarray, a: np.ndarray, z0: np.ndarray,
+                       weights: np.ndarray, acc: np.ndarray) -> None:
+    """``acc[:, c] += weights[c] * y_c`` (acc (n, C)) for the realisations ``y`` (C, n) that
+    :func:`filter_noise` would return from ``rng`` (same draws, same bits); see
+    :func:`add_filtered_drawn_noise`."""
+    draws = NormalDraws(rng, acc.size)
+    add_filtered_drawn_noise(draws.state, draws.buf, b, a, z0, weights, acc)
+    draws.finish()
+
+
 @njit(cache=True)
-def filter_noise(rng, b, a, z0, out):  # pragma: no cover - compiled
-    """``out[c] = lfilter(b, a, w_c, zi=z0[c])`` with ``w`` (C, n) drawn now from ``rng``
-    (row by row: the order of ``rng.standard_normal((C, n))``); ``a[0] == 1``, ``len(b) ==
-    len(a) >= 2``. The recursion and its operation order are lfilter's (DF-II-T)."""
+def filter_drawn_noise(state, buf, b, a, z0, out):  # pragma: no cover - compiled
+    """``out[c] = lfilter(b, a, w_c, zi=z0[c])`` with ``w`` (C, n) the next C n normals of
+    the draws ``(state, buf)`` (:class:`~fgs_verify.normals.NormalDraws`), row by row;
+    ``a[0] == 1``, ``len(b) == len(a) >= 2``. The recursion and its operation order are
+    lfilter's (DF-II-T)."""
+    st, inc, p = load(state)
     order = a.shape[0] - 1
     z = np.empty(order)
     for c in range(z0.shape[0]):
         for i in range(order):
             z[i] = z0[c, i]
         for k in range(out.shape[1]):
-            x = rng.standard_normal()
+            x, p, st = take(buf, p, st, inc)
             y = z[0] + b[0] * x
             for i in range(order - 1):
                 z[i] = z[i + 1] + x * b[i + 1] - y * a[i + 1]
             z[order - 1] = x * b[order] - y * a[order]
             out[c, k] = y
+    store(state, st, p)
 
 
 @njit(cache=True)
-def add_filtered_noise(rng, b, a, z0, weights, acc):  # pragma: no cover - compiled
+def add_filtered_drawn_noise(state, buf, b, a, z0, weights, acc):  # pragma: no cover
     """``acc[:, c] += weights[c] * y_c`` for the realisations ``y`` (C, n) that
-    :func:`filter_noise` would return (same draws, same bits), without storing them;
+    :func:`filter_drawn_noise` would write (same draws, same bits), without storing them;
     ``acc`` (n, C); orders 1 and 2 (every component the generator makes), the state in
     scalars."""
+    st, inc, p = load(state)
     order = a.shape[0] - 1
     b0, b1 = b[0], b[1]
     a1 = a[1]
@@ -212,14 +238,15 @@ def add_filtered_noise(rng, b, a, z0, weights, acc):  # pragma: no cover - compi
         s1 = z0[c, 1] if order == 2 else 0.0
         if order == 2:
             for k in range(acc.shape[0]):
-                x = rng.standard_normal()
+                x, p, st = take(buf, p, st, inc)
                 y = s0 + b0 * x
                 s0 = s1 + x * b1 - y * a1
                 s1 = x * b2 - y * a2
                 acc[k, c] = acc[k, c] + y * wc
         else:
             for k in range(acc.shape[0]):
-                x = rng.standard_normal()
+                x, p, st = take(buf, p, st, inc)
                 y = s0 + b0 * x
                 s0 = x * b1 - y * a1
                 acc[k, c] = acc[k, c] + y * wc
+    store(state, st, p)

@@ -4,12 +4,17 @@ The jitter components are drawn at a slow base rate and carried to the simulatio
 cubic spline. The fit is ``scipy.interpolate.CubicSpline(x, y, axis=0)`` (not-a-knot ends)
 written out as one numba loop: the same tridiagonal system, solved in the operation order of
 LAPACK's ``dgtsv`` (which scipy calls), then the same Hermite coefficients, so the result is
-bit-identical to scipy's (``tests/test_disturbance_spline.py`` checks it) at a tenth of the
-cost and without importing scipy in a Monte Carlo worker.
+bit-identical to scipy's (``tests/test_disturbance_compiled.py`` checks it) at a fraction of
+the cost and without importing scipy in a Monte Carlo worker.
 
 Evaluation maps the channels linearly *per interval* (``y @ M.T`` on the coefficients, as
 :meth:`Spline.mapped` does) and runs Horner's rule straight into the output, so a projected
-series costs one pass over the output and no coefficient copies.
+series costs one pass over the output and no coefficient copies; the focal plane's pass
+also interpolates it at the gyro's sample times (:meth:`Spline.evaluate_plane`). The
+standard deviations a run needs (the exact normalisation's, the field rotation's) are
+``np.std`` of a mapped series, bit for bit, computed without the series
+(:meth:`Spline.window_std`): numpy's pairwise summation over samples evaluated again, block
+by block, into a window that stays in cache.
 """
 
 from __future__ import annotations
@@ -88,7 +93,9 @@ def fit_not_a_knot(x, y):  # pragma: no cover - compiled
     for c in range(nc):
         s[n - 1, c] = s[n - 1, c] / d[n - 1]
         s[n - 2, c] = (s[n - 2, c] - du[n - 2] * s[n - 1, c]) / d[n - 2]
-        for i in range(n - 3, -1, -1):
+    # channels inner: their division chains are independent and overlap
+    for i in range(n - 3, -1, -1):
+        for c in range(nc):
             s[i, c] = (s[i, c] - du[i] * s[i + 1, c] - dl[i] * s[i + 2, c]) / d[i]
     coef = np.empty((n - 1, 4, nc))
     for i in range(n - 1):
@@ -166,6 +173,232 @@ def eval_mapped(coef, pre, mat, u, last, n, out, by_channel):  # pragma: no cove
 
 
 @njit(cache=True)
+def interpolate_points(out, p_j, p_h, p_dx, p_out, g, k_end):  # pragma: no cover
+    """``p_out[g:]`` (K, 2): the series ``out`` (n, 2) linearly interpolated at the points
+    (``p_j`` int64, ``p_h``, ``p_dx`` (K,), non-decreasing ``p_j``) whose samples it has up
+    to ``k_end`` (exclusive), as ``np.interp`` weighs them: ``(y[j + 1] - y[j]) / h * dx +
+    y[j]``, ``y[j]`` where ``h == 0``. Returns the first point not done."""
+    while g < p_j.shape[0]:
+        j = p_j[g]
+        h = p_h[g]
+        if h == 0.0:
+            if j >= k_end:
+                break
+            p_out[g, 0] = out[j, 0]
+            p_out[g, 1] = out[j, 1]
+        else:
+            if j + 1 >= k_end:
+                break
+            dx = p_dx[g]
+            p_out[g, 0] = (out[j + 1, 0] - out[j, 0]) / h * dx + out[j, 0]
+            p_out[g, 1] = (out[j + 1, 1] - out[j, 1]) / h * dx + out[j, 1]
+        g += 1
+    return g
+
+
+@njit(cache=True)
+def eval_plane(coef, pre, mat, u, last, n, out, p_j, p_h, p_dx, p_out):  # pragma: no cover
+    """:func:`eval_mapped` for a (2, 3) ``mat`` into ``out`` (n, 2) (same bits), and the
+    series linearly interpolated at K points (``p_j``, ``p_h``, ``p_dx`` (K,); as
+    :func:`interpolate_points`) into ``p_out`` (K, 2), each as soon as its samples are
+    written (still in cache)."""
+    n_int = coef.shape[0]
+    m = u.shape[0]
+    c1 = np.empty((4, 3))
+    cm = np.empty((2, 4))
+    use_pre = pre.shape[0] > 0
+    diag_pre = use_pre and (pre[0, 1] == 0.0 and pre[0, 2] == 0.0 and pre[1, 0] == 0.0
+                            and pre[1, 2] == 0.0 and pre[2, 0] == 0.0 and pre[2, 1] == 0.0)
+    n_pts = p_j.shape[0]
+    g = 0
+    for i in range(n_int + 1):
+        k0 = i * m
+        if i == n_int or k0 >= n:   # the final knot's sample, if in range; then the rest
+            if i == n_int and k0 < n:
+                out[k0, 0] = last[0]
+                out[k0, 1] = last[1]
+            k_end = n
+        else:
+            j_end = min(m, n - k0)
+            for p in range(4):
+                if diag_pre:   # the same bits: with zeros off the diagonal, the general
+                    # sum ((0 + c0 p0) + c1 p1) + c2 p2 is the diagonal product, or +0 for 0
+                    for r in range(3):
+                        c1[p, r] = coef[i, p, r] * pre[r, r] + 0.0
+                elif use_pre:
+                    for r in range(3):
+                        c1[p, r] = ((0.0 + coef[i, p, 0] * pre[r, 0])
+                                    + coef[i, p, 1] * pre[r, 1] + coef[i, p, 2] * pre[r, 2])
+                else:
+                    for r in range(3):
+                        c1[p, r] = coef[i, p, r]
+                for r in range(2):
+                    cm[r, p] = ((0.0 + c1[p, 0] * mat[r, 0]) + c1[p, 1] * mat[r, 1]
+                                + c1[p, 2] * mat[r, 2])
+            a3, a2, a1, a0 = cm[0, 0], cm[0, 1], cm[0, 2], cm[0, 3]
+            b3, b2, b1, b0 = cm[1, 0], cm[1, 1], cm[1, 2], cm[1, 3]
+            for j in range(j_end):
+                uu = u[j]
+                out[k0 + j, 0] = ((a3 * uu + a2) * uu + a1) * uu + a0
+                out[k0 + j, 1] = ((b3 * uu + b2) * uu + b1) * uu + b0
+            k_end = k0 + j_end
+        # the points whose samples are now written (inline: a call here costs more)
+        while g < n_pts and p_j[g] + (p_h[g] != 0.0) < k_end:
+            j = p_j[g]
+            if p_h[g] == 0.0:
+                p_out[g, 0] = out[j, 0]
+                p_out[g, 1] = out[j, 1]
+            else:
+                p_out[g, 0] = (out[j + 1, 0] - out[j, 0]) / p_h[g] * p_dx[g] + out[j, 0]
+                p_out[g, 1] = (out[j + 1, 1] - out[j, 1]) / p_h[g] * p_dx[g] + out[j, 1]
+            g += 1
+        if k_end >= n:
+            break
+
+
+#: numpy's pairwise summation: blocks of at most this many elements are summed with 8
+#: partial sums (``PW_BLOCKSIZE`` of numpy's ``pairwise_sum``).
+PAIRWISE_BLOCK = 128
+#: Samples a row :func:`mapped_moments` evaluates per refill of its window (32 KiB a row:
+#: stays in cache).
+STD_WINDOW = 4096
+
+
+@njit(cache=True)
+def _eval_intervals(rc, u, out):  # pragma: no cover - compiled
+    """``out[q m + j]`` = the row spline of coefficients ``rc`` (q, 4) at offset ``u[j]`` of
+    interval q, for every q and j < m = len(u) (Horner's rule, as :func:`eval_mapped`)."""
+    m = u.shape[0]
+    for q in range(rc.shape[0]):
+        a3, a2, a1, a0 = rc[q, 0], rc[q, 1], rc[q, 2], rc[q, 3]
+        b = q * m
+        for j in range(m):
+            uu = u[j]
+            out[b + j] = ((a3 * uu + a2) * uu + a1) * uu + a0
+
+
+@njit(cache=True)
+def mapped_moments(coef, pre, mat, u, last, n, start, out):  # pragma: no cover - compiled
+    """Per row r of ``mat`` (r, 3), over samples ``start .. n - 1`` of the spline mapped by
+    ``pre`` (3, 3) (skipped when empty) then by that row: ``out[0, r]`` their sum
+    (``np.sum``), ``out[1, r]`` the sum of their squared deviations from the mean
+    ``out[0, r] / count``, ``out[2, r]`` their ``np.std``, all the same bits as numpy's,
+    without storing the samples; ``last`` (r,): the mapped values at the final knot.
+
+    numpy's two passes, each evaluating the samples again into a small window ``buf``:
+    ``add.reduce`` of the samples, then of their squared deviations ``(v - mean)^2`` (formed
+    as numpy's ``var`` does), each the reduction's initial 0 plus numpy's ``pairwise_sum``
+    (``loops_utils.h``): blocks of at most :data:`PAIRWISE_BLOCK` summed with 8 partial
+    sums (below 8 one running sum), above that the sum of the two halves split at ``cnt //
+    2`` rounded down to a multiple of 8; that recursion runs on an explicit stack (a
+    compiled recursive call costs more than a block's sum)."""
+    nr = mat.shape[0]
+    cnt = n - start
+    if cnt <= 0:
+        out[:, :] = np.nan
+        return
+    m = u.shape[0]
+    n_int = coef.shape[0]
+    # per row, per interval: the coefficients mapped in eval_mapped's operation order
+    rc = np.empty((nr, n_int, 4))
+    use_pre = pre.shape[0] > 0
+    diag_pre = use_pre and (pre[0, 1] == 0.0 and pre[0, 2] == 0.0 and pre[1, 0] == 0.0
+                            and pre[1, 2] == 0.0 and pre[2, 0] == 0.0 and pre[2, 1] == 0.0)
+    for r in range(nr):
+        w0, w1, w2 = mat[r, 0], mat[r, 1], mat[r, 2]
+        for i in range(n_int):
+            for p in range(4):
+                c0, c1, c2 = coef[i, p, 0], coef[i, p, 1], coef[i, p, 2]
+                if diag_pre:   # as eval_plane: the same bits
+                    c0, c1, c2 = c0 * pre[0, 0] + 0.0, c1 * pre[1, 1] + 0.0, c2 * pre[2, 2] + 0.0
+                elif use_pre:
+                    c0, c1, c2 = (((0.0 + c0 * pre[0, 0]) + c1 * pre[0, 1]) + c2 * pre[0, 2],
+                                  ((0.0 + c0 * pre[1, 0]) + c1 * pre[1, 1]) + c2 * pre[1, 2],
+                                  ((0.0 + c0 * pre[2, 0]) + c1 * pre[2, 1]) + c2 * pre[2, 2])
+                rc[r, i, p] = ((0.0 + c0 * w0) + c1 * w1) + c2 * w2
+    # the window: whole intervals from w_lo, the final knot's sample after the last one
+    per_fill = max(STD_WINDOW // m, 2 + (PAIRWISE_BLOCK + m) // m)
+    buf = np.empty((nr, per_fill * m + 1))
+    # range stack: (lo, cnt, halves done); partial sums of the finished halves per row
+    s_lo = np.empty(64, np.int64)
+    s_cnt = np.empty(64, np.int64)
+    s_done = np.empty(64, np.int64)
+    sums = np.empty((64, nr))
+    mean = np.zeros(nr)
+    w_lo = w_hi = 0              # the samples in the window (the squares never overwrite it)
+    for pass_ in range(2):       # the sum, then the squared deviations from the mean
+        squared = pass_ == 1
+        s_lo[0], s_cnt[0], s_done[0] = start, cnt, 0
+        depth = 1
+        n_sums = 0
+        while depth > 0:
+            top = depth - 1
+            a, c = s_lo[top], s_cnt[top]
+            if c > PAIRWISE_BLOCK:
+                half = c // 2
+                half -= half % 8
+                if s_done[top] == 0:       # left half next
+                    s_done[top] = 1
+                    s_lo[depth], s_cnt[depth], s_done[depth] = a, half, 0
+                    depth += 1
+                elif s_done[top] == 1:     # then the right half
+                    s_done[top] = 2
+                    s_lo[depth], s_cnt[depth], s_done[depth] = a + half, c - half, 0
+                    depth += 1
+                else:                      # both done: left + right
+                    n_sums -= 1
+                    for r in range(nr):
+                        sums[n_sums - 1, r] = sums[n_sums - 1, r] + sums[n_sums, r]
+                    depth -= 1
+                continue
+            if a < w_lo or a + c > w_hi:   # evaluate the window on from a's interval
+                i0 = a // m
+                n_fill = min(per_fill, n_int - i0)
+                for r in range(nr):
+                    _eval_intervals(rc[r, i0:i0 + n_fill], u, buf[r])
+                    buf[r, n_fill * m] = last[r]   # read only when i0 + n_fill == n_int
+                w_lo = i0 * m
+                w_hi = w_lo + n_fill * m + (1 if i0 + n_fill == n_int else 0)
+            off = a - w_lo
+            end = off + c - c % 8 if c >= 8 else off
+            for r in range(nr):
+                ctr = mean[r]
+                t0 = t1 = t2 = t3 = t4 = t5 = t6 = t7 = 0.0
+                for o in range(off, end, 8):
+                    x0, x1, x2, x3 = buf[r, o], buf[r, o + 1], buf[r, o + 2], buf[r, o + 3]
+                    x4, x5, x6, x7 = buf[r, o + 4], buf[r, o + 5], buf[r, o + 6], buf[r, o + 7]
+                    if squared:         # numpy's var: x = v - mean; x * x
+                        x0, x1, x2, x3 = x0 - ctr, x1 - ctr, x2 - ctr, x3 - ctr
+                        x4, x5, x6, x7 = x4 - ctr, x5 - ctr, x6 - ctr, x7 - ctr
+                        x0, x1, x2, x3 = x0 * x0, x1 * x1, x2 * x2, x3 * x3
+                        x4, x5, x6, x7 = x4 * x4, x5 * x5, x6 * x6, x7 * x7
+                    if o == off:        # the partial sums start at the first 8 values
+                        t0, t1, t2, t3, t4, t5, t6, t7 = x0, x1, x2, x3, x4, x5, x6, x7
+                    else:
+                        t0 += x0
+                        t1 += x1
+                        t2 += x2
+                        t3 += x3
+                        t4 += x4
+                        t5 += x5
+                        t6 += x6
+                        t7 += x7
+                res = ((t0 + t1) + (t2 + t3)) + ((t4 + t5) + (t6 + t7)) if c >= 8 else 0.0
+                for t in range(end, off + c):
+                    x = buf[r, t] - ctr if squared else buf[r, t]
+                    res += x * x if squared else x
+                sums[n_sums, r] = res
+            n_sums += 1
+            depth -= 1
+        for r in range(nr):
+            out[pass_, r] = 0.0 + sums[0, r]
+            if squared:
+                out[2, r] = np.sqrt(out[1, r] / cnt)
+            else:
+                mean[r] = out[0, r] / cnt
+
+
+@njit(cache=True)
 def _eval_spline(coef, u, last, last_der, n, derivative):  # pragma: no cover - compiled
     """Horner evaluation of per-interval cubics; row k = i m + j uses interval i, offset u[j]."""
     n_int, _, nch = coef.shape
@@ -194,6 +427,13 @@ def _eval_spline(coef, u, last, last_der, n, derivative):  # pragma: no cover - 
             if derivative:
                 der[k, c] = last_der[c]
     return val, der
+
+
+# "no pre-map" and "no points" for the compiled evaluators (empty, so never written; not
+# read-only either: that would be another numba type, so another compiled copy)
+_NO_PRE = np.zeros((0, 3))
+_NO_POINTS_J = np.zeros(0, np.int64)
+_NO_POINTS = np.zeros(0)
 
 
 @dataclass(frozen=True)
@@ -243,19 +483,51 @@ class Spline:
                                 derivative)
         return val, (der if derivative else None)
 
+    def _mapped_last(self, mat: np.ndarray, pre: np.ndarray | None
+                     ) -> tuple[np.ndarray, np.ndarray]:
+        """(pre as a (3, 3) or (0, 3) array, the mapped value at the final knot (r,)), the
+        latter as numpy computes it for :meth:`mapped` (the same matrix products)."""
+        if pre is None:
+            return _NO_PRE, np.ascontiguousarray(mat @ self.last)
+        pre_a = np.ascontiguousarray(pre, dtype=np.float64)
+        return pre_a, np.ascontiguousarray(mat @ (pre_a @ self.last))
+
+    def window_std(self, n: int, matrix: np.ndarray, pre: np.ndarray | None = None, *,
+                   start: int = 0) -> tuple[float, ...]:
+        """Per row of ``matrix`` (r, 3): ``np.std`` of samples ``start .. n - 1`` of
+        :meth:`evaluate_mapped` ``(n, matrix, pre)``, the same bits, without evaluating the
+        series into memory (two compiled passes over all rows)."""
+        mat = np.ascontiguousarray(matrix, dtype=np.float64)
+        pre_a, last = self._mapped_last(mat, pre)
+        out = np.empty((3, mat.shape[0]))
+        mapped_moments(self.coef, pre_a, mat, self.offsets_s, last, n, start, out)
+        return tuple(float(v) for v in out[2])
+
+    def evaluate_plane(self, n: int, matrix: np.ndarray, pre: np.ndarray | None = None,
+                       points: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                       ) -> tuple[np.ndarray, np.ndarray | None]:
+        """:meth:`evaluate_mapped` ``(n, matrix, pre)`` for a (2, 3) ``matrix`` -> (n, 2),
+        and those values linearly interpolated at ``points`` = ``(j, h, dx)`` (K,) each, as
+        ``np.interp`` does (``(v[j + 1] - v[j]) / h * dx + v[j]``; ``v[j]`` where ``h`` is 0)
+        -> (K, 2) (None without points), in the same pass."""
+        mat = np.ascontiguousarray(matrix, dtype=np.float64)
+        pre_a, last = self._mapped_last(mat, pre)
+        out = np.empty((n, 2))
+        if points is None:
+            p_j, p_h, p_dx, at = _NO_POINTS_J, _NO_POINTS, _NO_POINTS, np.empty((0, 2))
+        else:
+            p_j, p_h, p_dx = points
+            at = np.empty((p_j.shape[0], 2))
+        eval_plane(self.coef, pre_a, mat, self.offsets_s, last, n, out, p_j, p_h, p_dx, at)
+        return out, (None if points is None else at)
+
     def evaluate_mapped(self, n: int, matrix: np.ndarray, pre: np.ndarray | None = None, *,
                         by_channel: bool = False) -> np.ndarray:
         """(n, r) values (``by_channel``: (r, n)) of ``self.mapped(pre).mapped(matrix)``
         (``pre`` (3, 3) optional, ``matrix`` (r, 3)), bit-identical to evaluating those
         mapped splines, without building them."""
         mat = np.ascontiguousarray(matrix, dtype=np.float64)
-        if pre is None:
-            pre_a = np.zeros((0, 3))
-            last = mat @ self.last
-        else:
-            pre_a = np.ascontiguousarray(pre, dtype=np.float64)
-            last = mat @ (pre_a @ self.last)
+        pre_a, last = self._mapped_last(mat, pre)
         out = np.empty((mat.shape[0], n) if by_channel else (n, mat.shape[0]))
-        eval_mapped(self.coef, pre_a, mat, self.offsets_s, np.ascontiguousarray(last), n, out,
-                    by_channel)
+        eval_mapped(self.coef, pre_a, mat, self.offsets_s, last, n, out, by_channel)
         return out

@@ -200,9 +200,9 @@ def encode(rgb, medium: str) -> bytes:
 
 
 def preload() -> None:
-    """Import matplotlib, its Agg canvas and Pillow and load the report's font (~0.5 s), so
-    that a caller can do it on a background thread while it waits for something else (e.g.
-    the Monte Carlo workers): ``threading.Thread(target=preload, daemon=True).start()``."""
+    """Import matplotlib, its Agg canvas and Pillow and load the report's font (~0.5 s),
+    e.g. in a worker process before it draws (it changes rcParams while it runs: from a
+    thread, use :func:`import_drawing_stack`)."""
     import matplotlib
     import PIL.Image  # noqa: F401
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -212,6 +212,17 @@ def preload() -> None:
         fig = Figure(figsize=(1.0, 1.0))
         fig.text(0.5, 0.5, "0")
         FigureCanvasAgg(fig).draw()
+
+
+def import_drawing_stack() -> None:
+    """Import matplotlib's figure, Agg canvas and font manager and Pillow (~0.5 s) and
+    nothing else: no rcParams are touched, so a background thread may run it while this
+    process goes on (:func:`preload` also draws, inside ``rc_context``: not on a thread)."""
+    import matplotlib.font_manager  # noqa: F401  (loads the font list)
+    import PIL.Image  # noqa: F401
+    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: F401
+    from matplotlib.figure import Figure  # noqa: F401
+    from matplotlib.ticker import FuncFormatter  # noqa: F401
 
 
 def draw(request: FigureRequest):
@@ -253,11 +264,13 @@ def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
 
 
 def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MEDIA,
-                   cache_dir: str | Path | None = None) -> dict[str, RenderedFigure]:
+                   cache_dir: str | Path | None = None,
+                   worker=None) -> dict[str, RenderedFigure]:
     """``{key: RenderedFigure}`` with the rasters for ``media`` of every request.
 
     ``cache_dir``: a folder of rendered figures (None: no cache); figures found there are not
-    drawn, figures drawn are stored there.
+    drawn, figures drawn are stored there. ``worker``: a started
+    :class:`~.render_worker.RenderWorker` that draws part of them (None: all here).
     """
     for m in media:
         if m not in MEDIA:
@@ -276,12 +289,51 @@ def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MED
         else:
             missing[req.key] = req
     if missing:
-        out.update(_draw_missing(list(missing.values()), media, folder))
+        drawn = _draw_missing(list(missing.values()), media, worker)
+        for fig in drawn.values():
+            for m in media:
+                _store(folder, fig.key, m, fig.print_png if m == "print" else fig.screen_png)
+        out.update(drawn)
     return out
 
 
+#: Relative drawing cost of a figure kind (the others: 1), for sharing them with a worker.
+DRAW_COST = {"series": 3.0, "margins": 2.0}
+#: Fewer figures than this to draw: all here (a worker's round trip would cost more).
+SHARE_MIN_FIGURES = 4
+
+
+def share(requests: Sequence[FigureRequest]) -> tuple[list[FigureRequest], list[FigureRequest]]:
+    """(for this process, for the worker): the costliest first, each to the lighter side;
+    each side keeps the requests' order."""
+    order = sorted(range(len(requests)), key=lambda i: -DRAW_COST.get(requests[i].kind, 1.0))
+    load, sides = [0.0, 0.0], ([], [])
+    for i in order:
+        side = 0 if load[0] <= load[1] else 1
+        load[side] += DRAW_COST.get(requests[i].kind, 1.0)
+        sides[side].append(i)
+    here, there = (sorted(s) for s in sides)
+    return [requests[i] for i in here], [requests[i] for i in there]
+
+
 def _draw_missing(requests: list[FigureRequest], media: Sequence[str],
-                  folder: Path | None) -> dict[str, RenderedFigure]:
+                  worker=None) -> dict[str, RenderedFigure]:
+    """Draw ``requests``: about half in ``worker`` when there is one and enough to share,
+    the rest here; what the worker fails to draw is drawn here too."""
+    if worker is None or len(requests) < SHARE_MIN_FIGURES:
+        return draw_batch(requests, media)
+    here, there = share(requests)
+    future = worker.submit(draw_batch, there, tuple(media))
+    out = draw_batch(here, media)
+    theirs = worker.result(future)
+    if theirs is None:
+        theirs = draw_batch(there, media)
+    out.update(theirs)
+    return {r.key: out[r.key] for r in requests}
+
+
+def draw_batch(requests: Sequence[FigureRequest],
+               media: Sequence[str]) -> dict[str, RenderedFigure]:
     """Draw and rasterise in this thread while a worker thread encodes the previous figure
     (Pillow's quantiser and zlib release the GIL; matplotlib's drawing does not)."""
     from concurrent.futures import ThreadPoolExecutor
@@ -290,8 +342,6 @@ def _draw_missing(requests: list[FigureRequest], media: Sequence[str],
 
     def finish(req: FigureRequest, rgb) -> RenderedFigure:
         data = {m: encode(rgb, m) for m in media}
-        for m, d in data.items():
-            _store(folder, req.key, m, d)
         return RenderedFigure(req.key, rgb.shape[1], rgb.shape[0], data.get("print"),
                               data.get("screen"))
 

@@ -65,7 +65,9 @@ def render_html(view: ReportView, medium: str = "screen",
 
 
 def render_documents(view: ReportView, media: Sequence[str] = MEDIA,
-                     figure_cache_dir: str | Path | None = None) -> dict[str, str]:
-    """``{medium: HTML}`` for ``media``, the figures drawn (or loaded) once for all."""
-    figures = render_figures(view.figures, list(media), figure_cache_dir)
+                     figure_cache_dir: str | Path | None = None,
+                     worker=None) -> dict[str, str]:
+    """``{medium: HTML}`` for ``media``, the figures drawn (or loaded) once for all, part of
+    them by ``worker`` (a :class:`~.render_worker.RenderWorker`) when given."""
+    figures = render_figures(view.figures, list(media), figure_cache_dir, worker)
     return {m: render_html(view, m, figures) for m in media}

@@ -26,7 +26,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 #: Version of the drawing code and style; part of every figure's cache key.
-STYLE_VERSION = 2
+STYLE_VERSION = 3
 
 #: The one matplotlib style of the report (applied with ``rc_context`` while drawing).
 STYLE: dict[str, Any] = {
@@ -77,6 +77,30 @@ def _figure(width_in: float, height_in: float, nrows: int = 1, sharex: bool = Fa
                         bottom=0.5 / height_in, top=1.0 - 0.35 / height_in,
                         hspace=0.2 / max(panel_in - 0.2, 0.1))
     return fig, axes
+
+
+_SUPERSCRIPT = str.maketrans("0123456789-", "⁰¹²³⁴⁵⁶⁷⁸⁹⁻")
+
+
+def pow10_label(value: float, _pos=None) -> str:
+    """A log-axis tick label as plain text: ``10⁻³`` for a power of ten, else ``%g``
+    (matplotlib's default log labels are mathtext, ~10x slower to lay out)."""
+    if not (value > 0 and math.isfinite(value)):
+        return ""
+    e = round(math.log10(value))
+    if abs(value - 10.0 ** e) > 1e-9 * value:
+        return f"{value:g}"
+    return "10" + str(e).translate(_SUPERSCRIPT)
+
+
+def _plain_log_ticks(ax) -> None:
+    """Plain-text labels on the log axes of ``ax``: powers of ten, minor ticks unlabelled."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+
+    for axis in (ax.xaxis, ax.yaxis):
+        if axis.get_scale() == "log":
+            axis.set_major_formatter(FuncFormatter(pow10_label))
+            axis.set_minor_formatter(NullFormatter())
 
 
 def _threshold_line(ax, p: dict) -> None:
@@ -332,7 +356,7 @@ def draw_psd(p: dict):
 
     f = np.asarray(p["f_hz"], dtype=float)
     S = np.asarray(p["psd"], dtype=float)
-    fig, (ax,) = _figure(6.0, 2.6)
+    fig, (ax,) = _figure(7.0, 2.6)
     for a, col in ((0, "#1f77b4"), (1, "#ff7f0e")):
         name = "xy"[a]
         pred, mc, ratio = p["axes"][name]
@@ -343,6 +367,7 @@ def draw_psd(p: dict):
                label=f"1/Δt, Δt = {p['window_s']:g} s")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("residual PSD [arcsec²/Hz]")
+    _plain_log_ticks(ax)
     flag = "DISAGREE" if p["warning"] else "agree"
     ax.set_title(f"{p['id']}: windowed RMS from the PSD and from the runs {flag} "
                  f"(PSD of {p['psd_runs']} run(s))")

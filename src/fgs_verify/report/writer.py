@@ -61,12 +61,14 @@ def _with_notes(results: dict, notes: list[str]) -> dict:
 def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
                    stale: list[str] | None = None,
                    figure_cache_dir: str | Path | None = None,
-                   trades: list[dict] | None = None) -> RenderedReports:
+                   trades: list[dict] | None = None, worker=None) -> RenderedReports:
     """Render the requested formats; third-party warnings become ``notes`` (see
     :mod:`.notes`), recorded in the results' ``provenance.render_notes``.
     ``figure_cache_dir``: folder of rendered figures reused across runs (None: no cache).
     ``trades``: the project's trade studies for the HTML/PDF "Trade studies" section
-    (:func:`fgs_verify.trade.report.load_trade_results`; not part of results.json)."""
+    (:func:`fgs_verify.trade.report.load_trade_results`; not part of results.json).
+    ``worker``: a started :class:`~.render_worker.RenderWorker` that draws part of the
+    figures and renders the PDF (None: all in this process; the outputs are the same)."""
     from .html import render_documents
     from .junit import render_junit
     from .tables import render_csv, render_json
@@ -81,7 +83,7 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
     backend, want_pdf = [], "pdf" in formats
     if want_pdf:   # its import-time warnings belong in the HTML/PDF provenance too
         known = reuse.known_backend_notes(figure_cache_dir)
-        backend = known if known is not None else _import_backend(missing)
+        backend = known if known is not None else _import_backend(missing, worker)
         want_pdf = OUTPUTS["pdf"] not in missing
     rendering: list[str] = []   # warnings raised while rendering (figures, PDF)
     if "html" in formats or want_pdf:
@@ -94,7 +96,7 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
         def documents(notes: list[str]) -> dict[str, str]:
             with capture_renderer_warnings(rendering):
                 return render_documents(build_view(_with_notes(shown, notes), stale), media,
-                                        figure_cache_dir)
+                                        figure_cache_dir, worker)
 
         docs = documents(backend)
         if "html" in formats:
@@ -102,14 +104,14 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
         if want_pdf:
             pdf = reuse.load_pdf(figure_cache_dir, docs["print"])
             if pdf is None:
-                real = _import_backend(missing)
+                real = _import_backend(missing, worker)
                 if OUTPUTS["pdf"] not in missing:
                     reuse.store_backend_notes(figure_cache_dir, real)
                     if real != backend:   # the machine changed since the notes were kept
                         backend, docs = real, documents(real)
                         if "html" in formats:
                             out[OUTPUTS["html"]] = docs["screen"].encode("utf-8")
-                    pdf = _render_pdf(docs["print"], rendering, figure_cache_dir)
+                    pdf = _render_pdf(docs["print"], rendering, figure_cache_dir, worker)
             if pdf is not None:
                 out[OUTPUTS["pdf"]] = pdf
     notes = list(dict.fromkeys([*backend, *rendering]))
@@ -118,10 +120,17 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
     return RenderedReports(out, notes, missing)
 
 
-def _import_backend(missing: dict[str, str]) -> list[str]:
-    """The PDF backend's import-time notes; records why the PDF cannot be made instead."""
+def _import_backend(missing: dict[str, str], worker=None) -> list[str]:
+    """The PDF backend's import-time notes (as ``worker`` found them, when given); records
+    why the PDF cannot be made instead."""
     from .pdf import PdfUnavailable, pdf_backend_notes
 
+    state = worker.backend() if worker is not None else None
+    if state is not None:
+        notes, why = state
+        if why:
+            missing[OUTPUTS["pdf"]] = why
+        return list(notes)
     try:
         return pdf_backend_notes()
     except PdfUnavailable as exc:   # the other outputs are still made
@@ -129,12 +138,16 @@ def _import_backend(missing: dict[str, str]) -> list[str]:
         return []
 
 
-def _render_pdf(print_html: str, notes: list[str], cache_dir: str | Path | None) -> bytes:
-    """Render the PDF (its warnings into ``notes``) and keep it in the cache folder."""
+def _render_pdf(print_html: str, notes: list[str], cache_dir: str | Path | None,
+                worker=None) -> bytes:
+    """Render the PDF (in ``worker`` when given and able; its warnings into ``notes``) and
+    keep it in the cache folder."""
     from .pdf import render_pdf
 
     with capture_renderer_warnings(notes):
-        data = render_pdf(print_html)
+        data = worker.call(render_pdf, print_html) if worker is not None else None
+        if data is None:
+            data = render_pdf(print_html)
     reuse.store_pdf(cache_dir, print_html, data)
     return data
 
@@ -254,11 +267,12 @@ def publish_reports(results: dict, out_dir: str | Path,
                     formats: Sequence[str] = tuple(OUTPUTS),
                     stale: list[str] | None = None,
                     figure_cache_dir: str | Path | None = None,
-                    trades: list[dict] | None = None
+                    trades: list[dict] | None = None, worker=None
                     ) -> tuple[list[Path], RenderedReports]:
-    """Render and write the requested outputs; returns (paths written, the rendering: its
-    notes and the outputs this machine could not make)."""
-    rendered = render_reports(results, formats, stale, figure_cache_dir, trades)
+    """Render and write the requested outputs (``worker``: see :func:`render_reports`);
+    returns (paths written, the rendering: its notes and the outputs this machine could
+    not make)."""
+    rendered = render_reports(results, formats, stale, figure_cache_dir, trades, worker)
     return write_atomically(rendered.files, out_dir), rendered
 
 

@@ -21,10 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..spec.sensors import FscSpec
 from ..arrays import frozen_array
-
-
+from ..normals import standard_normals
+from ..spec.sensors import FscSpec
 
 
 @dataclass(frozen=True)
@@ -122,11 +121,11 @@ def draw_fsc_schedule_streams(spec: FscSpec, *, duration_s: float,
     start = np.concatenate([[phase * periods[0]], phase * periods[0] + np.cumsum(periods)])
     end = start + spec.exposure_s
     delivery = end + spec.latency_s
-    keep = delivery <= duration_s
-    start, end, delivery = start[keep], end[keep], delivery[keep]
-    m = start.shape[0]
+    # delivery is non-decreasing, so the frames delivered in time are a prefix
+    m = int(np.searchsorted(delivery, duration_s, side="right"))
+    start, end, delivery = start[:m], end[:m], delivery[:m]
     sigma = np.array([c.centroid_noise_arcsec for c in spec.cameras])
-    noise = noise_rng.standard_normal((spec.n_cameras, n_max + 1, 2))[:, :m, :]
+    noise = standard_normals(noise_rng, np.empty((spec.n_cameras, n_max + 1, 2)))[:, :m, :]
     noise = noise * sigma[:, None, None]
     return FscSchedule(exposure_start_s=frozen_array(start), exposure_end_s=frozen_array(end),
                        delivery_s=frozen_array(delivery), noise_arcsec=frozen_array(noise),

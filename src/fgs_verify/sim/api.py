@@ -209,17 +209,20 @@ def _prepare(spec: ModelSpec, controller: str, sensors: str, duration_s: float,
 def draw_disturbance(plan: ScenarioPlan, seed: int,
                      streams: RandomStreams | None = None) -> Disturbance:
     """The disturbance of one run: synthetic (stream ``jitter`` of ``streams``, default
-    ``random_streams(seed)``) or replayed telemetry."""
+    ``random_streams(seed)``; with fsc+gyro also at the plan's gyro times, interpolated in
+    the same pass) or replayed telemetry."""
     n, rate = plan.n_ticks, plan.base_rate_hz
     if plan.disturbance == "synthetic":
         streams = random_streams(seed) if streams is None else streams
+        timing = plan.sensor_timing
         jit = jitter_from_model(plan.jitter, duration_s=plan.duration_s,
-                                elevation_deg=plan.elevation_deg, rng=streams["jitter"])
+                                elevation_deg=plan.elevation_deg, rng=streams["jitter"],
+                                points=None if timing is None else timing.interp)
         if jit.focal_plane_arcsec.shape[0] != n:
             raise SimulationError(f"jitter has {jit.focal_plane_arcsec.shape[0]} samples, "
                                   f"expected {n}")
-        return Disturbance(jit.focal_plane_arcsec, jit.field_rotation_arcsec,
-                           jit.elevation_deg, "synthetic")
+        return Disturbance(jit.focal_plane_arcsec, jit.elevation_deg, "synthetic", jit,
+                           jit.at_points_arcsec)
     path = Path(plan.disturbance)
     try:
         from ..disturbance.telemetry import read_telemetry, replay_focal_plane_arcsec
@@ -228,7 +231,7 @@ def draw_disturbance(plan: ScenarioPlan, seed: int,
                          f"({exc})") from None
     load = read_telemetry(path)
     d = replay_focal_plane_arcsec(load.telemetry, np.arange(n) / rate)
-    return Disturbance(np.ascontiguousarray(d, dtype=float), None, None, str(path))
+    return Disturbance(np.ascontiguousarray(d, dtype=float), None, str(path))
 
 
 def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
@@ -242,7 +245,8 @@ def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
     if plan.sensors != "ideal":
         inputs = draw_sensor_inputs(plan.spec.sensors, d, base_rate_hz=plan.base_rate_hz,
                                     streams=streams, with_gyro=plan.sensors == "fsc+gyro",
-                                    timing=plan.sensor_timing)
+                                    timing=plan.sensor_timing,
+                                    at_gyro_arcsec=dist.at_gyro_arcsec)
     k0 = plan.window_start_tick
     out = run_loop(plan.dfsm, plan.controller, d, sensors=plan.sensors,
                    ticks_per_control=plan.spec.control.ticks_per_control, inputs=inputs,
@@ -260,9 +264,7 @@ def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
         metrics[f"max_command_mrad_{ax}"] = float(rad_to_mrad(win.max_abs_command_rad[i]))
     metrics["saturated_fraction"] = out.saturated_updates / max(out.controller_updates, 1)
     metrics["exposure_window_s"] = max(win.n_ticks - 1, 0) / plan.base_rate_hz
-    metrics["field_rotation_std_arcsec"] = (
-        float(np.std(dist.field_rotation_arcsec[k0:]))
-        if dist.field_rotation_arcsec is not None else float("nan"))
+    metrics["field_rotation_std_arcsec"] = dist.field_rotation_std_arcsec(k0)
     metrics["fsc_frames_used"] = float(out.frames_used)
     signals: dict[str, Signal] = {}
     frames: dict[str, Signal] = {}

@@ -6,7 +6,7 @@ This is the seam the tests use directly (with their own disturbance and sensor a
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 
 import numpy as np
 
@@ -50,6 +50,18 @@ def padded_controller(ac, bc, cc, dc, aw, cm):
 
 
 
+def _increasing(a: np.ndarray, strict: bool = False) -> bool:
+    """Whether the 1-D ``a`` is non-decreasing (``strict``: increasing); one comparison
+    array, no differences."""
+    return bool(np.all(a[1:] > a[:-1]) if strict else np.all(a[1:] >= a[:-1]))
+
+
+def check_gyro_ticks(tick: np.ndarray) -> None:
+    """Raise :class:`SimulationError` unless the gyro ticks (K,) increase strictly."""
+    if tick.shape[0] > 1 and not _increasing(tick, strict=True):
+        raise SimulationError("gyro ticks must be strictly increasing")
+
+
 def _i64(a) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.int64)
 
@@ -82,19 +94,23 @@ class SensorInputs:
     frame_delivery: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
     frame_noise_arcsec: np.ndarray = field(default_factory=lambda: np.zeros((1, 0, 2)))
     quantum_arcsec: float = 0.0
+    #: the caller has checked that ``gyro_tick`` increases strictly (the ticks of a
+    #: scenario's gyro grid, checked once when it was made, :func:`check_gyro_ticks`)
+    gyro_ticks_checked: InitVar[bool] = False
 
-    def __post_init__(self) -> None:
-        self.check()
+    def __post_init__(self, gyro_ticks_checked: bool) -> None:
+        self.check(gyro_ticks=not gyro_ticks_checked)
 
-    def check(self) -> None:
+    def check(self, *, gyro_ticks: bool = True) -> None:
         """Raise :class:`SimulationError` on inconsistent shapes or orderings (run when the
-        inputs are made, so once, not on every run of the same inputs)."""
+        inputs are made, so once, not on every run of the same inputs; ``gyro_ticks=False``
+        skips the order of ``gyro_tick``, already checked)."""
         k = self.gyro_tick.shape[0]
         if (self.gyro_rate_arcsec_per_s.shape != (k, 2) or self.gyro_dt_s.shape != (k,)
                 or self.gyro_time_s.shape != (k,)):
             raise SimulationError("gyro arrays disagree in length")
-        if k > 1 and np.any(np.diff(self.gyro_tick) <= 0):
-            raise SimulationError("gyro ticks must be strictly increasing")
+        if gyro_ticks:
+            check_gyro_ticks(self.gyro_tick)
         m = self.frame_start.shape[0]
         if (self.frame_end.shape != (m,) or self.frame_delivery.shape != (m,)
                 or self.frame_noise_arcsec.shape[1:] != (m, 2)
@@ -103,8 +119,8 @@ class SensorInputs:
         if m and (np.any(self.frame_end <= self.frame_start)
                   or np.any(self.frame_delivery < self.frame_end)):
             raise SimulationError("each FSC frame needs start < end <= delivery (ticks)")
-        if m > 1 and (np.any(np.diff(self.frame_start) < 0) or np.any(np.diff(self.frame_end) < 0)
-                      or np.any(np.diff(self.frame_delivery) < 0)):
+        if m > 1 and not (_increasing(self.frame_start) and _increasing(self.frame_end)
+                          and _increasing(self.frame_delivery)):
             raise SimulationError("FSC exposure starts, ends and deliveries must be "
                                   "non-decreasing")
 

@@ -198,6 +198,7 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
     (in-process, uncached; see :mod:`.sim_runs`); ``log`` receives what ran.
     """
     log = log if log is not None else CampaignLog()
+    static_runs = static_evidence = None
     plans, needs = plan_cases(project, registry, cases, max_runs)
     products = scenario_products(project, cases, plans)
     failures: dict[ScenarioKey, tuple[str, str]] = {}
@@ -214,9 +215,21 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
         if executor is None:
             from ..campaign.executors import ExecutorSpec
             executor = ExecutorSpec("processes", jobs) if jobs > 1 else ExecutorSpec()
-        records, more = engine_records(project, todo, executor=executor, cache=cache,
-                                       progress=progress, log=log, products=products)
+        if getattr(executor, "kind", "serial") != "serial" and todo:
+            # the cases without simulations are evaluated while the workers simulate
+            from concurrent.futures import ThreadPoolExecutor
+
+            with ThreadPoolExecutor(1, thread_name_prefix="fgs-verify-cases") as pool:
+                static = pool.submit(_static_outcomes, project, registry, cases, plans)
+                records, more = engine_records(project, todo, executor=executor, cache=cache,
+                                               progress=progress, log=log, products=products)
+                static_runs, static_evidence = static.result()
+        else:
+            records, more = engine_records(project, todo, executor=executor, cache=cache,
+                                           progress=progress, log=log, products=products)
     failures.update(more)
+    if static_runs is None:
+        static_runs, static_evidence = _static_outcomes(project, registry, cases, plans)
 
     scenarios: dict[ScenarioKey, dict] = {}
     outcomes_by_run: dict[tuple[str, int | None, float | None], RunOutcome] = {}
@@ -233,26 +246,44 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
                 _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec,
                                    outcomes_by_run, evidence)
 
+    for case_id, ev in static_evidence.items():
+        evidence.setdefault(case_id, ev)
     outcomes = []
     for case in cases:
-        outcome = _case_outcome(project, registry, case, plans[case.spec.id], outcomes_by_run,
-                                failures, evidence, max_runs)
+        outcome = _case_outcome(case, registry, plans[case.spec.id], outcomes_by_run,
+                                static_runs, failures, max_runs)
         outcomes.append(dataclasses.replace(outcome, evidence=evidence.get(case.spec.id)))
     return outcomes, scenarios
 
 
-def _case_outcome(project, registry, case: LoadedCase, plan: list[PlannedRun],
-                  outcomes_by_run, failures, evidence, max_runs=None) -> CaseOutcome:
-    metric = registry[case.spec.metric]
-    runs, keys = [], []
-    for seed, elev, key in plan:
-        if key is None:
-            model = project.models[case.model_path]
-            inp = MetricInput(model, case.conditions, elevation_deg=elev)
+def _static_outcomes(project, registry, cases: Sequence[LoadedCase], plans
+                     ) -> tuple[dict[tuple[str, int], RunOutcome], dict[str, dict]]:
+    """The outcomes of every planned run without a simulation (key None), by (case id,
+    index in its plan), and their cases' evidence. Reads the project only, so it may run on
+    a thread while the simulations run."""
+    runs: dict[tuple[str, int], RunOutcome] = {}
+    evidence: dict[str, dict] = {}
+    for case in cases:
+        metric = registry[case.spec.metric]
+        for i, (_seed, elev, key) in enumerate(plans[case.spec.id]):
+            if key is not None:
+                continue
+            inp = MetricInput(project.models[case.model_path], case.conditions,
+                              elevation_deg=elev)
             value, status, why = _evaluate(metric, inp)
-            runs.append(RunOutcome(None, elev, value, status, why))
+            runs[(case.spec.id, i)] = RunOutcome(None, elev, value, status, why)
             if status == "ok":
                 _case_evidence(metric, inp, evidence, case.spec.id)
+    return runs, evidence
+
+
+def _case_outcome(case: LoadedCase, registry, plan: list[PlannedRun], outcomes_by_run,
+                  static_runs, failures, max_runs=None) -> CaseOutcome:
+    metric = registry[case.spec.metric]
+    runs, keys = [], []
+    for i, (seed, elev, key) in enumerate(plan):
+        if key is None:
+            runs.append(static_runs[(case.spec.id, i)])
             continue
         keys.append(key)
         got = outcomes_by_run.get((case.spec.id, seed, elev))

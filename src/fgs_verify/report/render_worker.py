@@ -1,0 +1,171 @@
+"""A second process for the report: it draws part of the figures and renders the PDF.
+
+The report's work (matplotlib figures, WeasyPrint) is single-threaded Python. A
+:class:`RenderWorker` started early — when ``run`` has parsed its options — imports
+matplotlib and WeasyPrint (~1.2 s) while the simulations run, then takes about half of the
+figures while this process draws the others, and renders the PDF::
+
+    worker = RenderWorker.start()                  # imports in the background
+    ...                                            # the verification
+    render_reports(results, ..., worker=worker)    # figures on two cores, the PDF there
+    worker.close()
+
+Nothing depends on where a figure or the PDF is made: the worker runs the same functions
+on the same inputs (:func:`.figures.draw_batch`, :func:`.pdf.render_pdf`). Warnings raised
+in the worker are sent back and re-issued here (:func:`reissue`), so they become notes or
+errors exactly as in-process ones do. A worker that cannot start, raises or dies only costs
+speed: :meth:`call` then returns None and the caller does the work itself.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import warnings
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import Future
+from typing import Any
+
+#: Fewer CPUs than this: no worker (it would only take turns with this process).
+MIN_CPUS = 2
+#: Environment variable: ``0`` renders everything in the one process.
+ENV = "FGS_VERIFY_RENDER_WORKER"
+
+#: A warning sent back from the worker: (message, category, filename, lineno).
+SentWarning = tuple[Warning, type, str, int]
+
+
+def _mp_context():
+    """The fork server where there is one (its children start in milliseconds and never
+    inherit this possibly threaded process), else spawn."""
+    import multiprocessing
+
+    if "forkserver" in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("forkserver")
+    return multiprocessing.get_context("spawn")
+
+
+# --- in the worker ---------------------------------------------------------------------------
+
+#: The PDF backend's import notes, or why it cannot start (set by :func:`_init`).
+_BACKEND: tuple[list[str], str | None] = ([], None)
+
+
+def _init() -> None:
+    """Worker initialiser: import and warm matplotlib, then the PDF backend."""
+    global _BACKEND
+    from .figures import preload
+    from .pdf import PdfUnavailable, pdf_backend_notes
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")   # drawing warnings are sent back per call instead
+        preload()
+    try:
+        _BACKEND = (pdf_backend_notes(), None)
+    except PdfUnavailable as exc:
+        _BACKEND = ([], str(exc))
+
+
+def _recorded(fn: Callable, *args: Any) -> tuple[Any, list[SentWarning]]:
+    """``fn(*args)`` and the warnings it raised, to be re-issued by the caller."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        value = fn(*args)
+    return value, [(w.message, w.category, w.filename, w.lineno) for w in caught]
+
+
+def _backend_state() -> tuple[list[str], str | None]:
+    return _BACKEND
+
+
+def _ready() -> bool:
+    return True
+
+
+# --- in this process -------------------------------------------------------------------------
+
+def reissue(sent: list[SentWarning]) -> None:
+    """Raise again, here, the warnings a worker call recorded (same category and origin)."""
+    for message, category, filename, lineno in sent:
+        warnings.warn_explicit(message, category, filename, lineno)
+
+
+class RenderWorker:
+    """One worker process for the report (see the module docstring)."""
+
+    def __init__(self, pool) -> None:
+        self._pool = pool
+        self._warm: Future = pool.submit(_ready)   # starts the process and its imports now
+
+    @classmethod
+    def start(cls) -> RenderWorker | None:
+        """A started worker, or None on a single CPU, with ``FGS_VERIFY_RENDER_WORKER=0``
+        or where no process can be started."""
+        if (os.cpu_count() or 1) < MIN_CPUS or os.environ.get(ENV, "").strip() == "0":
+            return None
+        from concurrent.futures import ProcessPoolExecutor
+
+        try:
+            return cls(ProcessPoolExecutor(max_workers=1, mp_context=_mp_context(),
+                                           initializer=_init))
+        except (OSError, RuntimeError, ValueError):
+            return None
+
+    def submit(self, fn: Callable, *args: Any) -> Future | None:
+        """``fn(*args)`` in the worker, its warnings recorded (:meth:`result` re-issues
+        them); None when the worker is gone."""
+        if self._pool is None:
+            return None
+        try:
+            return self._pool.submit(_recorded, fn, *args)
+        except RuntimeError:   # broken or shut down
+            self._pool = None
+            return None
+
+    def result(self, future: Future | None) -> Any | None:
+        """The value of a :meth:`submit` future (its warnings re-issued here), or None when
+        the worker failed: the caller then does the work itself."""
+        if future is None:
+            return None
+        try:
+            value, sent = future.result()
+        except Exception:   # the worker died or the call raised: redo it here
+            return None
+        reissue(sent)
+        return value
+
+    def call(self, fn: Callable, *args: Any) -> Any | None:
+        """:meth:`submit` and wait for its :meth:`result`."""
+        return self.result(self.submit(fn, *args))
+
+    def backend(self) -> tuple[list[str], str | None] | None:
+        """(the PDF backend's import notes, why it cannot start or None), as the worker
+        found them; None when the worker failed."""
+        return self.call(_backend_state)
+
+    def close(self) -> None:
+        """Stop the worker (idempotent)."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+
+@contextlib.contextmanager
+def render_worker_for(formats: Sequence[str]) -> Iterator[RenderWorker | None]:
+    """A worker while the block runs when ``formats`` has the HTML or the PDF, else None.
+
+    With a worker, this process also imports matplotlib on a background thread (it draws
+    its share of the figures; ~0.5 s that the simulations' wait then hides)."""
+    worker = RenderWorker.start() if {"html", "pdf"} & set(formats) else None
+    if worker is not None:
+        import threading
+
+        from .figures import import_drawing_stack
+
+        threading.Thread(target=import_drawing_stack, name="fgs-verify-imports",
+                         daemon=True).start()
+    try:
+        yield worker
+    finally:
+        if worker is not None:
+            worker.close()

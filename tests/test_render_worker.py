@@ -1,0 +1,105 @@
+"""The report's second process: same outputs as rendering in one process, its warnings
+raised here, and a worker that dies only costs speed."""
+
+from __future__ import annotations
+
+import os
+import re
+import warnings
+import zlib
+
+import pytest
+
+from fgs_verify.report import figures, writer
+from fgs_verify.report.render_worker import ENV, RenderWorker, render_worker_for
+from fgs_verify.report.view import build_view
+
+
+@pytest.fixture(scope="module")
+def shipped_results(tmp_path_factory) -> dict:
+    """The shipped project's results with a fake simulator (real optics cases): 16 figures."""
+    from verify_builders import FakeSimulator, copy_shipped_project
+
+    from fgs_verify.verify import load_project, run_verification
+
+    root = copy_shipped_project(tmp_path_factory.mktemp("worker") / "proj")
+    return run_verification(load_project(root), simulator=FakeSimulator())
+
+
+@pytest.fixture
+def worker(monkeypatch):
+    monkeypatch.setenv(ENV, "1")
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("one CPU: no render worker")
+    w = RenderWorker.start()
+    assert w is not None
+    yield w
+    w.close()
+
+
+def _pdf_content(pdf: bytes) -> list[bytes]:
+    """The PDF's decompressed streams, apart from what differs between two renders of one
+    document: the embedded font programs (fontTools stamps each subset with the time and
+    WeasyPrint tags it randomly) and the cross-reference stream (their offsets)."""
+    out = []
+    for m in re.finditer(rb"obj\s*(<<.*?>>)\s*stream\r?\n(.*?)\r?\nendstream", pdf, re.S):
+        head, data = m.groups()
+        if b"/XRef" in head:
+            continue
+        if b"/FlateDecode" in head:
+            data = zlib.decompress(data)
+        if data[:4] in (b"\x00\x01\x00\x00", b"OTTO", b"true"):
+            data = b"<font program>"
+        out.append(re.sub(rb"\b[A-Z]{6}\+", b"TAG+", data))
+    return out
+
+
+def test_reports_made_with_the_worker_equal_those_made_in_one_process(shipped_results, worker,
+                                                                     monkeypatch):
+    from fgs_verify.report import pdf as pdf_module
+
+    # a module warns when first imported only: this process may have imported WeasyPrint
+    # in an earlier test, so it takes the fresh worker's import notes
+    notes, why = worker.backend()
+    assert why is None
+    monkeypatch.setattr(pdf_module, "pdf_backend_notes", lambda: list(notes))
+    alone = writer.render_reports(shipped_results)
+    shared = writer.render_reports(shipped_results, worker=worker)
+    assert alone.notes == shared.notes and alone.missing == shared.missing
+    for name, data in alone.files.items():
+        if name == "report.pdf":
+            assert _pdf_content(shared.files[name]) == _pdf_content(data)
+        else:
+            assert shared.files[name] == data, name
+
+
+def test_figures_are_shared_and_drawn_identically(shipped_results, worker):
+    requests = build_view(shipped_results, None).figures
+    assert len(requests) >= figures.SHARE_MIN_FIGURES
+    here, there = figures.share(requests)
+    assert here and there and sorted(r.key for r in here + there) == sorted(
+        r.key for r in requests)
+    assert figures.render_figures(requests, worker=worker) == figures.render_figures(requests)
+
+
+def test_warnings_in_the_worker_are_raised_here(worker):
+    with pytest.warns(UserWarning, match="raised in the worker"):
+        assert worker.call(warnings.warn, "raised in the worker", UserWarning) is None
+
+
+def test_a_worker_that_dies_costs_speed_only(shipped_results, worker):
+    assert worker.call(os._exit, 1) is None          # the process is gone
+    assert worker.call(os.getpid) is None            # and stays gone: callers do the work
+    requests = build_view(shipped_results, None).figures[:5]
+    assert figures.render_figures(requests, ["print"], worker=worker) == \
+        figures.render_figures(requests, ["print"])
+    out = writer.render_reports(shipped_results, ["html", "pdf"], worker=worker)
+    assert out.files["report.pdf"].startswith(b"%PDF-") and not out.missing
+
+
+def test_no_worker_on_request_or_without_html_and_pdf(monkeypatch):
+    monkeypatch.setenv(ENV, "0")
+    assert RenderWorker.start() is None
+    monkeypatch.setenv(ENV, "1")
+    with render_worker_for(["json", "junit", "csv"]) as w:
+        assert w is None
