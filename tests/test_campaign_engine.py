@@ -138,3 +138,15 @@ def test_executor_options_resolve_or_fail_clearly(monkeypatch):
         resolve_executor("serial", 4)
     with pytest.raises(Exception, match="--jobs must be >= 1"):
         resolve_executor("processes", 0)
+
+
+def test_progress_on_start_runs_once_when_something_is_to_be_counted():
+    from fgs_verify.campaign.progress import Progress
+
+    calls = []
+    p = Progress(None, on_start=lambda: calls.append(1))
+    p.start(0)                  # nothing to simulate (everything from the cache)
+    assert calls == []
+    p.start(5)
+    p.start(5)
+    assert calls == [1]

@@ -97,9 +97,26 @@ def test_a_worker_that_dies_costs_speed_only(shipped_results, worker):
     assert out.files["report.pdf"].startswith(b"%PDF-") and not out.missing
 
 
+def test_an_unused_worker_is_stopped_without_waiting_for_its_imports(monkeypatch):
+    monkeypatch.setenv(ENV, "1")
+    if (os.cpu_count() or 1) < 2:
+        pytest.skip("one CPU: no render worker")
+    w = RenderWorker.start()
+    procs = list(w._pool._processes.values())
+    w.close()
+    assert procs and all(not p.is_alive() for p in procs)
+    assert w.call(os.getpid) is None   # closed: callers do the work themselves
+
+
 def test_no_worker_on_request_or_without_html_and_pdf(monkeypatch):
     monkeypatch.setenv(ENV, "0")
     assert RenderWorker.start() is None
     monkeypatch.setenv(ENV, "1")
-    with render_worker_for(["json", "junit", "csv"]) as w:
-        assert w is None
+    with render_worker_for(["json", "junit", "csv"]) as slot:
+        assert slot.worker is None
+    with render_worker_for(["html"], now=False) as slot:
+        assert slot.worker is None     # on demand only: nothing simulated, nothing started
+        slot.start()
+        started = slot.worker
+        slot.start()
+        assert started is not None and slot.worker is started   # once

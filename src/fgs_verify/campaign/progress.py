@@ -24,7 +24,10 @@ class Progress:
     """See the module docstring. ``mode`` True means ``"bar"`` (the old boolean flag)."""
 
     def __init__(self, mode: str | bool | None, *, file=None, desc: str = "simulating",
-                 unit: str = "run", prefix: str = "fgs-verify: "):
+                 unit: str = "run", prefix: str = "fgs-verify: ", on_start=None):
+        """``on_start``: called once, with no argument, when counting first starts with a
+        total > 0 (e.g. ``run`` then starts its report worker: something will change)."""
+        self._on_start = on_start
         self.mode = "bar" if mode is True else (mode or None)
         if self.mode not in (None, *MODES):
             raise ValueError(f"progress mode {mode!r}: choose bar, lines or None")
@@ -45,6 +48,9 @@ class Progress:
 
     def start(self, total: int) -> None:
         """Begin counting ``total`` units."""
+        if total > 0 and self._on_start is not None:
+            hook, self._on_start = self._on_start, None
+            hook()
         self._total, self._done, self._t0, self._next_quarter = total, 0, time.perf_counter(), 1
         if self.mode == "bar" and total > 0:
             import shutil

@@ -70,8 +70,8 @@ def _report(args: argparse.Namespace) -> int:
         stale = []
     for s in stale:
         print(f"fgs-verify: warning: stale result, input {s} since the run", file=sys.stderr)
-    with render_worker_for(args.formats) as worker:
+    with render_worker_for(args.formats) as slot:
         written, rendered = publish_reports(results, out, args.formats, stale,
                                             trades=project_trades(args.project, args.formats),
-                                            worker=worker)
+                                            worker=slot.worker)
     return report_rendering(rendered, written)

@@ -88,6 +88,7 @@ def report_rendering(rendered, written) -> int:
 
 def _run(args: argparse.Namespace) -> int:
     from ..errors import NO_PLACE, Issue, SpecError
+    from ..campaign.progress import Progress
     from ..report.render_worker import render_worker_for
     from ..report.writer import publish_reports
     from ..verify import exit_code_for, load_project, run_verification, select_ids
@@ -106,14 +107,16 @@ def _run(args: argparse.Namespace) -> int:
         print(f"fgs-verify: {args.out}: {line}", file=sys.stderr)
     max_runs = 2 if args.quick else args.max_runs
     cache = cache_from_args(args, args.project)
-    # the report's second process imports matplotlib and WeasyPrint while the cases run
-    with render_worker_for(args.formats) as worker:
+    # the report's second process imports matplotlib and WeasyPrint while the cases run:
+    # from the start without a cache, else once something is to be simulated
+    with render_worker_for(args.formats, now=cache is None) as slot:
+        progress = Progress(progress_from_args(args), on_start=slot.start)
         results = run_verification(project, only=args.only, jobs=executor.jobs,
-                                   max_runs=max_runs, progress=progress_from_args(args),
+                                   max_runs=max_runs, progress=progress,
                                    executor=executor, cache=cache)
         written, rendered = publish_reports(
             results, args.out, args.formats,
             figure_cache_dir=cache.figures_dir if cache else None,
-            trades=project_trades(project.root, args.formats), worker=worker)
+            trades=project_trades(project.root, args.formats), worker=slot.worker)
     print_summary(results)
     return report_rendering(rendered, written) or exit_code_for(results)

@@ -201,8 +201,8 @@ def encode(rgb, medium: str) -> bytes:
 
 def preload() -> None:
     """Import matplotlib, its Agg canvas and Pillow and load the report's font (~0.5 s),
-    e.g. in a worker process before it draws (it changes rcParams while it runs: from a
-    thread, use :func:`import_drawing_stack`)."""
+    e.g. in a worker process before it draws (it changes rcParams while it runs: not on a
+    thread of a process that draws)."""
     import matplotlib
     import PIL.Image  # noqa: F401
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -212,17 +212,6 @@ def preload() -> None:
         fig = Figure(figsize=(1.0, 1.0))
         fig.text(0.5, 0.5, "0")
         FigureCanvasAgg(fig).draw()
-
-
-def import_drawing_stack() -> None:
-    """Import matplotlib's figure, Agg canvas and font manager and Pillow (~0.5 s) and
-    nothing else: no rcParams are touched, so a background thread may run it while this
-    process goes on (:func:`preload` also draws, inside ``rc_context``: not on a thread)."""
-    import matplotlib.font_manager  # noqa: F401  (loads the font list)
-    import PIL.Image  # noqa: F401
-    from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: F401
-    from matplotlib.figure import Figure  # noqa: F401
-    from matplotlib.ticker import FuncFormatter  # noqa: F401
 
 
 def draw(request: FigureRequest):

@@ -95,6 +95,7 @@ class RenderWorker:
 
     def __init__(self, pool) -> None:
         self._pool = pool
+        self._used = False
         self._warm: Future = pool.submit(_ready)   # starts the process and its imports now
 
     @classmethod
@@ -116,6 +117,7 @@ class RenderWorker:
         them); None when the worker is gone."""
         if self._pool is None:
             return None
+        self._used = True
         try:
             return self._pool.submit(_recorded, fn, *args)
         except RuntimeError:   # broken or shut down
@@ -144,28 +146,48 @@ class RenderWorker:
         return self.call(_backend_state)
 
     def close(self) -> None:
-        """Stop the worker (idempotent)."""
-        if self._pool is not None:
-            self._pool.shutdown(wait=True, cancel_futures=True)
-            self._pool = None
+        """Stop the worker (idempotent). A worker that was never asked for anything (every
+        figure and the PDF came from the cache) is terminated instead of being waited for
+        while it still imports."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        if not self._used:
+            if hasattr(pool, "terminate_workers"):   # Python >= 3.14
+                pool.terminate_workers()
+            else:   # no public way before 3.14
+                for proc in list((getattr(pool, "_processes", None) or {}).values()):
+                    proc.terminate()
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+class WorkerSlot:
+    """A :class:`RenderWorker` started on demand (:meth:`start`, idempotent), e.g. when the
+    first simulation starts: a rerun whose results, figures and PDF all come from the caches
+    then never pays for one (~1.2 s of imports on the second CPU)."""
+
+    def __init__(self, wanted: bool) -> None:
+        self._wanted = wanted
+        self.worker: RenderWorker | None = None
+
+    def start(self) -> None:
+        if self._wanted and self.worker is None:
+            self._wanted = False
+            self.worker = RenderWorker.start()
+
+    def close(self) -> None:
+        if self.worker is not None:
+            self.worker.close()
 
 
 @contextlib.contextmanager
-def render_worker_for(formats: Sequence[str]) -> Iterator[RenderWorker | None]:
-    """A worker while the block runs when ``formats`` has the HTML or the PDF, else None.
-
-    With a worker, this process also imports matplotlib on a background thread (it draws
-    its share of the figures; ~0.5 s that the simulations' wait then hides)."""
-    worker = RenderWorker.start() if {"html", "pdf"} & set(formats) else None
-    if worker is not None:
-        import threading
-
-        from .figures import import_drawing_stack
-
-        threading.Thread(target=import_drawing_stack, name="fgs-verify-imports",
-                         daemon=True).start()
+def render_worker_for(formats: Sequence[str], *, now: bool = True) -> Iterator[WorkerSlot]:
+    """A :class:`WorkerSlot` while the block runs, for a worker when ``formats`` has the HTML
+    or the PDF: started now, or (``now`` False) by ``slot.start()``."""
+    slot = WorkerSlot(bool({"html", "pdf"} & set(formats)))
+    if now:
+        slot.start()
     try:
-        yield worker
+        yield slot
     finally:
-        if worker is not None:
-            worker.close()
+        slot.close()

@@ -96,7 +96,9 @@ def engine_records(project, needs: dict[ScenarioKey, list[int]], *, executor, ca
                                evidence=EVIDENCE, evidence_seed=needs[k][0], label=k.label())
 
     requests = [request(k) for k in keys]
-    res = run_scenarios(requests, executor=executor, cache=cache, progress=Progress(progress))
+    res = run_scenarios(requests, executor=executor, cache=cache,
+                        progress=progress if isinstance(progress, Progress)
+                        else Progress(progress))
     records: Records = {}
     failures: Failures = {}
     for key, out in zip(keys, res.outcomes, strict=True):
@@ -120,7 +122,7 @@ def callable_records(project, needs: dict[ScenarioKey, list[int]], simulator: Ca
     records: Records = {}
     failures: Failures = {}
     reason = getattr(simulator, "unavailable_reason", lambda: None)() if needs else None
-    bar = Progress(progress, unit="sim")
+    bar = Progress(progress.mode if isinstance(progress, Progress) else progress, unit="sim")
     bar.start(sum(len(s) for s in needs.values()) if bar.mode == "bar" else 0)
     for key, seeds in needs.items():
         if reason:
