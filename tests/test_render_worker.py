@@ -40,10 +40,15 @@ def worker(monkeypatch):
 def _pdf_content(pdf: bytes) -> list[bytes]:
     """The PDF's decompressed streams, apart from what differs between two renders of one
     document: the embedded font programs (fontTools stamps each subset with the time and
-    WeasyPrint tags it randomly) and the cross-reference stream (their offsets)."""
-    out = []
-    for m in re.finditer(rb"obj\s*(<<.*?>>)\s*stream\r?\n(.*?)\r?\nendstream", pdf, re.S):
-        head, data = m.groups()
+    WeasyPrint tags it randomly) and the cross-reference stream (their offsets). Each stream
+    is cut by its ``/Length`` (compressed bytes may hold anything, ``endstream`` included)."""
+    out, pos = [], 0
+    header = re.compile(rb"obj\s*(<<.*?>>)\s*stream\r?\n", re.S)
+    while (m := header.search(pdf, pos)) is not None:
+        head = m.group(1)
+        length = int(re.search(rb"/Length\s+(\d+)", head).group(1))
+        data = pdf[m.end():m.end() + length]
+        pos = m.end() + length
         if b"/XRef" in head:
             continue
         if b"/FlateDecode" in head:
