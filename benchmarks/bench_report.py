@@ -54,9 +54,10 @@ t.append(time.perf_counter())
 docs = {m: html_mod.render_html(view, m, figs) for m in ("screen", "print")}
 t.append(time.perf_counter())
 import weasyprint
+from fgs_verify.report.figure_source import FigureMemory
 from fgs_verify.report.pdf import render_pdf
 t.append(time.perf_counter())
-pdf = render_pdf(docs["print"])
+pdf = render_pdf(docs["print"], FigureMemory({k: f.print_png for k, f in figs.items()}))
 t.append(time.perf_counter())
 from fgs_verify.report.junit import render_junit
 from fgs_verify.report.tables import render_csv, render_json

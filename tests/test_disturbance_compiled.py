@@ -316,19 +316,25 @@ def test_diagonal_pre_map_keeps_the_general_maps_bits_and_zero_signs():
         assert sp.window_std(n, mat, pre, start=3) == tuple(np.std(rows[:, 3:], axis=1))
 
 
-@pytest.mark.parametrize("model", ["superbit", "gigabit"])
-def test_gyro_from_angles_is_the_interval_rate_then_the_numpy_errors(model):
-    """apply_to_angles: the true rate is np.diff(angle) / dt (row 0 = row 1), then the
-    errors of the numpy formulation, from the same draws."""
-    spec = load_model(ROOT / "models" / f"{model}.yaml").spec.sensors.gyro
+def _angles_and_true_rates(spec):
+    """40 s of gyro times t (K,), intervals dt (K,), smooth angles (K, 2) arcsec, their
+    interval rates (np.diff / dt, row 0 = row 1) and the spec's GyroNoise."""
     t = gyro_times_s(spec, 40.0)
     dt = np.diff(t, prepend=t[0])
     angle = np.column_stack([np.sin(2 * t), 0.3 * np.cos(5 * t)]) * 0.4
     true = np.zeros_like(angle)
     true[1:] = np.diff(angle, axis=0) / dt[1:, None]
     true[0] = true[1]
+    return t, dt, angle, true, GyroNoise.of(spec, float((t[-1] - t[0]) / (t.shape[0] - 1)))
+
+
+@pytest.mark.parametrize("model", ["superbit", "gigabit"])
+def test_gyro_from_angles_is_the_interval_rate_then_the_numpy_errors(model):
+    """apply_to_angles: the true rate is np.diff(angle) / dt (row 0 = row 1), then the
+    errors of the numpy formulation, from the same draws."""
+    spec = load_model(ROOT / "models" / f"{model}.yaml").spec.sensors.gyro
+    t, dt, angle, true, noise = _angles_and_true_rates(spec)
     rate, bias = np.empty_like(angle), np.empty_like(angle)
-    noise = GyroNoise.of(spec, float((t[-1] - t[0]) / (t.shape[0] - 1)))
     g = random_streams(4)["gyro"]
     noise.apply_to_angles(g, angle, dt, rate, bias)
     ref_g = random_streams(4)["gyro"]
@@ -336,6 +342,28 @@ def test_gyro_from_angles_is_the_interval_rate_then_the_numpy_errors(model):
     np.testing.assert_array_equal(rate, ref_rate)
     np.testing.assert_array_equal(bias, ref_bias)
     assert g.random() == ref_g.random()
+
+
+@pytest.mark.parametrize("walk", [0.0, 0.02])
+@pytest.mark.parametrize("bit_generator", [np.random.PCG64, np.random.MT19937])
+def test_gyro_for_a_discarded_generator_skips_only_draws_that_cannot_matter(walk,
+                                                                             bit_generator):
+    """last_use=True: the numpy formulation's rates and bias, bit for bit; with no rate
+    random walk its 2 K normals are not drawn (the generator is left after the white and
+    Gauss-Markov draws), with one every draw is made."""
+    spec = load_model(ROOT / "models" / "superbit.yaml").spec.sensors.gyro
+    spec = spec.model_copy(update={"rate_random_walk_deg_per_h_per_sqrt_h": walk})
+    t, dt, angle, true, noise = _angles_and_true_rates(spec)
+    k = t.shape[0]
+    rate, bias = np.empty_like(angle), np.empty_like(angle)
+    g = np.random.Generator(bit_generator(5))
+    noise.apply_to_angles(g, angle, dt, rate, bias, last_use=True)
+    ref_rate, ref_bias = _gyro_reference(spec, t, true, np.random.Generator(bit_generator(5)))
+    np.testing.assert_array_equal(rate, ref_rate)
+    np.testing.assert_array_equal(bias, ref_bias)
+    left = np.random.Generator(bit_generator(5))
+    left.standard_normal((6 if walk else 4) * k)
+    assert g.random() == left.random()
 
 
 def test_compiled_draws_from_another_bit_generator_are_the_librarys():

@@ -192,7 +192,8 @@ def test_a_rerun_with_identical_results_reuses_the_report(tmp_path, monkeypatch)
     first = writer.render_reports(res, ["html", "pdf", "json"], figure_cache_dir=cache)
     calls = []
     real = pdf_module.render_pdf
-    monkeypatch.setattr(pdf_module, "render_pdf", lambda html: calls.append(1) or real(html))
+    monkeypatch.setattr(pdf_module, "render_pdf",
+                        lambda html, figures=None: calls.append(1) or real(html, figures))
     later = {**res, "generated_at": "2099-01-01T00:00:00Z"}
     again = writer.render_reports(later, ["html", "pdf", "json"], figure_cache_dir=cache)
     assert calls == []

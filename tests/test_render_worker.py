@@ -125,3 +125,25 @@ def test_no_worker_on_request_or_without_html_and_pdf(monkeypatch):
         started = slot.worker
         slot.start()
         assert started is not None and slot.worker is started   # once
+
+
+def test_a_drawing_error_here_stops_the_workers_pdf_at_once(shipped_results, worker,
+                                                           monkeypatch):
+    """The worker lays the PDF out while this process draws; a figure that fails to draw
+    raises here, and the worker, which waits for that figure, is told to stop."""
+    import time
+
+    real, drawn = figures.draw, []
+
+    def draw_two(req):
+        if len(drawn) == 2:
+            raise RuntimeError("drawing failed")
+        drawn.append(req.key)
+        return real(req)
+
+    monkeypatch.setattr(figures, "draw", draw_two)
+    t0 = time.monotonic()
+    with pytest.raises(RuntimeError, match="drawing failed"):
+        writer.render_reports(shipped_results, ["html", "pdf"], worker=worker)
+    assert worker.call(os.getpid) not in (None, os.getpid())   # free again, not waiting
+    assert time.monotonic() - t0 < 60

@@ -15,7 +15,7 @@ import pytest
 from PIL import Image
 
 from fgs_verify.report import figures, plots, render_all
-from fgs_verify.report.html import render_documents
+from fgs_verify.report.html import render_documents, render_html
 from fgs_verify.report.view import build_view
 from fgs_verify.verify import load_project, run_verification
 
@@ -90,12 +90,22 @@ def test_a_figure_shown_twice_is_drawn_and_embedded_once(results, monkeypatch):
     assert USE.findall(blocks[1]) == first
 
 
-def test_print_document_shows_every_place_with_one_raster_per_figure(results):
+def test_print_document_boxes_every_place_at_the_design_size_without_drawing(results,
+                                                                              monkeypatch):
     distinct, places = _expected(results)
-    doc = render_documents(build_view(results), ["print"])["print"]
-    uris = re.findall(r'<img src="(data:image/png;base64,[^"]+)"', doc)
-    assert len(uris) == places and len(set(uris)) == distinct
-    assert "<use" not in doc and "<image" not in doc
+    monkeypatch.setattr(figures, "draw", lambda req: pytest.fail("the print HTML drew"))
+    view = build_view(results)
+    doc = render_html(view, "print")
+    boxes = re.findall(r'<svg class="fig" width="([\d.]+)in" height="([\d.]+)in" '
+                       r'viewBox="0 0 (\d+) (\d+)"[^>]*><image href="fgsfig:([0-9a-f]{64})" '
+                       r'width="(\d+)" height="(\d+)"/></svg>', doc)
+    assert len(boxes) == places and len({b[4] for b in boxes}) == distinct
+    assert "data:image" not in doc and "<use" not in doc
+    sizes = {req.key: req.size_in for req in view.figures}
+    for w_in, h_in, vw, vh, key, iw, ih in boxes:
+        assert (float(w_in), float(h_in)) == pytest.approx(sizes[key], abs=1e-3)
+        assert (int(vw), int(vh)) == (int(iw), int(ih)) == (
+            round(sizes[key][0] * figures.DPI), round(sizes[key][1] * figures.DPI))
 
 
 def test_pdf_holds_one_opaque_image_per_distinct_figure(results):
@@ -114,23 +124,39 @@ def _decode(data: bytes) -> Image.Image:
 
 
 def test_rasters_are_sized_for_their_use(results):
+    import matplotlib
+
     view = build_view(results)
     rendered = figures.render_figures(view.figures)
     for req in view.figures:
         r = rendered[req.key]
         prn, scr = _decode(r.print_png), _decode(r.screen_png)
-        assert prn.mode == "RGB" and prn.size == scr.size == (r.width_px, r.height_px)
+        # Print: the whole canvas, whose size the PDF's box was given before drawing.
+        with matplotlib.rc_context(plots.STYLE):
+            drawn_in = tuple(figures.draw(req).get_size_inches())
+        assert drawn_in == pytest.approx(req.size_in)
+        assert prn.mode == "RGB" and prn.size == req.print_box[2:4]
+        # Screen: the painted part of the same pixels, on a palette.
+        assert scr.size == (r.width_px, r.height_px)
+        assert scr.width < prn.width and scr.height <= prn.height
         assert scr.mode == "P" and len(scr.getcolors(256)) <= figures.SCREEN_COLOURS
         assert len(r.screen_png) < len(r.print_png)
-        # Printed at the design size: at most the figure's width in inches at 150 dpi.
-        design_w_in = plots.KINDS[req.kind](req.payload).get_size_inches()[0]
-        assert r.width_in <= design_w_in + 1e-9 and r.css_width == pytest.approx(
-            r.width_px * 96 / figures.DPI, abs=0.05)
+        assert r.css_width == pytest.approx(r.width_px * 96 / figures.DPI, abs=0.05)
         # The palette keeps the picture: small error against the full-colour raster.
         a = np.asarray(prn, dtype=float)
         b = np.asarray(scr.convert("RGB"), dtype=float)
-        err = np.abs(a - b)
+        sub = _find(a, b)
+        err = np.abs(sub - b)
         assert err.mean() < 2.0 and np.quantile(err, 0.999) < 40
+
+
+def _find(canvas, crop):
+    """The part of ``canvas`` that ``crop`` was cut from (its painted bounding box)."""
+    painted = (canvas != 255).any(axis=2)
+    rows, cols = np.flatnonzero(painted.any(axis=1)), np.flatnonzero(painted.any(axis=0))
+    pad = round(figures.PAD_IN * figures.DPI)
+    top, left = max(0, rows[0] - pad), max(0, cols[0] - pad)
+    return canvas[top:top + crop.shape[0], left:left + crop.shape[1]]
 
 
 def test_crop_leaves_a_white_margin_and_cuts_nothing(results):
@@ -140,8 +166,10 @@ def test_crop_leaves_a_white_margin_and_cuts_nothing(results):
     with matplotlib.rc_context(plots.STYLE):
         for req in view.figures:
             fig = figures.draw(req)
-            rgb = figures.rasterise(fig)
+            raster = figures.rasterise(fig)
+            rgb = raster.screen
             w_in, h_in = fig.get_size_inches()
+            assert raster.print.shape == (round(h_in * figures.DPI), round(w_in * figures.DPI), 3)
             assert rgb.shape[1] < w_in * figures.DPI and rgb.shape[0] <= h_in * figures.DPI
             ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
             assert (ring == 255).all()
@@ -159,7 +187,9 @@ def test_a_figure_wider_than_its_canvas_is_laid_out_tight():
         ax = fig.subplots()
         ax.plot([0, 1], [0, 1])
         ax.set_title("a title far longer than the two inches of this figure's canvas")
-        rgb = figures.rasterise(fig)
+        raster = figures.rasterise(fig)
+    rgb = raster.screen
+    assert raster.print is rgb                       # both uses: the whole, tight picture
     assert rgb.shape[1] > 2.0 * figures.DPI          # grew to show the whole title
     ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
     assert (ring == 255).all()

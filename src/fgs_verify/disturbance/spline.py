@@ -237,20 +237,24 @@ def eval_plane(coef, pre, mat, u, last, n, out, p_j, p_h, p_dx, p_out):  # pragm
                                 + c1[p, 2] * mat[r, 2])
             a3, a2, a1, a0 = cm[0, 0], cm[0, 1], cm[0, 2], cm[0, 3]
             b3, b2, b1, b0 = cm[1, 0], cm[1, 1], cm[1, 2], cm[1, 3]
+            o = out[k0:k0 + j_end]   # indices from 0: no negative-index handling
             for j in range(j_end):
                 uu = u[j]
-                out[k0 + j, 0] = ((a3 * uu + a2) * uu + a1) * uu + a0
-                out[k0 + j, 1] = ((b3 * uu + b2) * uu + b1) * uu + b0
+                o[j, 0] = ((a3 * uu + a2) * uu + a1) * uu + a0
+                o[j, 1] = ((b3 * uu + b2) * uu + b1) * uu + b0
             k_end = k0 + j_end
-        # the points whose samples are now written (inline: a call here costs more)
+        # the points whose samples are now written (inline: a call here costs more);
+        # unsigned indices (all are >= 0): no negative-index handling either
         while g < n_pts and p_j[g] + (p_h[g] != 0.0) < k_end:
-            j = p_j[g]
-            if p_h[g] == 0.0:
-                p_out[g, 0] = out[j, 0]
-                p_out[g, 1] = out[j, 1]
+            j = np.uint64(p_j[g])
+            gu = np.uint64(g)
+            if p_h[gu] == 0.0:
+                p_out[gu, 0] = out[j, 0]
+                p_out[gu, 1] = out[j, 1]
             else:
-                p_out[g, 0] = (out[j + 1, 0] - out[j, 0]) / p_h[g] * p_dx[g] + out[j, 0]
-                p_out[g, 1] = (out[j + 1, 1] - out[j, 1]) / p_h[g] * p_dx[g] + out[j, 1]
+                j1 = j + np.uint64(1)
+                p_out[gu, 0] = (out[j1, 0] - out[j, 0]) / p_h[gu] * p_dx[gu] + out[j, 0]
+                p_out[gu, 1] = (out[j1, 1] - out[j, 1]) / p_h[gu] * p_dx[gu] + out[j, 1]
             g += 1
         if k_end >= n:
             break
@@ -275,6 +279,71 @@ def _eval_intervals(rc, u, out):  # pragma: no cover - compiled
         for j in range(m):
             uu = u[j]
             out[b + j] = ((a3 * uu + a2) * uu + a1) * uu + a0
+
+
+@njit(cache=True)
+def _block_sum(w):  # pragma: no cover - compiled
+    """numpy's ``pairwise_sum`` of a block ``w`` (c,) of at most :data:`PAIRWISE_BLOCK`:
+    below 8 one running sum from 0, else 8 partial sums started at the first 8 values, their
+    tree, then the rest one by one. (Indexing a slice from 0: no negative-index handling in
+    the loop, twice as fast.)"""
+    c = w.shape[0]
+    if c < 8:
+        res = 0.0
+        for t in range(c):
+            res += w[t]
+        return res
+    t0, t1, t2, t3, t4, t5, t6, t7 = w[0], w[1], w[2], w[3], w[4], w[5], w[6], w[7]
+    n8 = c // 8
+    for i in range(1, n8):
+        o = 8 * i
+        t0 += w[o]
+        t1 += w[o + 1]
+        t2 += w[o + 2]
+        t3 += w[o + 3]
+        t4 += w[o + 4]
+        t5 += w[o + 5]
+        t6 += w[o + 6]
+        t7 += w[o + 7]
+    res = ((t0 + t1) + (t2 + t3)) + ((t4 + t5) + (t6 + t7))
+    for t in range(8 * n8, c):
+        res += w[t]
+    return res
+
+
+@njit(cache=True)
+def _block_sq(w, ctr):  # pragma: no cover - compiled
+    """:func:`_block_sum` of the squared deviations ``(w - ctr) ** 2``, each formed as
+    numpy's ``var`` does (``x = w - ctr``, then ``x * x``)."""
+    c = w.shape[0]
+    if c < 8:
+        res = 0.0
+        for t in range(c):
+            x = w[t] - ctr
+            res += x * x
+        return res
+    x0, x1, x2, x3 = w[0] - ctr, w[1] - ctr, w[2] - ctr, w[3] - ctr
+    x4, x5, x6, x7 = w[4] - ctr, w[5] - ctr, w[6] - ctr, w[7] - ctr
+    t0, t1, t2, t3 = x0 * x0, x1 * x1, x2 * x2, x3 * x3
+    t4, t5, t6, t7 = x4 * x4, x5 * x5, x6 * x6, x7 * x7
+    n8 = c // 8
+    for i in range(1, n8):
+        o = 8 * i
+        x0, x1, x2, x3 = w[o] - ctr, w[o + 1] - ctr, w[o + 2] - ctr, w[o + 3] - ctr
+        x4, x5, x6, x7 = w[o + 4] - ctr, w[o + 5] - ctr, w[o + 6] - ctr, w[o + 7] - ctr
+        t0 += x0 * x0
+        t1 += x1 * x1
+        t2 += x2 * x2
+        t3 += x3 * x3
+        t4 += x4 * x4
+        t5 += x5 * x5
+        t6 += x6 * x6
+        t7 += x7 * x7
+    res = ((t0 + t1) + (t2 + t3)) + ((t4 + t5) + (t6 + t7))
+    for t in range(8 * n8, c):
+        x = w[t] - ctr
+        res += x * x
+    return res
 
 
 @njit(cache=True)
@@ -360,34 +429,9 @@ def mapped_moments(coef, pre, mat, u, last, n, start, out):  # pragma: no cover 
                 w_lo = i0 * m
                 w_hi = w_lo + n_fill * m + (1 if i0 + n_fill == n_int else 0)
             off = a - w_lo
-            end = off + c - c % 8 if c >= 8 else off
             for r in range(nr):
-                ctr = mean[r]
-                t0 = t1 = t2 = t3 = t4 = t5 = t6 = t7 = 0.0
-                for o in range(off, end, 8):
-                    x0, x1, x2, x3 = buf[r, o], buf[r, o + 1], buf[r, o + 2], buf[r, o + 3]
-                    x4, x5, x6, x7 = buf[r, o + 4], buf[r, o + 5], buf[r, o + 6], buf[r, o + 7]
-                    if squared:         # numpy's var: x = v - mean; x * x
-                        x0, x1, x2, x3 = x0 - ctr, x1 - ctr, x2 - ctr, x3 - ctr
-                        x4, x5, x6, x7 = x4 - ctr, x5 - ctr, x6 - ctr, x7 - ctr
-                        x0, x1, x2, x3 = x0 * x0, x1 * x1, x2 * x2, x3 * x3
-                        x4, x5, x6, x7 = x4 * x4, x5 * x5, x6 * x6, x7 * x7
-                    if o == off:        # the partial sums start at the first 8 values
-                        t0, t1, t2, t3, t4, t5, t6, t7 = x0, x1, x2, x3, x4, x5, x6, x7
-                    else:
-                        t0 += x0
-                        t1 += x1
-                        t2 += x2
-                        t3 += x3
-                        t4 += x4
-                        t5 += x5
-                        t6 += x6
-                        t7 += x7
-                res = ((t0 + t1) + (t2 + t3)) + ((t4 + t5) + (t6 + t7)) if c >= 8 else 0.0
-                for t in range(end, off + c):
-                    x = buf[r, t] - ctr if squared else buf[r, t]
-                    res += x * x if squared else x
-                sums[n_sums, r] = res
+                w = buf[r, off:off + c]
+                sums[n_sums, r] = _block_sq(w, mean[r]) if squared else _block_sum(w)
             n_sums += 1
             depth -= 1
         for r in range(nr):

@@ -5,21 +5,24 @@ returns the figure's key (None when there is nothing to draw). Equal ``(kind, pa
 give one key, so a figure shown under three requirements is drawn once and embedded once.
 :func:`render_figures` then draws (or loads from a cache folder) every figure of the book.
 
-One Agg rendering per figure, at :data:`DPI` and the figure's design size, cropped to its
-painted area plus :data:`PAD_IN` (what ``bbox_inches="tight"`` gives, without drawing the
-figure twice), serves both uses:
+One Agg rendering per figure, at :data:`DPI` and the figure's design size, serves both uses:
 
-* ``print``: an RGB PNG (no alpha channel: WeasyPrint would split one off and encode both),
-  printed at the design size, i.e. at 150 dpi;
-* ``screen``: the same pixels on a palette of :data:`SCREEN_COLOURS` colours, 3-4x smaller,
-  shown at the design size in CSS pixels (96 per inch), i.e. 1.56 image pixels per CSS
-  pixel, so the figure stays sharp on high-density screens.
+* ``print``: the whole canvas as an RGB PNG (no alpha channel: WeasyPrint would split one
+  off and encode both), printed at the design size, i.e. at 150 dpi. Its size is known
+  before the figure is drawn (:attr:`FigureRequest.size_in`), so the PDF is laid out while
+  the figures are drawn and takes each one when it paints it (:mod:`.figure_source`); a
+  figure whose painting reaches the canvas's edge is laid out tight by matplotlib and
+  printed fitted into its design box;
+* ``screen``: the painted area plus :data:`PAD_IN` (what ``bbox_inches="tight"`` gives,
+  without drawing the figure twice) on a palette of :data:`SCREEN_COLOURS` colours, 3-4x
+  smaller, shown at the design size in CSS pixels (96 per inch), i.e. 1.56 image pixels
+  per CSS pixel, so the figure stays sharp on high-density screens.
 
 Cache: the key is the sha256 of the kind, the payload (canonical JSON), the style version of
-:mod:`.plots`, the matplotlib and Pillow versions and the raster settings; one file per key
-and use, ``<key>.print.png`` / ``<key>.screen.png``, written atomically. A file that is not a
-complete PNG is ignored (the figure is drawn again and the file replaced); a cache folder
-that cannot be written only costs speed, never the report.
+:mod:`.plots`, the matplotlib and Pillow versions and the raster settings (:data:`RASTER`);
+one file per key and use, ``<key>.print.png`` / ``<key>.screen.png``, written atomically. A
+file that is not a complete PNG is ignored (the figure is drawn again and the file
+replaced); a cache folder that cannot be written only costs speed, never the report.
 """
 
 from __future__ import annotations
@@ -31,12 +34,14 @@ import json
 import os
 import struct
 import tempfile
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any, NamedTuple
 
 from . import plots
+from .figure_source import figure_url
 
 #: Raster resolution, dots per inch of the design size (the print resolution).
 DPI = 150
@@ -44,9 +49,13 @@ DPI = 150
 PAD_IN = 0.06
 #: Palette size of the screen rasters.
 SCREEN_COLOURS = 64
+#: zlib level of the screen rasters (9 is 3x slower for 8 % fewer bytes).
+SCREEN_ZLIB_LEVEL = 6
 #: CSS pixels per inch (the CSS reference pixel).
 CSS_PX_PER_IN = 96
 MEDIA = ("screen", "print")
+#: How the print raster is framed (part of the cache key): the whole design canvas.
+RASTER = f"print: canvas; screen: painted area, zlib {SCREEN_ZLIB_LEVEL}"
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"
@@ -60,10 +69,34 @@ class FigureRequest:
     kind: str
     payload: dict
 
+    @property
+    def size_in(self) -> tuple[float, float]:
+        """Design size (width, height), inches: the print raster's size at :data:`DPI`."""
+        return plots.design_size_in(self.kind, self.payload)
+
+    @property
+    def print_box(self) -> PrintBox:
+        """Where the PDF shows the figure (known before it is drawn)."""
+        w_in, h_in = self.size_in
+        return PrintBox(round(w_in, 3), round(h_in, 3), round(w_in * DPI), round(h_in * DPI),
+                        figure_url(self.key))
+
+
+class PrintBox(NamedTuple):
+    """A figure's box in the print HTML: its design size (inches; pixels at :data:`DPI`)
+    and the URL of its print raster (a matplotlib tight layout is fitted into the box)."""
+
+    width_in: float
+    height_in: float
+    width_px: int
+    height_px: int
+    url: str
+
 
 @dataclass(frozen=True)
 class RenderedFigure:
-    """The rasters of one figure (``None`` for a use that was not asked for)."""
+    """The rasters of one figure (``None`` for a use that was not asked for);
+    ``width_px``/``height_px``: the screen raster's size."""
 
     key: str
     width_px: int
@@ -75,10 +108,6 @@ class RenderedFigure:
     def anchor(self) -> str:
         """The HTML id of the figure's one embedded copy."""
         return "fig-" + self.key[:16]
-
-    @property
-    def width_in(self) -> float:
-        return round(self.width_px / DPI, 3)
 
     @property
     def css_width(self) -> float:
@@ -136,7 +165,7 @@ def figure_key(kind: str, payload: dict) -> str:
     """sha256 (hex) identifying the picture of ``kind`` drawn from ``payload``."""
     doc = {"kind": kind, "payload": payload, "style": plots.STYLE_VERSION,
            "libraries": _library_versions(), "dpi": DPI, "pad_in": PAD_IN,
-           "screen_colours": SCREEN_COLOURS}
+           "screen_colours": SCREEN_COLOURS, "raster": RASTER}
     text = json.dumps(doc, sort_keys=True, separators=(",", ":"), default=_jsonable)
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
@@ -152,9 +181,18 @@ def _complete_png(data: bytes) -> bool:
 
 # --- drawing and rasterising --------------------------------------------------------------
 
-def rasterise(fig):
-    """RGB pixels ``(H, W, 3)`` uint8 of ``fig`` at :data:`DPI`, cropped to what is painted
-    plus :data:`PAD_IN` (figures have a white background)."""
+@dataclass(frozen=True)
+class Raster:
+    """One figure's RGB pixels, ``(H, W, 3)`` uint8: ``print`` the whole canvas at
+    :data:`DPI`, ``screen`` what is painted plus :data:`PAD_IN`; both matplotlib's tight
+    layout when something reaches the canvas's edge."""
+
+    print: Any
+    screen: Any
+
+
+def rasterise(fig) -> Raster:
+    """The :class:`Raster` of ``fig`` (figures have a white background)."""
     import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -162,17 +200,19 @@ def rasterise(fig):
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
     rgba = np.asarray(canvas.buffer_rgba())
+    whole = np.ascontiguousarray(rgba[:, :, :3])
     painted = rgba.view(np.uint32)[:, :, 0] != np.uint32(0xFFFFFFFF)
     rows = np.flatnonzero(painted.any(axis=1))
     cols = np.flatnonzero(painted.any(axis=0))
     h, w = painted.shape
     if rows.size == 0:
-        return np.ascontiguousarray(rgba[:, :, :3])
+        return Raster(whole, whole)
     if rows[0] == 0 or cols[0] == 0 or rows[-1] == h - 1 or cols[-1] == w - 1:
-        return _tight_raster(fig)   # something reaches the edge: let matplotlib lay out
+        tight = _tight_raster(fig)   # something reaches the edge: let matplotlib lay out
+        return Raster(tight, tight)
     pad = round(PAD_IN * DPI)
-    return np.ascontiguousarray(rgba[max(0, rows[0] - pad):rows[-1] + 1 + pad,
-                                     max(0, cols[0] - pad):cols[-1] + 1 + pad, :3])
+    return Raster(whole, whole[max(0, rows[0] - pad):rows[-1] + 1 + pad,
+                               max(0, cols[0] - pad):cols[-1] + 1 + pad])
 
 
 def _tight_raster(fig):
@@ -185,17 +225,19 @@ def _tight_raster(fig):
     return np.asarray(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
 
 
-def encode(rgb, medium: str) -> bytes:
-    """PNG bytes of the pixels ``rgb`` for ``medium``."""
+def encode(raster: Raster, medium: str) -> bytes:
+    """PNG bytes of ``raster`` for ``medium``."""
+    import numpy as np
     from PIL import Image
 
-    image = Image.fromarray(rgb, "RGB")
+    image = Image.fromarray(np.ascontiguousarray(getattr(raster, medium)), "RGB")
     buf = io.BytesIO()
     if medium == "print":
         image.save(buf, format="PNG", compress_level=1)   # WeasyPrint re-encodes it
     else:
         image.quantize(SCREEN_COLOURS, method=Image.Quantize.FASTOCTREE,
-                       dither=Image.Dither.NONE).save(buf, format="PNG", compress_level=9)
+                       dither=Image.Dither.NONE).save(buf, format="PNG",
+                                                      compress_level=SCREEN_ZLIB_LEVEL)
     return buf.getvalue()
 
 
@@ -216,7 +258,7 @@ def preload() -> None:
 
 def draw(request: FigureRequest):
     """The matplotlib figure of ``request`` (call inside ``matplotlib.rc_context(STYLE)``)."""
-    return plots.KINDS[request.kind](request.payload)
+    return plots.KINDS[request.kind].draw(request.payload)
 
 
 # --- the cache -----------------------------------------------------------------------------
@@ -252,14 +294,21 @@ def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
         pass   # a cache that cannot be written costs speed only
 
 
+#: ``on_print(key, png)``: called with each print raster as soon as it exists.
+OnPrint = Callable[[str, bytes], None]
+
+
 def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MEDIA,
-                   cache_dir: str | Path | None = None,
-                   worker=None) -> dict[str, RenderedFigure]:
+                   cache_dir: str | Path | None = None, worker=None,
+                   on_print: OnPrint | None = None) -> dict[str, RenderedFigure]:
     """``{key: RenderedFigure}`` with the rasters for ``media`` of every request.
 
     ``cache_dir``: a folder of rendered figures (None: no cache); figures found there are not
     drawn, figures drawn are stored there. ``worker``: a started
-    :class:`~.render_worker.RenderWorker` that draws part of them (None: all here).
+    :class:`~.render_worker.RenderWorker` that draws part of them (None: all here; not used
+    with ``on_print``, when the worker is busy with the PDF). ``on_print``: see
+    :data:`OnPrint`; found figures first, then the drawn ones in request order (from the
+    encoding thread).
     """
     for m in media:
         if m not in MEDIA:
@@ -272,13 +321,16 @@ def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MED
             continue
         found = {m: _load(folder, req.key, m) for m in media}
         if media and all(found.values()):
-            w, h = png_size(next(iter(found.values())))
+            w, h = png_size(found.get("screen") or found["print"])
             out[req.key] = RenderedFigure(req.key, w, h, found.get("print"),
                                           found.get("screen"))
+            if on_print and found.get("print"):
+                on_print(req.key, found["print"])
         else:
             missing[req.key] = req
     if missing:
-        drawn = _draw_missing(list(missing.values()), media, worker)
+        drawn = _draw_missing(list(missing.values()), media,
+                              None if on_print else worker, on_print)
         for fig in drawn.values():
             for m in media:
                 _store(folder, fig.key, m, fig.print_png if m == "print" else fig.screen_png)
@@ -305,12 +357,12 @@ def share(requests: Sequence[FigureRequest]) -> tuple[list[FigureRequest], list[
     return [requests[i] for i in here], [requests[i] for i in there]
 
 
-def _draw_missing(requests: list[FigureRequest], media: Sequence[str],
-                  worker=None) -> dict[str, RenderedFigure]:
+def _draw_missing(requests: list[FigureRequest], media: Sequence[str], worker=None,
+                  on_print: OnPrint | None = None) -> dict[str, RenderedFigure]:
     """Draw ``requests``: about half in ``worker`` when there is one and enough to share,
     the rest here; what the worker fails to draw is drawn here too."""
     if worker is None or len(requests) < SHARE_MIN_FIGURES:
-        return draw_batch(requests, media)
+        return draw_batch(requests, media, on_print)
     here, there = share(requests)
     future = worker.submit(draw_batch, there, tuple(media))
     out = draw_batch(here, media)
@@ -321,19 +373,42 @@ def _draw_missing(requests: list[FigureRequest], media: Sequence[str],
     return {r.key: out[r.key] for r in requests}
 
 
-def draw_batch(requests: Sequence[FigureRequest],
-               media: Sequence[str]) -> dict[str, RenderedFigure]:
-    """Draw and rasterise in this thread while a worker thread encodes the previous figure
-    (Pillow's quantiser and zlib release the GIL; matplotlib's drawing does not)."""
+#: With ``on_print``, the screen rasters of up to this many figures are encoded only after
+#: every print raster has been handed over (their pixels are kept meanwhile: ~1-3 MB each).
+DEFER_SCREEN_MAX = 48
+
+
+def draw_batch(requests: Sequence[FigureRequest], media: Sequence[str],
+               on_print: OnPrint | None = None) -> dict[str, RenderedFigure]:
+    """Draw and rasterise in this thread while a worker thread encodes (Pillow's quantiser
+    and zlib release the GIL; matplotlib's drawing does not). With ``on_print``, each print
+    raster is encoded and handed over first, and the screen rasters follow once every print
+    raster is out (the process waiting for them is then kept busy soonest)."""
     from concurrent.futures import ThreadPoolExecutor
 
     import matplotlib
 
-    def finish(req: FigureRequest, rgb) -> RenderedFigure:
-        data = {m: encode(rgb, m) for m in media}
-        return RenderedFigure(req.key, rgb.shape[1], rgb.shape[0], data.get("print"),
-                              data.get("screen"))
+    def encode_print(req: FigureRequest, raster: Raster) -> bytes:
+        png = encode(raster, "print")
+        if on_print:
+            on_print(req.key, png)
+        return png
+
+    def figure(req: FigureRequest, raster: Raster, print_png) -> RenderedFigure:
+        return RenderedFigure(req.key, raster.screen.shape[1], raster.screen.shape[0],
+                              print_png.result() if print_png else None,
+                              encode(raster, "screen") if "screen" in media else None)
 
     with ThreadPoolExecutor(max_workers=1) as pool, matplotlib.rc_context(plots.STYLE):
-        pending = [(req.key, pool.submit(finish, req, rasterise(draw(req)))) for req in requests]
-        return {key: fut.result() for key, fut in pending}
+        deferred, pending = [], []
+        for i, req in enumerate(requests):
+            raster = rasterise(draw(req))
+            print_png = pool.submit(encode_print, req, raster) if "print" in media else None
+            if on_print and i < DEFER_SCREEN_MAX:
+                deferred.append((req, raster, print_png))
+            else:
+                pending.append((req.key, pool.submit(figure, req, raster, print_png)))
+        pending += [(req.key, pool.submit(figure, req, raster, print_png))
+                    for req, raster, print_png in deferred]
+        done = {key: fut.result() for key, fut in pending}
+    return {req.key: done[req.key] for req in requests}

@@ -7,8 +7,9 @@ Two renderings of one view:
   that element again with ``<svg><use href="#fig-..."/></svg>`` (a same-document reference:
   no script, no request), so a figure shown under three requirements costs its bytes once
   and is still seen in full where each requirement discusses it.
-* ``print`` (the input of the PDF): plain ``<img>`` with the 150-dpi RGB PNG, printed at
-  the figure's design size; WeasyPrint decodes a repeated ``data:`` URI once.
+* ``print`` (the input of the PDF): an SVG box of each figure's design size whose
+  ``<image>`` names the figure (``fgsfig:KEY``, :mod:`.figure_source`): the document needs
+  no figure to be drawn, and :func:`.pdf.render_pdf` takes the 150-dpi RGB PNGs as it paints.
 """
 
 from __future__ import annotations
@@ -41,14 +42,14 @@ def stylesheet() -> str:
 def render_html(view: ReportView, medium: str = "screen",
                 figures: Mapping[str, RenderedFigure] | None = None,
                 figure_cache_dir: str | Path | None = None) -> str:
-    """The self-contained HTML document of ``view`` for ``medium`` ("screen": report.html;
-    "print": the PDF's input). ``figures``: already rendered figures (by key); when None
-    they are rendered here (reading and filling ``figure_cache_dir`` if given)."""
+    """The HTML document of ``view`` for ``medium``: "screen" (report.html, self-contained;
+    ``figures``: the rendered figures by key, when None rendered here, reading and filling
+    ``figure_cache_dir`` if given) or "print" (the PDF's input; it needs no figure)."""
     from markupsafe import Markup
 
     if medium not in MEDIA:
         raise ValueError(f"unknown medium {medium!r}; expected one of {MEDIA}")
-    if figures is None:
+    if figures is None and medium == "screen":
         figures = render_figures(view.figures, [medium], figure_cache_dir)
     template = _environment().get_template("report.html.j2")
     embedded: set[str] = set()
@@ -60,14 +61,16 @@ def render_html(view: ReportView, medium: str = "screen",
         return new
 
     # The stylesheet is package data (never user input); escaping it would break its quotes.
+    boxes = {req.key: req.print_box for req in view.figures} if medium == "print" else {}
     return template.render(v=view, css=Markup(stylesheet()), medium=medium, figs=figures,
-                           first_use=first_use)
+                           boxes=boxes, first_use=first_use)
 
 
 def render_documents(view: ReportView, media: Sequence[str] = MEDIA,
                      figure_cache_dir: str | Path | None = None,
                      worker=None) -> dict[str, str]:
-    """``{medium: HTML}`` for ``media``, the figures drawn (or loaded) once for all, part of
-    them by ``worker`` (a :class:`~.render_worker.RenderWorker`) when given."""
-    figures = render_figures(view.figures, list(media), figure_cache_dir, worker)
+    """``{medium: HTML}`` for ``media``, the screen's figures drawn (or loaded) once, part
+    of them by ``worker`` (a :class:`~.render_worker.RenderWorker`) when given."""
+    figures = (render_figures(view.figures, ["screen"], figure_cache_dir, worker)
+               if "screen" in media else {})
     return {m: render_html(view, m, figures) for m in media}

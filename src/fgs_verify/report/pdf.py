@@ -4,16 +4,22 @@ What the PDF needs from the system: WeasyPrint draws text with Pango (``libpango
 ``libpangoft2-1.0-0``) and HarfBuzz (``libharfbuzz0b``); without Pango it cannot start and
 the PDF is not written (the other reports are, see the README). ``libharfbuzz-subset0``
 (HarfBuzz-Subset, for font subsetting) is optional in WeasyPrint 70: without it WeasyPrint
-warns at import and embeds whole fonts — that warning is a note of the run
+warns at import and subsets the fonts with fontTools (slower) — that warning is a note of
+the run
 (:func:`pdf_backend_notes`), never a failure.
 """
 
 from __future__ import annotations
 
 import logging
+import re
 from functools import lru_cache
 
+from .figure_source import SCHEME, FigureFolder, FigureMemory, FigureUnavailable, key_of
 from .notes import capture_renderer_warnings
+
+#: What :func:`render_pdf` takes the figures from.
+FigureSource = FigureMemory | FigureFolder
 
 
 class PdfUnavailable(RuntimeError):
@@ -49,7 +55,56 @@ def pdf_backend_notes() -> list[str]:
     return list(_backend()[1])
 
 
-def render_pdf(html: str) -> bytes:
-    """PDF bytes of ``html`` (a self-contained document; no network access is needed)."""
+@lru_cache(maxsize=1)
+def _fetcher_class() -> type:
+    """WeasyPrint's URL fetcher, answering ``fgsfig:`` URLs from a figure source and keeping
+    what it gave and what failed (WeasyPrint logs a failed SVG image and draws on)."""
+    from weasyprint.urls import FatalURLFetchingError, URLFetcher, URLFetcherResponse
+
+    class FigureFetcher(URLFetcher):
+        def __init__(self, figures: FigureSource | None) -> None:
+            super().__init__()
+            self._figures = figures
+            self.given: set[str] = set()
+            self.failed: list[str] = []
+
+        def fetch(self, url, headers=None):
+            key = key_of(url)
+            if key is None:
+                return super().fetch(url, headers)
+            try:
+                if self._figures is None:
+                    raise FigureUnavailable(f"figure {key[:12]}: no figures were given")
+                png = self._figures.print_png(key)
+            except FigureUnavailable as exc:   # stop the render where WeasyPrint lets it
+                self.failed.append(str(exc))
+                raise FatalURLFetchingError(str(exc)) from exc
+            self.given.add(key)
+            return URLFetcherResponse(url, png, {"Content-Type": "image/png"})
+
+    return FigureFetcher
+
+
+_FIGURE_KEYS = re.compile(re.escape(SCHEME) + r"([0-9A-Za-z_-]+)")
+
+
+def render_pdf(html: str, figures: FigureSource | None = None) -> bytes:
+    """PDF bytes of ``html`` (a self-contained document but for its figures, which
+    ``figures`` gives by key as the PDF is painted; no network access is needed). Raises
+    :class:`~.figure_source.FigureUnavailable` unless every figure was painted: never a PDF
+    with a figure missing."""
+    from weasyprint.urls import FatalURLFetchingError
+
     html_class, _ = _backend()
-    return html_class(string=html, base_url=".").write_pdf()
+    fetcher = _fetcher_class()(figures)
+    try:
+        pdf = html_class(string=html, base_url=".", url_fetcher=fetcher).write_pdf()
+    except FatalURLFetchingError:   # a BaseException: made an ordinary error below
+        pass
+    else:
+        unpainted = set(_FIGURE_KEYS.findall(html)) - fetcher.given
+        if not fetcher.failed and not unpainted:
+            return pdf
+        if not fetcher.failed:
+            fetcher.failed.append(f"figure {min(unpainted)[:12]} was not painted")
+    raise FigureUnavailable(fetcher.failed[0])

@@ -6,7 +6,9 @@ A kind is registered with :func:`kind` and has
   document exactly the data the figure shows (JSON values only), or None when there is
   nothing to draw;
 * a **draw** function, ``draw(payload) -> matplotlib.figure.Figure``: draws from the payload
-  alone, at the figure's design size in inches (text is 8 pt at that size).
+  alone, at the figure's design size in inches (text is 8 pt at that size);
+* that **design size**, given to :func:`kind` (fixed, or a function of the payload): the PDF
+  lays each figure out at it before the figure is drawn.
 
 Because a drawing reads nothing but its payload, ``(kind, payload, STYLE_VERSION)``
 identifies the picture: :mod:`.figures` draws each distinct one once, rasterises it and can
@@ -15,7 +17,7 @@ cache it by that content. Bump :data:`STYLE_VERSION` whenever a draw function or
 functions (importing it costs ~0.5 s).
 
 To add a figure kind (e.g. an empirical CDF of a pointing case): write ``cdf_payload`` and
-a ``@kind("cdf") def draw_cdf(p)``, then ask for it in the view builder with
+a ``@kind("cdf", TALL_IN) def draw_cdf(p)``, then ask for it in the view builder with
 ``book.add("cdf", cdf_payload(...), caption)``.
 """
 
@@ -23,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 #: Version of the drawing code and style; part of every figure's cache key.
@@ -37,6 +40,11 @@ STYLE: dict[str, Any] = {
     "path.simplify": True,
 }
 
+#: Design sizes of the one-panel figures, inches.
+SMALL_IN = (6.0, 2.4)
+TALL_IN = (6.0, 2.6)
+WIDE_IN = (7.0, 2.6)
+
 #: Verdict colours (the report also prints the verdict as text).
 VERDICT_COLOURS = {"pass": "#1a7f37", "fail": "#c62828", "inconclusive": "#b26a00",
                    "error": "#6a1b9a", "not_run": "#757575"}
@@ -46,18 +54,41 @@ THRESHOLD_COLOUR = "#c62828"
 #: pixel column of a 7-inch axes at 150 dpi, so the picture does not change).
 MAX_LINE_POINTS = 2000
 
-#: Registered kinds: name -> draw function.
-KINDS: dict[str, Callable[[dict], Any]] = {}
+#: A figure's design size, (width, height) in inches, as a function of its payload.
+SizeIn = Callable[[dict], tuple[float, float]]
 
 
-def kind(name: str) -> Callable[[Callable[[dict], Any]], Callable[[dict], Any]]:
-    """Register ``draw(payload) -> Figure`` as the figure kind ``name``."""
+@dataclass(frozen=True)
+class Kind:
+    """A registered figure kind: its draw function and its design size (known before it is
+    drawn, so a document can lay the figure out while it is being drawn)."""
+
+    draw: Callable[[dict], Any]
+    size_in: SizeIn
+
+
+#: Registered kinds by name.
+KINDS: dict[str, Kind] = {}
+
+
+def kind(name: str, size_in: SizeIn | tuple[float, float]
+         ) -> Callable[[Callable[[dict], Any]], Callable[[dict], Any]]:
+    """Register ``draw(payload) -> Figure`` as the figure kind ``name``, drawn at
+    ``size_in`` inches (a fixed ``(width, height)`` or a function of the payload; the draw
+    function must make its figure that size)."""
+    size = size_in if callable(size_in) else (lambda _p, fixed=tuple(size_in): fixed)
+
     def register(draw: Callable[[dict], Any]) -> Callable[[dict], Any]:
         if name in KINDS:
             raise ValueError(f"figure kind {name!r} registered twice")
-        KINDS[name] = draw
+        KINDS[name] = Kind(draw, size)
         return draw
     return register
+
+
+def design_size_in(kind_name: str, payload: dict) -> tuple[float, float]:
+    """(width, height) in inches at which ``kind_name`` draws ``payload``."""
+    return KINDS[kind_name].size_in(payload)
 
 
 def _figure(width_in: float, height_in: float, nrows: int = 1, sharex: bool = False,
@@ -125,13 +156,17 @@ def margin_payload(cases: Sequence[dict]) -> dict | None:
     return {"rows": rows} if rows else None
 
 
-@kind("margins")
+def _margins_size_in(p: dict) -> tuple[float, float]:
+    return 7.0, 0.28 * len(p["rows"]) + 0.9
+
+
+@kind("margins", _margins_size_in)
 def draw_margins(p: dict):
     """Horizontal bars: each judged case's binding margin in % (clipped to ±100 %)."""
     rows = p["rows"][::-1]
     labels = [r["id"] + (" (info)" if r["informative"] else "") for r in rows]
     # Room for the case ids left of the axes (DejaVu Sans at 8 pt: ~0.075 in a character).
-    fig, (ax,) = _figure(7.0, 0.28 * len(rows) + 0.9,
+    fig, (ax,) = _figure(*_margins_size_in(p),
                          left_in=min(3.0, 0.25 + 0.075 * max(len(s) for s in labels)))
     vals = [max(-100.0, min(100.0, r["margin_pct"])) for r in rows]
     ax.barh(range(len(rows)), vals,
@@ -158,12 +193,12 @@ def runs_payload(case: dict) -> dict | None:
             "runs": [[r.get("seed"), r.get("elevation_deg"), r["value"]] for r in runs]}
 
 
-@kind("runs")
+@kind("runs", SMALL_IN)
 def draw_runs(p: dict):
     """Per-run values of a case with the threshold and the case statistic."""
     from matplotlib.ticker import MaxNLocator
 
-    fig, (ax,) = _figure(6.0, 2.4)
+    fig, (ax,) = _figure(*SMALL_IN)
     runs = p["runs"]
     elevs = sorted({e for _, e, _ in runs}, key=lambda e: -1 if e is None else e)
     for j, e in enumerate(elevs):
@@ -193,10 +228,10 @@ def elevation_payload(case: dict) -> dict | None:
     return {**_case_fields(case), "runs": runs}
 
 
-@kind("elevation")
+@kind("elevation", SMALL_IN)
 def draw_elevation(p: dict):
     """Value versus elevation with the threshold."""
-    fig, (ax,) = _figure(6.0, 2.4)
+    fig, (ax,) = _figure(*SMALL_IN)
     ax.plot([e for e, _ in p["runs"]], [v for _, v in p["runs"]], "o", ms=3,
             color="#1f77b4", alpha=0.6)
     if p.get("threshold") is not None:
@@ -219,10 +254,10 @@ def curve_payload(case: dict) -> dict | None:
             "title": ev.get("title", "")}
 
 
-@kind("curve")
+@kind("curve", SMALL_IN)
 def draw_curve(p: dict):
     """The metric's evidence curve with the threshold."""
-    fig, (ax,) = _figure(6.0, 2.4)
+    fig, (ax,) = _figure(*SMALL_IN)
     ax.plot(p["x"], p["y"], "o-", ms=3, lw=1.0, color="#1f77b4", label=p["metric"])
     if p.get("y_ref"):
         ax.plot(p["x"], p["y_ref"], "s--", ms=2.5, lw=0.9, color="#555555",
@@ -256,17 +291,27 @@ def _finite(values: Sequence[float | None]) -> list[float]:
     return [math.nan if v is None else float(v) for v in values]
 
 
-@kind("series")
+def _series_panels(p: dict) -> dict[str, list[dict]]:
+    """The signals of a series payload by panel (signal group), in order."""
+    panels: dict[str, list[dict]] = {}
+    for s in p["signals"]:
+        panels.setdefault(s["panel"], []).append(s)
+    return panels
+
+
+def _series_size_in(p: dict) -> tuple[float, float]:
+    return 7.0, 1.6 * len(_series_panels(p)) + 0.5
+
+
+@kind("series", _series_size_in)
 def draw_series(p: dict):
     """The evidence signals, one panel per signal group, scaled to the evaluation window."""
     import numpy as np
 
     from ..decimate import envelope_indices
 
-    panels: dict[str, list[dict]] = {}
-    for s in p["signals"]:
-        panels.setdefault(s["panel"], []).append(s)
-    fig, axes = _figure(7.0, 1.6 * len(panels) + 0.5, nrows=len(panels), sharex=True)
+    panels = _series_panels(p)
+    fig, axes = _figure(*_series_size_in(p), nrows=len(panels), sharex=True)
     settle = p["settle_s"]
     for ax, (panel, sigs) in zip(axes, panels.items(), strict=True):
         lo, hi = math.inf, -math.inf
@@ -304,7 +349,7 @@ def cdf_payload(case: dict) -> dict | None:
             "verdict": case["verdict"]}
 
 
-@kind("cdf")
+@kind("cdf", TALL_IN)
 def draw_cdf(p: dict):
     """Empirical CDF of the per-window statistic over all runs and windows; the threshold
     (vertical) and P_C (horizontal), the one-sided Clopper-Pearson interval on the fraction
@@ -313,7 +358,7 @@ def draw_cdf(p: dict):
 
     v = np.sort(np.asarray(p["values"], dtype=float))
     frac = np.arange(1, v.size + 1) / v.size
-    fig, (ax,) = _figure(6.0, 2.6)
+    fig, (ax,) = _figure(*TALL_IN)
     ax.step(v, frac, where="post", lw=1.2, color="#1f77b4",
             label=f"empirical CDF ({v.size} windows, {p['runs']} runs)")
     if p.get("threshold") is not None:
@@ -348,7 +393,7 @@ def psd_payload(case: dict) -> dict | None:
                      for a, v in c["axes"].items()}, "psd_runs": c.get("psd_runs", 1)}
 
 
-@kind("psd")
+@kind("psd", WIDE_IN)
 def draw_psd(p: dict):
     """The residual's one-sided PSD per axis (log-log) and the window's 1/Δt; the legend gives
     the PSD-predicted windowed RMS beside the Monte Carlo one."""
@@ -356,7 +401,7 @@ def draw_psd(p: dict):
 
     f = np.asarray(p["f_hz"], dtype=float)
     S = np.asarray(p["psd"], dtype=float)
-    fig, (ax,) = _figure(7.0, 2.6)
+    fig, (ax,) = _figure(*WIDE_IN)
     for a, col in ((0, "#1f77b4"), (1, "#ff7f0e")):
         name = "xy"[a]
         pred, mc, ratio = p["axes"][name]
@@ -384,7 +429,20 @@ def image_payload(png: bytes) -> dict:
     return {"png_b64": base64.b64encode(png).decode("ascii")}
 
 
-@kind("image")
+#: Pixels per inch at which a finished picture is shown.
+IMAGE_PX_PER_IN = 150.0
+
+
+def _image_size_in(p: dict) -> tuple[float, float]:
+    """From the PNG's header (its first 24 bytes: the first 32 base64 characters)."""
+    import base64
+    import struct
+
+    w, h = struct.unpack(">II", base64.b64decode(p["png_b64"][:32])[16:24])
+    return w / IMAGE_PX_PER_IN, h / IMAGE_PX_PER_IN
+
+
+@kind("image", _image_size_in)
 def draw_image(p: dict):
     """The PNG at its own pixel size (150 px per inch), axes hidden."""
     import base64
@@ -394,8 +452,7 @@ def draw_image(p: dict):
     from matplotlib.image import imread
 
     img = imread(io.BytesIO(base64.b64decode(p["png_b64"])), format="png")
-    h, w = img.shape[:2]
-    fig = Figure(figsize=(w / 150.0, h / 150.0))
+    fig = Figure(figsize=_image_size_in(p))
     ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
     ax.imshow(img, interpolation="nearest")
     ax.set_axis_off()

@@ -1,13 +1,14 @@
-"""A second process for the report: it draws part of the figures and renders the PDF.
+"""A second process for the report: it renders the PDF while this process draws the figures.
 
 The report's work (matplotlib figures, WeasyPrint) is single-threaded Python. A
 :class:`RenderWorker` started early — when ``run`` has parsed its options — imports
-matplotlib and WeasyPrint (~1.2 s) while the simulations run, then takes about half of the
-figures while this process draws the others, and renders the PDF::
+WeasyPrint (~1 s) while the simulations run. For the report it lays the PDF out while this
+process draws the figures, and takes each figure as it paints it (:mod:`.figure_source`);
+without a PDF to render it draws about half of the figures instead::
 
     worker = RenderWorker.start()                  # imports in the background
     ...                                            # the verification
-    render_reports(results, ..., worker=worker)    # figures on two cores, the PDF there
+    render_reports(results, ..., worker=worker)    # the PDF there, the figures here
     worker.close()
 
 Nothing depends on where a figure or the PDF is made: the worker runs the same functions
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import threading
 import warnings
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future
@@ -52,14 +54,11 @@ _BACKEND: tuple[list[str], str | None] = ([], None)
 
 
 def _init() -> None:
-    """Worker initialiser: import and warm matplotlib, then the PDF backend."""
+    """Worker initialiser: import the PDF backend (matplotlib is imported only should the
+    worker be asked to draw)."""
     global _BACKEND
-    from .figures import preload
     from .pdf import PdfUnavailable, pdf_backend_notes
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")   # drawing warnings are sent back per call instead
-        preload()
     try:
         _BACKEND = (pdf_backend_notes(), None)
     except PdfUnavailable as exc:
@@ -164,20 +163,47 @@ class RenderWorker:
 class WorkerSlot:
     """A :class:`RenderWorker` started on demand (:meth:`start`, idempotent), e.g. when the
     first simulation starts: a rerun whose results, figures and PDF all come from the caches
-    then never pays for one (~1.2 s of imports on the second CPU)."""
+    then never pays for one (~1 s of imports on the second CPU). It is started on a thread
+    (starting a process waits for the fork server, which may still be importing the
+    simulation), which then imports matplotlib and loads the report's font here too
+    (:func:`.figures.preload`, ~0.5 s that would otherwise delay the first figure).
+    :attr:`worker` waits for that thread, so no drawing here overlaps the preload (it
+    changes matplotlib's rcParams while it runs)."""
 
     def __init__(self, wanted: bool) -> None:
         self._wanted = wanted
-        self.worker: RenderWorker | None = None
+        self._worker: RenderWorker | None = None
+        self._starting: threading.Thread | None = None
 
     def start(self) -> None:
-        if self._wanted and self.worker is None:
+        if self._wanted and self._starting is None:
             self._wanted = False
-            self.worker = RenderWorker.start()
+            self._starting = threading.Thread(target=self._make, name="fgs-verify-report",
+                                              daemon=True)
+            self._starting.start()
+
+    def _make(self) -> None:
+        self._worker = RenderWorker.start()
+        from .figures import preload
+
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")   # the report's own drawing warns again
+                preload()
+        except Exception:   # only speed is at stake; drawing will tell
+            pass
+
+    @property
+    def worker(self) -> RenderWorker | None:
+        """The started worker (waits for its start), or None."""
+        if self._starting is not None:
+            self._starting.join()
+        return self._worker
 
     def close(self) -> None:
-        if self.worker is not None:
-            self.worker.close()
+        worker = self.worker
+        if worker is not None:
+            worker.close()
 
 
 @contextlib.contextmanager

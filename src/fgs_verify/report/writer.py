@@ -67,9 +67,11 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
     ``figure_cache_dir``: folder of rendered figures reused across runs (None: no cache).
     ``trades``: the project's trade studies for the HTML/PDF "Trade studies" section
     (:func:`fgs_verify.trade.report.load_trade_results`; not part of results.json).
-    ``worker``: a started :class:`~.render_worker.RenderWorker` that draws part of the
-    figures and renders the PDF (None: all in this process; the outputs are the same)."""
-    from .html import render_documents
+    ``worker``: a started :class:`~.render_worker.RenderWorker` that renders the PDF while
+    this process draws the figures (or, without a PDF to render, draws part of them; None:
+    all in this process; the outputs are the same)."""
+    from .figures import render_figures
+    from .html import render_html
     from .junit import render_junit
     from .tables import render_csv, render_json
     from .view import build_view
@@ -87,33 +89,42 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
         want_pdf = OUTPUTS["pdf"] not in missing
     rendering: list[str] = []   # warnings raised while rendering (figures, PDF)
     if "html" in formats or want_pdf:
-        media = [m for f, m in (("html", "screen"), ("pdf", "print"))
-                 if f in formats and (f != "pdf" or want_pdf)]
         shown = reuse.stable_time(results, figure_cache_dir)
         if trades:
             shown = {**shown, "trades": trades}
 
-        def documents(notes: list[str]) -> dict[str, str]:
+        def view_with(notes: list[str]):
             with capture_renderer_warnings(rendering):
-                return render_documents(build_view(_with_notes(shown, notes), stale), media,
-                                        figure_cache_dir, worker)
+                return build_view(_with_notes(shown, notes), stale)
 
-        docs = documents(backend)
-        if "html" in formats:
-            out[OUTPUTS["html"]] = docs["screen"].encode("utf-8")
+        view, pdf, print_html = view_with(backend), None, ""
         if want_pdf:
-            pdf = reuse.load_pdf(figure_cache_dir, docs["print"])
+            print_html = render_html(view, "print")
+            pdf = reuse.load_pdf(figure_cache_dir, print_html)
             if pdf is None:
                 real = _import_backend(missing, worker)
-                if OUTPUTS["pdf"] not in missing:
+                want_pdf = OUTPUTS["pdf"] not in missing
+                if want_pdf:
                     reuse.store_backend_notes(figure_cache_dir, real)
                     if real != backend:   # the machine changed since the notes were kept
-                        backend, docs = real, documents(real)
-                        if "html" in formats:
-                            out[OUTPUTS["html"]] = docs["screen"].encode("utf-8")
-                    pdf = _render_pdf(docs["print"], rendering, figure_cache_dir, worker)
-            if pdf is not None:
-                out[OUTPUTS["pdf"]] = pdf
+                        backend, view = real, view_with(real)
+                        print_html = render_html(view, "print")
+        to_render = want_pdf and pdf is None
+        media = [m for m, wanted in (("screen", "html" in formats), ("print", to_render))
+                 if wanted]
+        with _PdfJob(worker if to_render else None, print_html, rendering) as job:
+            with capture_renderer_warnings(rendering):
+                figs = render_figures(view.figures, media, figure_cache_dir, worker,
+                                      on_print=job.put if job.active else None)
+                if "html" in formats:
+                    out[OUTPUTS["html"]] = render_html(view, "screen", figs).encode("utf-8")
+            if to_render:
+                pdf = job.result()
+                if pdf is None:   # no worker, or it failed: here
+                    pdf = _render_pdf(print_html, figs, rendering)
+                reuse.store_pdf(figure_cache_dir, print_html, pdf)
+        if pdf is not None:
+            out[OUTPUTS["pdf"]] = pdf
     notes = list(dict.fromkeys([*backend, *rendering]))
     if "json" in formats:
         out[OUTPUTS["json"]] = render_json(_with_notes(results, notes)).encode("utf-8")
@@ -138,18 +149,58 @@ def _import_backend(missing: dict[str, str], worker=None) -> list[str]:
         return []
 
 
-def _render_pdf(print_html: str, notes: list[str], cache_dir: str | Path | None,
-                worker=None) -> bytes:
-    """Render the PDF (in ``worker`` when given and able; its warnings into ``notes``) and
-    keep it in the cache folder."""
+def _render_pdf(print_html: str, figs: dict, notes: list[str]) -> bytes:
+    """The PDF rendered here from the drawn figures (its warnings into ``notes``)."""
+    from .figure_source import FigureMemory
     from .pdf import render_pdf
 
     with capture_renderer_warnings(notes):
-        data = worker.call(render_pdf, print_html) if worker is not None else None
-        if data is None:
-            data = render_pdf(print_html)
-    reuse.store_pdf(cache_dir, print_html, data)
-    return data
+        return render_pdf(print_html, FigureMemory({k: f.print_png for k, f in figs.items()}))
+
+
+class _PdfJob:
+    """The PDF rendered by a worker while this process draws the figures: the worker lays
+    the pages out and takes each figure from a :class:`~.figure_source.FigureExchange` as it
+    paints it. Inactive without a worker (or when it cannot take the task); a figure that
+    cannot be handed over ends the job, and :meth:`result` is then None (the caller renders
+    the PDF itself)."""
+
+    def __init__(self, worker, print_html: str, notes: list[str]) -> None:
+        self._worker, self._notes, self._future, self._exchange = worker, notes, None, None
+        if worker is None:
+            return
+        from .figure_source import FigureExchange
+        from .pdf import render_pdf
+
+        self._exchange = FigureExchange()
+        self._future = worker.submit(render_pdf, print_html, self._exchange.reader())
+        if self._future is None:
+            self._exchange.close()
+            self._exchange = None
+
+    @property
+    def active(self) -> bool:
+        return self._exchange is not None
+
+    def put(self, key: str, png: bytes) -> None:
+        """Hand figure ``key``'s print raster to the worker (a failure ends the job)."""
+        try:
+            self._exchange.put(key, png)
+        except OSError:
+            self._exchange.abort()
+
+    def result(self) -> bytes | None:
+        if self._future is None:
+            return None
+        with capture_renderer_warnings(self._notes):
+            return self._worker.result(self._future)
+
+    def __enter__(self) -> _PdfJob:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._exchange is not None:
+            self._exchange.__exit__(*exc)
 
 
 def render_all(results: dict, formats: Sequence[str] = tuple(OUTPUTS),

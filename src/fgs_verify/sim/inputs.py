@@ -171,7 +171,9 @@ def draw_sensor_inputs(sensors: SensorsSpec, disturbance_arcsec: np.ndarray, *,
     ``timing``: the scenario's :func:`sensor_timing` (made here when None);
     ``at_gyro_arcsec`` (K, 2): the disturbance at ``timing``'s gyro times, ``np.interp`` of
     ``disturbance_arcsec`` (:attr:`Disturbance.at_gyro_arcsec`; interpolated here when
-    None)."""
+    None). The ``gyro`` stream is used up (``last_use`` of
+    :meth:`~fgs_verify.sensors.gyro.GyroNoise.apply_to_angles`: its state afterwards is not
+    where the gyro's full draw count would leave it)."""
     from ..sensors import draw_fsc_schedule
 
     n = disturbance_arcsec.shape[0]
@@ -198,7 +200,7 @@ def draw_sensor_inputs(sensors: SensorsSpec, disturbance_arcsec: np.ndarray, *,
                              f"({tm.time_s.shape[0]}, 2)")
         rate = np.empty_like(at)
         bias = np.empty_like(at)
-        tm.noise.apply_to_angles(streams["gyro"], at, tm.dt_s, rate, bias)
+        tm.noise.apply_to_angles(streams["gyro"], at, tm.dt_s, rate, bias, last_use=True)
         if tm.keep is None:
             kwargs.update(gyro_tick=tm.tick, gyro_time_s=tm.time_s, gyro_rate_arcsec_per_s=rate,
                           gyro_dt_s=tm.dt_s, gyro_bias_arcsec_per_s=bias)

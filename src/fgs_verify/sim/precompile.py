@@ -17,27 +17,55 @@ from __future__ import annotations
 VARIANTS = (("lqr", "fsc+gyro"), ("lqr", "ideal"))
 
 
-def precompile() -> list[str]:
-    """Run every variant once on every built-in model; returns what ran (``model/ctl/sensors``)."""
+def _variant_plans(pickled_only: bool, use_cache: bool):
+    """(``model/ctl/sensors``, [warm-up plans]) for every variant on every built-in model:
+    the plan as run in this process (read-only arrays) and as a worker process gets it
+    (unpickled, writeable arrays: other numba signatures), or the latter only.
+    ``use_cache``: controller designs from / into the design cache (see
+    :mod:`fgs_verify.control.cache`)."""
     import pickle
 
     from ..builtin_project import builtin_model_names, builtin_model_path
     from ..spec import load_model
-    from .api import prepare_scenario, run_plan, warm_copy
+    from .api import prepare_scenario, warm_copy
 
-    done = []
     for name in builtin_model_names():
         model = load_model(builtin_model_path(name))
         for controller, sensors in VARIANTS:
             warm = warm_copy(prepare_scenario(model, controller=controller, sensors=sensors,
-                                              duration_s=310.0, use_cache=False))
-            # as run here (read-only arrays) and as a worker process gets it (unpickled,
-            # writeable arrays: other numba signatures)
-            for plan in (warm, pickle.loads(pickle.dumps(warm))):
+                                              duration_s=310.0, use_cache=use_cache))
+            unpickled = pickle.loads(pickle.dumps(warm))
+            yield (f"{name}/{controller}/{sensors}",
+                   [unpickled] if pickled_only else [warm, unpickled])
+
+
+def precompile() -> list[str]:
+    """Run every variant once on every built-in model; returns what ran (``model/ctl/sensors``)."""
+    from .api import run_plan
+
+    done = []
+    for label, plans in _variant_plans(pickled_only=False, use_cache=False):
+        for plan in plans:
+            for store in (False, True):
+                run_plan(plan, 0, store_signals=store)
+        done.append(label)
+    return done
+
+
+def load_for_workers() -> None:
+    """Load (or compile) the kernels of :data:`VARIANTS` as worker processes run them, e.g.
+    in the fork server before it forks any worker: every worker then starts with them
+    (~0.5-0.9 s of loading each, paid once). Failures are ignored: this is an optimisation,
+    a worker loads what it needs itself."""
+    from .api import run_plan
+
+    try:
+        for _label, plans in _variant_plans(pickled_only=True, use_cache=True):
+            for plan in plans:
                 for store in (False, True):
                     run_plan(plan, 0, store_signals=store)
-            done.append(f"{name}/{controller}/{sensors}")
-    return done
+    except Exception:
+        pass
 
 
 if __name__ == "__main__":

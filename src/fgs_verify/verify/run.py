@@ -49,8 +49,9 @@ def run_verification(project: Project, registry: MetricRegistry | None = None, *
 
     ``executor`` (``campaign.executors.ExecutorSpec`` or an open ``Executor``; default serial,
     or ``jobs`` processes), ``cache`` (``campaign.cache.ResultCache``; default None: no
-    caching) and ``progress`` (True/"bar", "lines", False, or a ``campaign.progress.Progress``) change how the simulations are
-    obtained, never the document; ``log`` (``runner.CampaignLog``) receives what ran. A
+    caching) and ``progress`` (True/"bar", "lines", False, or a
+    ``campaign.progress.Progress``) change how the simulations are obtained, never the
+    document; ``log`` (``runner.CampaignLog``) receives what ran. A
     corrupt cache entry met on the way is noted in ``provenance.cache_notes``.
     """
     from .results import build_results
