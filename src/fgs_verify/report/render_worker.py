@@ -165,45 +165,51 @@ class WorkerSlot:
     first simulation starts: a rerun whose results, figures and PDF all come from the caches
     then never pays for one (~1 s of imports on the second CPU). It is started on a thread
     (starting a process waits for the fork server, which may still be importing the
-    simulation), which then imports matplotlib and loads the report's font here too
-    (:func:`.figures.preload`, ~0.5 s that would otherwise delay the first figure).
-    :attr:`worker` waits for that thread, so no drawing here overlaps the preload (it
+    simulation); a second thread imports matplotlib and loads the report's font here
+    meanwhile (:func:`.figures.preload`, ~0.5 s that would otherwise delay the first
+    figure). :attr:`worker` waits for both, so no drawing here overlaps the preload (it
     changes matplotlib's rcParams while it runs)."""
 
     def __init__(self, wanted: bool) -> None:
         self._wanted = wanted
         self._worker: RenderWorker | None = None
-        self._starting: threading.Thread | None = None
+        self._threads: list[threading.Thread] = []
 
     def start(self) -> None:
-        if self._wanted and self._starting is None:
+        if self._wanted and not self._threads:
             self._wanted = False
-            self._starting = threading.Thread(target=self._make, name="fgs-verify-report",
+            self._threads = [threading.Thread(target=fn, name=f"fgs-verify-report-{i}",
                                               daemon=True)
-            self._starting.start()
+                             for i, fn in enumerate((self._make, _preload_matplotlib))]
+            for t in self._threads:
+                t.start()
 
     def _make(self) -> None:
         self._worker = RenderWorker.start()
-        from .figures import preload
-
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")   # the report's own drawing warns again
-                preload()
-        except Exception:   # only speed is at stake; drawing will tell
-            pass
 
     @property
     def worker(self) -> RenderWorker | None:
-        """The started worker (waits for its start), or None."""
-        if self._starting is not None:
-            self._starting.join()
+        """The started worker (waits for its start and the preload), or None."""
+        for t in self._threads:
+            t.join()
         return self._worker
 
     def close(self) -> None:
         worker = self.worker
         if worker is not None:
             worker.close()
+
+
+def _preload_matplotlib() -> None:
+    """:func:`.figures.preload`, a failure ignored (only speed is at stake; the report's own
+    drawing fails as it would). No ``catch_warnings`` here: it would change the warning
+    filters of the whole process while the main thread runs."""
+    from .figures import preload
+
+    try:
+        preload()
+    except Exception:
+        pass
 
 
 @contextlib.contextmanager

@@ -185,8 +185,10 @@ def exit_code_for(document: dict) -> int:
 
 def build_results(project: Project, outcomes: Sequence[CaseOutcome],
                   scenarios: dict[ScenarioKey, dict], *, requirement_ids: Sequence[str],
-                  options: dict) -> dict:
-    """Assemble the results document (deterministic apart from ``generated_at``)."""
+                  options: dict, consistency: dict | None = None) -> dict:
+    """Assemble the results document (deterministic apart from ``generated_at``).
+    ``consistency``: :func:`~.consistency.requirement_consistency` of ``project`` when
+    already computed (it needs no simulation; None: computed here)."""
     sids = _scenario_ids(scenarios)
     cases = {o.case.spec.id: _case_record(o, project, sids) for o in outcomes}
     requirements = [_requirement_record(rid, project, cases) for rid in sorted(requirement_ids)]
@@ -226,7 +228,8 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
             "elevation_deg": k.elevation_deg, **v} for k, v in scenarios.items()],
         "matrix": _matrix(requirements, cases),
         "models": model_sections(project),
-        "consistency": requirement_consistency(project),
+        "consistency": (requirement_consistency(project) if consistency is None
+                        else consistency),
         # validated canonical content of every input (status / diff name changed fields)
         "inputs": project_inputs(project),
     }

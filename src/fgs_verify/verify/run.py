@@ -54,6 +54,9 @@ def run_verification(project: Project, registry: MetricRegistry | None = None, *
     document; ``log`` (``runner.CampaignLog``) receives what ran. A
     corrupt cache entry met on the way is noted in ``provenance.cache_notes``.
     """
+    from concurrent.futures import ThreadPoolExecutor
+
+    from .consistency import requirement_consistency
     from .results import build_results
     from .runner import run_cases
 
@@ -66,13 +69,18 @@ def run_verification(project: Project, registry: MetricRegistry | None = None, *
     if log is None:
         from .runner import CampaignLog
         log = CampaignLog()
-    outcomes, scenarios = run_cases(project, registry, cases, jobs=jobs, max_runs=max_runs,
-                                    progress=progress, simulator=simulator,
-                                    executor=executor, cache=cache, log=log)
-    options = {"only": sorted(only) if only else None, "max_runs": max_runs,
-               "overrides": [ov.to_json() for ov in project.overrides]}
-    doc = build_results(project, outcomes, scenarios, requirement_ids=req_ids,
-                        options=options)
+    # the optics' requirement-consistency analysis needs no simulation (~0.3 s): on a
+    # thread while the cases run, not after them
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        consistency = pool.submit(requirement_consistency, project)
+        outcomes, scenarios = run_cases(project, registry, cases, jobs=jobs,
+                                        max_runs=max_runs, progress=progress,
+                                        simulator=simulator, executor=executor, cache=cache,
+                                        log=log)
+        options = {"only": sorted(only) if only else None, "max_runs": max_runs,
+                   "overrides": [ov.to_json() for ov in project.overrides]}
+        doc = build_results(project, outcomes, scenarios, requirement_ids=req_ids,
+                            options=options, consistency=consistency.result())
     if log.corrupt:
         doc["provenance"]["cache_notes"] = [f"corrupt cache entry recomputed: {line}"
                                             for line in log.corrupt]
