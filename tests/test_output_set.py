@@ -205,3 +205,17 @@ def test_a_rerun_with_identical_results_reuses_the_report(tmp_path, monkeypatch)
     third = writer.render_reports(changed, ["html", "pdf"], figure_cache_dir=cache)
     assert calls == [1] and third.files["report.pdf"] != first.files["report.pdf"]
     assert b"2099-01-01T00:00:00Z" in third.files["report.html"]
+
+
+def test_a_reused_pdf_alone_draws_no_figure(tmp_path, monkeypatch):
+    """--format pdf with the PDF in the cache: nothing is drawn or rendered again."""
+    from fgs_verify.report import figures
+
+    res = _results(tmp_path)
+    cache = tmp_path / "figcache"
+    first = writer.render_reports(res, ["pdf"], figure_cache_dir=cache)
+    monkeypatch.setattr(figures, "draw", lambda req: pytest.fail("a figure was drawn"))
+    monkeypatch.setattr(pdf_module, "render_pdf",
+                        lambda html, figures=None: pytest.fail("the PDF was rendered"))
+    again = writer.render_reports(res, ["pdf"], figure_cache_dir=cache)
+    assert again.files["report.pdf"] == first.files["report.pdf"]

@@ -115,7 +115,8 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
         with _PdfJob(worker if to_render else None, print_html, rendering) as job:
             with capture_renderer_warnings(rendering):
                 figs = render_figures(view.figures, media, figure_cache_dir, worker,
-                                      on_print=job.put if job.active else None)
+                                      on_print=job.put if job.active else None
+                                      ) if media else {}   # a reused PDF alone needs none
                 if "html" in formats:
                     out[OUTPUTS["html"]] = render_html(view, "screen", figs).encode("utf-8")
             if to_render:

@@ -39,15 +39,20 @@ def _variant_plans(pickled_only: bool, use_cache: bool):
                    [unpickled] if pickled_only else [warm, unpickled])
 
 
-def precompile() -> list[str]:
-    """Run every variant once on every built-in model; returns what ran (``model/ctl/sensors``)."""
+def _run_each(plans) -> None:
+    """Run each plan once metrics-only and once with stored signals (both kernel forms)."""
     from .api import run_plan
 
+    for plan in plans:
+        for store in (False, True):
+            run_plan(plan, 0, store_signals=store)
+
+
+def precompile() -> list[str]:
+    """Run every variant once on every built-in model; returns what ran (``model/ctl/sensors``)."""
     done = []
     for label, plans in _variant_plans(pickled_only=False, use_cache=False):
-        for plan in plans:
-            for store in (False, True):
-                run_plan(plan, 0, store_signals=store)
+        _run_each(plans)
         done.append(label)
     return done
 
@@ -57,13 +62,9 @@ def load_for_workers() -> None:
     in the fork server before it forks any worker: every worker then starts with them
     (~0.5-0.9 s of loading each, paid once). Failures are ignored: this is an optimisation,
     a worker loads what it needs itself."""
-    from .api import run_plan
-
     try:
         for _label, plans in _variant_plans(pickled_only=True, use_cache=True):
-            for plan in plans:
-                for store in (False, True):
-                    run_plan(plan, 0, store_signals=store)
+            _run_each(plans)
     except Exception:
         pass
 
