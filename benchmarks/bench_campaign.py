@@ -111,7 +111,8 @@ def bench_monte_carlo_phase(repeats: int, seeds: int) -> dict:
     """The Monte Carlo alone on an executor already open (what distributing costs, without
     the one-off start of a pool or a cluster): ``run_scenarios`` of ``seeds`` new seeds per
     repeat, medians; the first repeat of each executor also warms its workers."""
-    from fgs_verify.campaign.engine import ScenarioRequest, ScenarioSettings, run_scenarios
+    from fgs_verify.campaign.engine import ScenarioRequest, run_scenarios
+    from fgs_verify.sim.scenario import Scenario
     from fgs_verify.campaign.executors import ExecutorSpec
     from fgs_verify.campaign.progress import Progress
     from fgs_verify.spec import load_model
@@ -122,7 +123,8 @@ def bench_monte_carlo_phase(repeats: int, seeds: int) -> dict:
         times = []
         with ExecutorSpec(kind, 2).open() as ex:
             for rep in range(repeats + 1):
-                req = ScenarioRequest(model, ScenarioSettings("lqr", "fsc+gyro", 310.0),
+                req = ScenarioRequest(model, Scenario(controller="lqr", sensors="fsc+gyro",
+                                                      duration_s=310.0),
                                       list(range(10_000 * (rep + 1), 10_000 * (rep + 1) + seeds)))
                 t0 = time.perf_counter()
                 run_scenarios([req], executor=ex, cache=None, progress=Progress(None),

@@ -52,8 +52,10 @@ def median_time(fn, repeats: int) -> float:
 
 
 def ours(repeats: int, mc_seeds: int, jobs: int) -> dict:
+    from fgs_verify.api import simulate_batch
+    from fgs_verify.campaign.executors import ExecutorSpec
     from fgs_verify.seeds import random_streams
-    from fgs_verify.sim import simulate_batch
+    from fgs_verify.sim import Scenario
     from fgs_verify.sim.api import draw_disturbance, prepare_scenario, run_plan
     from fgs_verify.sim.inputs import draw_sensor_inputs
     from fgs_verify.sim.loop import run_loop
@@ -79,12 +81,14 @@ def ours(repeats: int, mc_seeds: int, jobs: int) -> dict:
         out[f"{name}_run_310s_with_inputs_s"] = median_time(
             lambda plan=plan: run_plan(plan, 2, store_signals=False), repeats)
         seeds = list(range(mc_seeds))
-        simulate_batch(model, seeds=seeds[:2], jobs=jobs, **MC_KW)
+        sc = Scenario(**MC_KW)
         for j in sorted({1, jobs}):
-            out[f"{name}_mc_{mc_seeds}_jobs{j}_s"] = median_time(
-                lambda j=j, model=model, seeds=seeds: simulate_batch(model, seeds=seeds, jobs=j,
-                                                                     **MC_KW),
-                max(1, repeats // 3))
+            ex = ExecutorSpec("processes", j) if j > 1 else ExecutorSpec()
+            with ex.open() as opened:
+                simulate_batch(model, sc, seeds[:2], executor=opened)
+                out[f"{name}_mc_{mc_seeds}_jobs{j}_s"] = median_time(
+                    lambda model=model, seeds=seeds, sc=sc, opened=opened: simulate_batch(
+                        model, sc, seeds, executor=opened), max(1, repeats // 3))
         out[f"{name}_residual_std_mas_lqr_fsc_gyro"] = [
             run_plan(plan, 1, store_signals=False).metrics[k]
             for k in ("residual_std_mas_x", "residual_std_mas_y")]
@@ -93,11 +97,14 @@ def ours(repeats: int, mc_seeds: int, jobs: int) -> dict:
 
 _PEAK = """
 import json, resource, sys
-from fgs_verify.sim import simulate_batch
+from fgs_verify.api import Scenario, simulate_batch
+from fgs_verify.campaign.executors import ExecutorSpec
 from fgs_verify.spec import load_model
 n, jobs = int(sys.argv[1]), int(sys.argv[2])
-res = simulate_batch(load_model("gigabit", sys.argv[3]), seeds=list(range(n)), jobs=jobs,
-                     controller="lqr", sensors="fsc+gyro", duration_s=310.0)
+res = simulate_batch(load_model("gigabit", sys.argv[3]),
+                     Scenario(controller="lqr", sensors="fsc+gyro", duration_s=310.0),
+                     range(n), executor=ExecutorSpec("processes", jobs) if jobs > 1
+                     else ExecutorSpec())
 assert len(res) == n
 print(json.dumps({"self_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
                   "workers_mib": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024}))

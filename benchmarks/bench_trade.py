@@ -58,14 +58,16 @@ def _trade_run(proj: Path, cache: Path, jobs: int, extra: list[str]) -> tuple[fl
 
 
 def _batch_rate(jobs: int, seeds: int) -> float:
-    from fgs_verify.sim import simulate_batch
+    from fgs_verify.api import Scenario, simulate_batch
+    from fgs_verify.campaign.executors import ExecutorSpec
     from fgs_verify.spec import load_model
 
     model = load_model("gigabit", ROOT)
-    kw = dict(controller="lqr", sensors="fsc+gyro", duration_s=320.0, settle_s=10.0)
-    simulate_batch(model, seeds=[1], jobs=1, **kw)             # warm-up (kernel cache)
+    sc = Scenario(controller="lqr", sensors="fsc+gyro", duration_s=320.0, settle_s=10.0)
+    simulate_batch(model, sc, [1])             # warm-up (kernel cache)
     t0 = time.perf_counter()
-    simulate_batch(model, seeds=list(range(1000, 1000 + seeds)), jobs=jobs, **kw)
+    simulate_batch(model, sc, range(1000, 1000 + seeds),
+                   executor=ExecutorSpec("processes", jobs) if jobs > 1 else ExecutorSpec())
     return seeds / (time.perf_counter() - t0)
 
 

@@ -18,7 +18,7 @@ import pytest
 from fgs_verify.campaign.cache import ResultCache
 from fgs_verify.campaign.record import decode
 from fgs_verify.cli import main
-from fgs_verify.verify import load_project, run_verification
+from fgs_verify.api import load_project, run_verification
 from fgs_verify.verify.runner import CampaignLog
 
 from campaign_builders import edit, small_project, strip_volatile

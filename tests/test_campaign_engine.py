@@ -10,13 +10,14 @@ import numpy as np
 import pytest
 
 from fgs_verify.campaign.cache import ResultCache
-from fgs_verify.campaign.engine import ScenarioRequest, ScenarioSettings, run_scenarios
+from fgs_verify.campaign.engine import ScenarioRequest, run_scenarios
+from fgs_verify.sim.scenario import Scenario
 from fgs_verify.campaign.executors import (AUTO_MIN_RUNS, ExecutorSpec, ExecutorUnavailable,
                                            SerialExecutor, resolve_executor)
 from fgs_verify.campaign.tasks import Product
 from fgs_verify.spec import load_model
 
-SETTINGS = ScenarioSettings("lqr", "fsc+gyro", duration_s=3.0, settle_s=1.0)
+SETTINGS = Scenario(controller="lqr", sensors="fsc+gyro", duration_s=3.0, settle_s=1.0)
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +44,7 @@ def test_records_equal_the_public_simulator_bit_for_bit(model):
     res = run_scenarios([ScenarioRequest(model, SETTINGS, [3, 1, 2])])
     assert sorted(res.outcomes[0].records) == [1, 2, 3] and res.simulated == 3
     for seed, rec in res.outcomes[0].records.items():
-        ref = simulate_scenario(model, seed=seed, store_signals=False, **SETTINGS.kwargs())
+        ref = simulate_scenario(model, seed=seed, store_signals=False, **SETTINGS.simulation_fields())
         assert dict(rec.metrics) == ref.metrics
 
 

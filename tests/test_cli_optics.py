@@ -10,6 +10,7 @@ import pytest
 
 from fgs_verify.cli import main
 from fgs_verify.optics import performance as perf
+from fgs_verify.optics.budget import jitter_budget
 from fgs_verify.spec import load_model
 
 
@@ -68,7 +69,7 @@ def test_budget_json(capsys, repo_root):
         assert b["fwhm_diffraction_arcsec"] == perf.band_fwhm_arcsec(
             tel, tuple(b["band_nm"]), 0.0, include_wfe=False)
     assert isinstance(d["conflicts"], list)
-    api = perf.jitter_budget(tel, 0.03)
+    api = jitter_budget(tel, 0.03)
     assert len(d["conflicts"]) == len(api.conflicts)
 
 

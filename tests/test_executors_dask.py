@@ -15,7 +15,8 @@ import pytest
 
 pytest.importorskip("distributed")
 
-from fgs_verify.campaign.engine import ScenarioRequest, ScenarioSettings, run_scenarios
+from fgs_verify.campaign.engine import ScenarioRequest, run_scenarios
+from fgs_verify.sim.scenario import Scenario
 from fgs_verify.campaign.executors import DaskExecutor
 from fgs_verify.campaign.progress import Progress
 from fgs_verify.cli import main
@@ -127,7 +128,7 @@ def test_a_worker_killed_mid_campaign_changes_nothing(cluster, superbit_path):
     from fgs_verify.spec import load_model
 
     model = load_model(superbit_path)
-    req = [ScenarioRequest(model, ScenarioSettings("lqr", "fsc+gyro", 20.0, 1.0),
+    req = [ScenarioRequest(model, Scenario(controller="lqr", sensors="fsc+gyro", duration_s=20.0, settle_s=1.0),
                            list(range(100, 130)))]
     serial = run_scenarios(req)
     killer = KillAfterFirst(cluster.workers[0])

@@ -17,7 +17,7 @@ from reqif.parser import ReqIFParser
 import reqif
 from fgs_verify.cli import main
 from fgs_verify.interchange.reqif_export import FIXED_TIMESTAMP, export_project
-from fgs_verify.verify import load_project, run_verification
+from fgs_verify.api import load_project, run_verification
 
 from verify_builders import REPO, FakeSimulator, empty_project, requirement, sim_case, write
 
@@ -115,7 +115,7 @@ def run_project(tmp_path_factory):
     write(root / "verification" / "VC-FGS-020-01.yaml",
           sim_case("VC-FGS-020-01", "[GB-FGS-020]", sensors="ideal", runs=2))
     sim = FakeSimulator(std_mas=lambda kw, s: 12.0 if kw["sensors"] == "ideal" else 45.0)
-    results = run_verification(load_project(root), simulator=sim)
+    results = run_verification(load_project(root), executor=sim.executor())
     path = root / "results.json"
     path.write_text(json.dumps(results), encoding="utf-8")
     return root, results, path

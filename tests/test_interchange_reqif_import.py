@@ -15,7 +15,7 @@ from fgs_verify.errors import SpecError
 from fgs_verify.interchange.mapping import load_mapping
 from fgs_verify.interchange.reqif_import import import_documents, sanitize_id
 from fgs_verify.interchange.reqif_read import read_reqif
-from fgs_verify.verify import load_project, run_verification
+from fgs_verify.api import load_project, run_verification
 
 from verify_builders import REPO, FakeSimulator
 
@@ -206,7 +206,7 @@ def test_imported_requirements_validate_as_drafts_and_run_not_verified(tmp_path,
     assert [w.message for w in project.warnings if "SRS-2" in w.path] == [
         "requirement SRS-2 has no criteria yet (a draft; its status is not_verified until "
         "criteria and cases are added)"]
-    results = run_verification(project, simulator=FakeSimulator())
+    results = run_verification(project, executor=FakeSimulator().executor())
     assert {r["id"]: r["status"] for r in results["requirements"]} == {
         "SRS-2": "not_verified", "SRS-3": "not_verified", "SRS-4": "not_verified"}
 

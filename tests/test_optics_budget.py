@@ -9,6 +9,7 @@ from scipy.optimize import brentq
 from scipy.special import j1
 
 from fgs_verify.optics import performance as perf
+from fgs_verify.optics.budget import jitter_budget
 from fgs_verify.optics.psf import monochromatic_psf
 from fgs_verify.spec import load_model
 from fgs_verify.spec.telescope import TelescopeSpec
@@ -54,7 +55,7 @@ def gigabit():
 
 @pytest.fixture(scope="module")
 def gigabit_budget(gigabit):
-    return perf.jitter_budget(gigabit, 0.03)
+    return jitter_budget(gigabit, 0.03)
 
 
 def test_budget_round_trip_lands_on_the_limits(gigabit, gigabit_budget):
@@ -83,9 +84,9 @@ def test_diffraction_fwhm_is_the_closed_form(gigabit_budget, gigabit):
 
 
 def test_conflicts_follow_the_allocation(gigabit):
-    loose = perf.jitter_budget(gigabit, 0.03)
+    loose = jitter_budget(gigabit, 0.03)
     tight_alloc = 0.5 * min(b.max_jitter_rms_arcsec for b in loose.bands)
-    tight = perf.jitter_budget(gigabit, tight_alloc)
+    tight = jitter_budget(gigabit, tight_alloc)
     assert not [c for c in tight.conflicts if c.kind == "allocation_exceeds_fwhm_budget"]
     # exactly the bands whose budget is below the allocation are flagged
     flagged = {c.band_nm for c in loose.conflicts if c.kind == "allocation_exceeds_fwhm_budget"}
@@ -106,11 +107,11 @@ def test_unobscured_aperture_cannot_meet_400_600_on_diffraction_alone():
     # 1.029 * lambda/D at 600 nm = 0.0943" > 0.09": optics alone fail, zero jitter budget
     band = [{"band_nm": [400, 600], "fwhm_max_arcsec": 0.09}]
     assert airy_fwhm_factor(0.0) * 600e-9 / 1.35 * ARCSEC_PER_RAD > 0.09
-    budget = perf.jitter_budget(telescope(eps=0.0, benchmarks=band), 0.03)
+    budget = jitter_budget(telescope(eps=0.0, benchmarks=band), 0.03)
     assert budget.bands[0].max_jitter_rms_arcsec == 0.0
     assert "optics_exceed_fwhm_limit" in {c.kind for c in budget.conflicts}
     # eps = 0.5: 0.9117 * 0.0917" = 0.0836" < 0.09": jitter budget opens up
-    open_budget = perf.jitter_budget(telescope(eps=0.5, benchmarks=band), 0.0)
+    open_budget = jitter_budget(telescope(eps=0.5, benchmarks=band), 0.0)
     assert open_budget.bands[0].max_jitter_rms_arcsec > 0.01
     assert open_budget.conflicts == ()
 
@@ -118,8 +119,8 @@ def test_unobscured_aperture_cannot_meet_400_600_on_diffraction_alone():
 def test_static_wfe_strehl_conflict():
     band = [{"band_nm": [300, 350], "fwhm_max_arcsec": 0.075}]
     # exp(-(2 pi 25/300)^2) = 0.76 < 0.85; exp(-(2 pi 10/300)^2) = 0.957
-    bad = perf.jitter_budget(telescope(wfe_nm=25.0, benchmarks=band), 0.0)
-    good = perf.jitter_budget(telescope(wfe_nm=10.0, benchmarks=band), 0.0)
+    bad = jitter_budget(telescope(wfe_nm=25.0, benchmarks=band), 0.0)
+    good = jitter_budget(telescope(wfe_nm=10.0, benchmarks=band), 0.0)
     assert "static_strehl_below_limit" in {c.kind for c in bad.conflicts}
     assert "allocation_exceeds_strehl_budget" not in {c.kind for c in bad.conflicts}
     assert bad.bands[0].max_jitter_rms_arcsec_strehl == 0.0
@@ -127,15 +128,15 @@ def test_static_wfe_strehl_conflict():
 
 
 def test_band_average_budget_is_looser_than_worst(gigabit):
-    worst = perf.jitter_budget(gigabit, 0.03, statistic="worst")
-    avg = perf.jitter_budget(gigabit, 0.03, statistic="band_average")
+    worst = jitter_budget(gigabit, 0.03, statistic="worst")
+    avg = jitter_budget(gigabit, 0.03, statistic="band_average")
     for w, a in zip(worst.bands, avg.bands, strict=True):
         assert a.max_jitter_rms_arcsec >= w.max_jitter_rms_arcsec
 
 
 def test_larger_wfe_shrinks_the_jitter_budget():
-    b0 = perf.jitter_budget(telescope(wfe_nm=0.0), 0.03).bands
-    b1 = perf.jitter_budget(telescope(wfe_nm=18.0), 0.03).bands
+    b0 = jitter_budget(telescope(wfe_nm=0.0), 0.03).bands
+    b1 = jitter_budget(telescope(wfe_nm=18.0), 0.03).bands
     for x, y in zip(b0, b1, strict=True):
         assert y.max_jitter_rms_arcsec <= x.max_jitter_rms_arcsec
         assert y.max_jitter_rms_arcsec_strehl < x.max_jitter_rms_arcsec_strehl

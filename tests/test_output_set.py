@@ -57,14 +57,14 @@ def harfbuzz_missing(monkeypatch):
 
 
 def _results(tmp_path: Path) -> dict:
-    from fgs_verify.verify import load_project, run_verification
+    from fgs_verify.api import load_project, run_verification
     from verify_builders import FakeSimulator, empty_project, requirement, sim_case, write
 
     root = empty_project(tmp_path / "proj")
     write(root / "requirements" / "GB-FGS-010.yaml", requirement("GB-FGS-010"))
     write(root / "verification" / "VC-FGS-010-01.yaml",
           sim_case("VC-FGS-010-01", "[GB-FGS-010]", runs=2))
-    return run_verification(load_project(root), simulator=FakeSimulator())
+    return run_verification(load_project(root), executor=FakeSimulator().executor())
 
 
 def test_pdf_is_written_and_the_note_reported(harfbuzz_missing, tmp_path):

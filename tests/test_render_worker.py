@@ -20,10 +20,10 @@ def shipped_results(tmp_path_factory) -> dict:
     """The shipped project's results with a fake simulator (real optics cases): 16 figures."""
     from verify_builders import FakeSimulator, copy_shipped_project
 
-    from fgs_verify.verify import load_project, run_verification
+    from fgs_verify.api import load_project, run_verification
 
     root = copy_shipped_project(tmp_path_factory.mktemp("worker") / "proj")
-    return run_verification(load_project(root), simulator=FakeSimulator())
+    return run_verification(load_project(root), executor=FakeSimulator().executor())
 
 
 @pytest.fixture

@@ -17,7 +17,7 @@ from PIL import Image
 from fgs_verify.report import figures, plots, render_all
 from fgs_verify.report.html import render_documents, render_html
 from fgs_verify.report.view import build_view
-from fgs_verify.verify import load_project, run_verification
+from fgs_verify.api import load_project, run_verification
 
 from verify_builders import (FakeResult, FakeSignal, FakeSimulator, copy_shipped_project,
                              empty_project, requirement, sim_case, write)
@@ -39,7 +39,7 @@ def results(tmp_path_factory):
     write(root / "verification" / "VC-FGS-020-01.yaml",
           sim_case("VC-FGS-020-01", "[GB-FGS-020]", sensors="ideal", runs=2))
     sim = FakeSimulator(std_mas=lambda kw, s: 12.0 + s if kw["sensors"] == "ideal" else 45.0 + s)
-    return run_verification(load_project(root), simulator=sim)
+    return run_verification(load_project(root), executor=sim.executor())
 
 
 def _expected(res: dict) -> tuple[int, int]:
@@ -297,24 +297,24 @@ class NoisySimulator(FakeSimulator):
     """The fake simulator with the evidence signals of a real run: residual, input and
     command, two axes, 1 kHz white noise (the least compressible picture)."""
 
-    def __call__(self, model, *, seeds, jobs, store_signals=False, **kw):
-        out = super().__call__(model, seeds=seeds, jobs=jobs, store_signals=False, **kw)
+    def __call__(self, model, scenario, seed, store_signals):
+        out = super().__call__(model, scenario, seed, False)
         if not store_signals:
             return out
-        n = int(kw["duration_s"] * 1000)
-        rng = np.random.default_rng(seeds[0])
+        n = int(scenario.duration_s * 1000)
+        rng = np.random.default_rng(seed)
         sig = {name: FakeSignal(rng.normal(0.0, scale, (n, 2)), unit)
                for name, scale, unit in (("residual_arcsec", 0.04, "arcsec"),
                                          ("input_arcsec", 0.4, "arcsec"),
                                          ("command_mrad", 0.05, "mrad"))}
-        return [FakeResult(out[0].metrics, np.arange(n) / 1000.0, sig), *out[1:]]
+        return FakeResult(out.metrics, np.arange(n) / 1000.0, sig)
 
 
 @pytest.fixture(scope="module")
 def shipped_like(tmp_path_factory):
     root = copy_shipped_project(Path(tmp_path_factory.mktemp("shipped")))
-    res = run_verification(load_project(root),
-                           simulator=NoisySimulator(std_mas=lambda kw, s: 20.0 + s % 7))
+    noisy = NoisySimulator(std_mas=lambda kw, s: 20.0 + s % 7)
+    res = run_verification(load_project(root), executor=noisy.executor())
     return res, render_all(res, ["html"])["report.html"].decode()
 
 

@@ -12,7 +12,7 @@ import pytest
 from fgs_verify.report import render_all, write_reports
 from fgs_verify.report.junit import render_junit
 from fgs_verify.report.tables import render_csv, render_json
-from fgs_verify.verify import load_project, run_verification
+from fgs_verify.api import load_project, run_verification
 
 from verify_builders import FakeSimulator, empty_project, requirement, sim_case, write
 
@@ -31,7 +31,7 @@ def results(tmp_path_factory):
     write(root / "verification" / "VC-FGS-020-01.yaml",
           sim_case("VC-FGS-020-01", "[GB-FGS-020]", sensors="ideal", runs=2))
     sim = FakeSimulator(std_mas=lambda kw, s: 12.0 if kw["sensors"] == "ideal" else 45.0)
-    return run_verification(load_project(root), simulator=sim), root
+    return run_verification(load_project(root), executor=sim.executor()), root
 
 
 def test_user_strings_are_escaped_in_html(results):
@@ -158,7 +158,7 @@ def shared_case(tmp_path_factory):
           sim_case("VC-FGS-010-02", "[GB-FGS-010]", runs=1, statistic="value",
                    sensors="ideal", extra="role: informative\n"))
     sim = FakeSimulator(std_mas=lambda kw, s: 50.0 if kw["sensors"] == "ideal" else 45.0)
-    return run_verification(load_project(root), simulator=sim)
+    return run_verification(load_project(root), executor=sim.executor())
 
 
 def test_why_lines_quote_the_criterion_own_threshold_and_margin(shared_case):

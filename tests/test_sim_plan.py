@@ -10,7 +10,10 @@ import numpy as np
 import pytest
 
 from fgs_verify.sim import api
-from fgs_verify.sim.api import prepare_scenario, run_plan, simulate_batch, warm_copy
+from fgs_verify.api import simulate_batch
+from fgs_verify.campaign.executors import ExecutorSpec
+from fgs_verify.sim.api import prepare_scenario, run_plan, warm_copy
+from fgs_verify.sim.scenario import Scenario
 from fgs_verify.sim.kernel import SHAPE_LQI, SHAPE_PID, loop_shape, structure_flags
 from fgs_verify.sim.loop import padded_controller
 from fgs_verify.spec import load_model
@@ -81,13 +84,13 @@ def test_replaced_plan_rebuilds_what_depends_on_its_fields(superbit):
 
 def test_batch_bit_identical_across_jobs_and_to_single_runs(superbit):
     seeds = [3, 8, 5, 13, 2]
-    one = simulate_batch(superbit, seeds=seeds, jobs=1, **KW)
-    two = simulate_batch(superbit, seeds=seeds, jobs=2, **KW)
-    assert [r.seed for r in two] == seeds
+    one = simulate_batch(superbit, Scenario(**KW), seeds)
+    two = simulate_batch(superbit, Scenario(**KW), seeds, executor=ExecutorSpec("processes", 2))
+    assert [r.seed for r in two] == sorted(seeds)
     plan = prepare_scenario(superbit, **KW)
-    for a, b, s in zip(one, two, seeds, strict=True):
-        assert a.metrics == b.metrics == run_plan(plan, s, store_signals=False).metrics
-        assert a.signals == {} and a.time_s.size == 0        # streamed: metrics only
+    for a, b in zip(one, two, strict=True):
+        assert a.metrics == b.metrics == run_plan(plan, a.seed, store_signals=False).metrics
+        assert a.products == {}                              # metrics only: no series kept
 
 
 @pytest.mark.parametrize("name, shape", [("lqr", SHAPE_LQI), ("pid", SHAPE_PID),

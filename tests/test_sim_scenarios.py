@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from fgs_verify.errors import BuildError
-from fgs_verify.sim import simulate_batch, simulate_scenario
+from fgs_verify.api import simulate_batch
+from fgs_verify.campaign.executors import ExecutorSpec
+from fgs_verify.sim import Scenario, simulate_scenario
 from fgs_verify.spec import load_model
 
 PAPER_KEYS = {"residual_std_mas_x", "residual_std_mas_y", "residual_rms_mas_x",
@@ -83,8 +85,9 @@ def test_saturation_is_enforced_and_counted(superbit):
 
 def test_same_seed_bit_identical_whatever_the_workers(superbit):
     kw = dict(controller="lqr", sensors="fsc+gyro", duration_s=20.0)
-    one = simulate_batch(superbit, seeds=[4, 5, 6], jobs=1, **kw)
-    two = simulate_batch(superbit, seeds=[4, 5, 6], jobs=2, **kw)
+    one = simulate_batch(superbit, Scenario(**kw), [4, 5, 6])
+    two = simulate_batch(superbit, Scenario(**kw), [4, 5, 6],
+                         executor=ExecutorSpec("processes", 2))
     again = simulate_scenario(superbit, seed=5, store_signals=False, **kw)
     assert [r.metrics for r in one] == [r.metrics for r in two]
     assert one[1].metrics == again.metrics

@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from fgs_verify.verify import (Metric, MetricUnavailable, NoConditions, default_registry,
-                               load_project, run_verification)
+from fgs_verify.api import load_project, run_verification
+from fgs_verify.verify import Metric, MetricUnavailable, NoConditions, default_registry
 from fgs_verify.verify.results import exit_code_for
 
 from verify_builders import (FakeSimulator, MissingSimulator, empty_project, requirement,
@@ -38,9 +38,9 @@ def proj(tmp_path):
 
 def test_one_simulation_per_scenario_and_seed_serves_every_case(proj):
     sim = FakeSimulator()
-    res = run_verification(load_project(proj), simulator=sim)
+    res = run_verification(load_project(proj), executor=sim.executor())
     assert sim.simulations == 4                       # not 8: both cases share the scenario
-    assert [c["store_signals"] for c in sim.calls] == [True, False]   # evidence from seed 1
+    assert [c["store_signals"] for c in sim.calls] == [True, False, False, False]  # evidence: seed 1
     assert res["summary"]["simulations"] == 4 and res["summary"]["scenarios"] == 1
     c = case(res, "VC-FGS-010-01")
     # fake std = 10 + seed (y axis; x is half of it); seeds 1..4 -> max 14 mas (both-max)
@@ -57,7 +57,7 @@ def test_one_simulation_per_scenario_and_seed_serves_every_case(proj):
 
 def test_failing_value_fails_requirement_and_sets_exit_1(proj):
     sim = FakeSimulator(std_mas=lambda kw, s: 40.0)
-    res = run_verification(load_project(proj), simulator=sim)
+    res = run_verification(load_project(proj), executor=sim.executor())
     c = case(res, "VC-FGS-010-01")
     assert c["verdict"] == "fail" and c["margin"] == pytest.approx(-10.0)
     assert req(res, "GB-FGS-010")["status"] == "failed"
@@ -66,7 +66,7 @@ def test_failing_value_fails_requirement_and_sets_exit_1(proj):
 
 
 def test_missing_simulation_api_is_not_run_with_reason(proj):
-    res = run_verification(load_project(proj), simulator=MissingSimulator())
+    res = run_verification(load_project(proj), executor=MissingSimulator().executor())
     for cid in ("VC-FGS-010-01", "VC-FGS-020-01"):
         c = case(res, cid)
         assert c["verdict"] == "not_run" and c["value"] is None
@@ -86,7 +86,7 @@ def test_model_without_control_section_is_not_run(proj):
     project.models[key] = dataclasses.replace(
         loaded, spec=loaded.spec.model_copy(update={"control": None}))
     sim = FakeSimulator()
-    res = run_verification(project, simulator=sim)
+    res = run_verification(project, executor=sim.executor())
     c = case(res, "VC-FGS-010-01")
     assert c["verdict"] == "not_run" and "has no 'control' section" in c["reason"]
     assert sim.calls == []          # nothing was simulated for that scenario
@@ -98,7 +98,7 @@ def test_crash_and_nan_are_errors_and_the_run_goes_on(proj):
     write(proj / "verification" / "VC-FGS-010-03.yaml",
           sim_case("VC-FGS-010-03", "[GB-FGS-010]", controller="p"))
     sim = FakeSimulator(fail_for="pid", nan_for="p")
-    res = run_verification(load_project(proj), simulator=sim)
+    res = run_verification(load_project(proj), executor=sim.executor())
     crashed, nan = case(res, "VC-FGS-010-02"), case(res, "VC-FGS-010-03")
     assert crashed["verdict"] == "error" and "kernel diverged" in crashed["reason"]
     assert nan["verdict"] == "error" and "non-finite" in nan["reason"]
@@ -109,7 +109,7 @@ def test_crash_and_nan_are_errors_and_the_run_goes_on(proj):
 def test_p95_over_too_few_runs_is_inconclusive(proj):
     write(proj / "verification" / "VC-FGS-010-01.yaml",
           sim_case("VC-FGS-010-01", "[GB-FGS-010]", runs=5, statistic="p95"))
-    res = run_verification(load_project(proj), simulator=FakeSimulator())
+    res = run_verification(load_project(proj), executor=FakeSimulator().executor())
     c = case(res, "VC-FGS-010-01")
     assert c["verdict"] == "inconclusive" and "needs >= 20" in c["reason"]
     assert c["value"] is not None
@@ -118,7 +118,7 @@ def test_p95_over_too_few_runs_is_inconclusive(proj):
 def test_uncertainty_makes_a_close_call_inconclusive(proj):
     write(proj / "verification" / "VC-FGS-010-01.yaml",
           sim_case("VC-FGS-010-01", "[GB-FGS-010]", extra="uncertainty: 0.002 arcsec\n"))
-    res = run_verification(load_project(proj), simulator=FakeSimulator(lambda kw, s: 29.0))
+    res = run_verification(load_project(proj), executor=FakeSimulator(lambda kw, s: 29.0).executor())
     assert case(res, "VC-FGS-010-01")["verdict"] == "inconclusive"   # |margin| 1 mas <= 2 mas
 
 
@@ -126,7 +126,7 @@ def test_informative_case_does_not_decide_the_requirement(proj):
     write(proj / "verification" / "VC-FGS-010-02.yaml",
           sim_case("VC-FGS-010-02", "[GB-FGS-010]", sensors="ideal", extra="role: informative\n"))
     sim = FakeSimulator(std_mas=lambda kw, s: 50.0 if kw["sensors"] == "ideal" else 10.0)
-    res = run_verification(load_project(proj), simulator=sim)
+    res = run_verification(load_project(proj), executor=sim.executor())
     assert case(res, "VC-FGS-010-02")["verdict"] == "fail"
     assert req(res, "GB-FGS-010")["status"] == "verified"
 
@@ -135,7 +135,7 @@ def test_elevation_sweep_runs_every_seed_at_every_elevation(proj):
     write(proj / "verification" / "VC-FGS-010-01.yaml",
           sim_case("VC-FGS-010-01", "[GB-FGS-010]", runs=2, elevation="[20.0, 60.0]"))
     sim = FakeSimulator(std_mas=lambda kw, s: (kw["elevation_deg"] or 0.0) / 10.0 + s)
-    res = run_verification(load_project(proj), simulator=sim)
+    res = run_verification(load_project(proj), executor=sim.executor())
     c = case(res, "VC-FGS-010-01")
     assert sorted((r["seed"], r["elevation_deg"]) for r in c["runs"]) == [
         (1, 20.0), (1, 60.0), (2, 20.0), (2, 60.0)]
@@ -146,14 +146,14 @@ def test_elevation_sweep_runs_every_seed_at_every_elevation(proj):
 
 def test_max_runs_caps_the_seeds(proj):
     sim = FakeSimulator()
-    res = run_verification(load_project(proj), simulator=sim, max_runs=2)
+    res = run_verification(load_project(proj), executor=sim.executor(), max_runs=2)
     assert sim.simulations == 2
     assert res["provenance"]["options"]["max_runs"] == 2
 
 
 def test_only_selects_requirements_and_cases(proj):
     sim = FakeSimulator()
-    res = run_verification(load_project(proj), simulator=sim, only=["GB-FGS-020"])
+    res = run_verification(load_project(proj), executor=sim.executor(), only=["GB-FGS-020"])
     assert [c["id"] for c in res["cases"]] == ["VC-FGS-020-01"]
     assert [r["id"] for r in res["requirements"]] == ["GB-FGS-020"]
 
@@ -183,7 +183,7 @@ def test_fake_registry_metric_unavailable_and_broken(proj):
             """)
     project = load_project(proj, registry)
     assert project.errors == []
-    res = run_verification(project, registry, simulator=FakeSimulator())
+    res = run_verification(project, registry, executor=FakeSimulator().executor())
     assert case(res, "VC-OTA-020-01")["verdict"] == "not_run"
     assert case(res, "VC-OTA-020-01")["reason"] == "optics API not written yet"
     assert case(res, "VC-OTA-030-01")["verdict"] == "error"
@@ -202,8 +202,8 @@ def test_registry_is_immutable_and_rejects_duplicates():
 
 
 def test_results_identical_apart_from_timestamp(proj):
-    a = run_verification(load_project(proj), simulator=FakeSimulator())
-    b = run_verification(load_project(proj), simulator=FakeSimulator())
+    a = run_verification(load_project(proj), executor=FakeSimulator().executor())
+    b = run_verification(load_project(proj), executor=FakeSimulator().executor())
     a.pop("generated_at"), b.pop("generated_at")
     assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
     files = a["provenance"]["files"]
@@ -214,9 +214,9 @@ def test_results_identical_apart_from_timestamp(proj):
 
 
 def test_progress_bar_reports_simulations(proj, capsys):
-    quiet = run_verification(load_project(proj), simulator=FakeSimulator())
+    quiet = run_verification(load_project(proj), executor=FakeSimulator().executor())
     sim = FakeSimulator()
-    shown = run_verification(load_project(proj), simulator=sim, progress=True)
+    shown = run_verification(load_project(proj), executor=sim.executor(), progress=True)
     err = capsys.readouterr().err
     assert "simulating" in err and "/4 " in err      # total = 4 simulations
     # the bar advances per simulation: one batch per seed with jobs=1 (was 1, then 3)
@@ -236,6 +236,6 @@ def test_replayed_telemetry_must_exist_and_is_stamped(proj):
     assert "VC-FGS-010-01.yaml:8:16: error: disturbance '../flights/night1.csv' is neither" in err
     tele = write(proj / "flights" / "night1.csv", "t_s,x\n0,0\n")
     sim = FakeSimulator()
-    res = run_verification(load_project(proj), simulator=sim)
+    res = run_verification(load_project(proj), executor=sim.executor())
     assert {c["disturbance"] for c in sim.calls} >= {str(proj / "flights" / "night1.csv")}
     assert res["provenance"]["files"]["flights/night1.csv"] == sha256_file(tele)

@@ -13,7 +13,7 @@ import pytest
 from fgs_verify.pointing import index_values
 from fgs_verify.pointing.windows import WindowSpec
 from fgs_verify.report.junit import render_junit
-from fgs_verify.verify import load_project, run_verification
+from fgs_verify.api import load_project, run_verification
 
 from verify_builders import empty_project, write
 
@@ -77,19 +77,18 @@ class ExposureSimulator:
         self.std_mas = std_mas
         self.seeds: list[int] = []
 
-    def unavailable_reason(self):
-        return None
+    def executor(self):
+        from fgs_verify.campaign.mock import MockExecutor
 
-    def __call__(self, model, *, seeds, jobs, store_signals=False, **kw):
-        self.seeds.extend(seeds)
-        out = []
-        for s in seeds:
-            v = float(self.std_mas(s))
-            m = {"residual_std_mas_x": v, "residual_std_mas_y": 0.5 * v,
-                 "residual_mean_mas_x": 0.0, "residual_mean_mas_y": 0.0,
-                 "exposure_window_s": kw["duration_s"] - kw["settle_s"]}
-            out.append(_Result(m, settle_s=kw["settle_s"]))
-        return out
+        return MockExecutor(self, name="exposure")
+
+    def __call__(self, model, scenario, seed, store_signals):
+        self.seeds.append(seed)
+        v = float(self.std_mas(seed))
+        m = {"residual_std_mas_x": v, "residual_std_mas_y": 0.5 * v,
+             "residual_mean_mas_x": 0.0, "residual_mean_mas_y": 0.0,
+             "exposure_window_s": scenario.duration_s - scenario.settle_s}
+        return _Result(m, settle_s=scenario.settle_s)
 
 
 @pytest.fixture
@@ -100,7 +99,7 @@ def proj(tmp_path):
 def _run(proj, sim, **kw):
     project = load_project(proj)
     assert not project.errors, [i.format() for i in project.errors]
-    return run_verification(project, simulator=sim, **kw)
+    return run_verification(project, executor=sim.executor(), **kw)
 
 
 def test_all_of_ten_runs_meeting_is_inconclusive_and_names_35_more_runs(proj):

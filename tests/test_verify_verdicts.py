@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from fgs_verify.verify.links import threshold_in_unit
+from fgs_verify.campaign.montecarlo import run_statistic as statistic
 from fgs_verify.verify.verdicts import (check_verdict, criterion_status, margin, meets,
-                                        requirement_status, statistic, worst_verdict)
+                                        requirement_status, worst_verdict)
 
 finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
 ops = st.sampled_from(["<", "<=", ">", ">="])
@@ -68,6 +70,8 @@ def test_statistics_closed_forms():
     assert statistic(values, "median") == 50.5
     assert statistic(values, "max") == 100 and statistic(values, "min") == 1
     assert statistic([3.5], "value") == 3.5
+    assert statistic(values, "std") == pytest.approx(np.std(np.arange(1, 101), ddof=1))
+    assert statistic([3.5], "std") == 0.0                            # one run: no spread
     with pytest.raises(ValueError):
         statistic([1.0, 2.0], "value")
     with pytest.raises(ValueError):

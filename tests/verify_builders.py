@@ -93,7 +93,9 @@ class FakeResult:
 
 
 class FakeSimulator:
-    """Counts calls; metrics are a function of (controller, sensors, seed, elevation)."""
+    """A :class:`~fgs_verify.campaign.mock.MockExecutor` handler that counts calls; metrics
+    are a function of (controller, sensors, seed, elevation). ``executor()`` is the mock
+    executor to hand to ``run_verification`` (planning, cache, products run for real)."""
 
     def __init__(self, std_mas=lambda kw, seed: 10.0 + seed, fail_for: str | None = None,
                  nan_for: str | None = None, window_s: float = 18.0):
@@ -103,37 +105,45 @@ class FakeSimulator:
         self.nan_for = nan_for
         self.window_s = window_s
 
-    def unavailable_reason(self):
-        return None
+    def executor(self):
+        from fgs_verify.campaign.mock import MockExecutor
 
-    def __call__(self, model, *, seeds, jobs, store_signals=False, **kw):
-        self.calls.append({"seeds": list(seeds), "store_signals": store_signals, **kw})
+        return MockExecutor(self, name=type(self).__name__)
+
+    def __call__(self, model, scenario, seed: int, store_signals: bool):
+        kw = scenario.simulation_fields()
+        self.calls.append({"seeds": [seed], "store_signals": store_signals, **kw})
         if self.fail_for and kw["controller"] == self.fail_for:
             raise RuntimeError("kernel diverged")
-        out = []
-        for s in seeds:
-            v = float("nan") if kw["controller"] == self.nan_for else self.std_mas(kw, s)
-            m = {f"residual_{k}_mas_{a}": v for k in ("std", "rms", "p2v") for a in "xy"}
-            m["residual_std_mas_x"] = v / 2.0
-            m.update(exposure_window_s=self.window_s, saturated_fraction=0.0,
-                     max_command_mrad_x=0.1, max_command_mrad_y=0.2,
-                     field_rotation_std_arcsec=0.3)
-            t = np.arange(200) * 0.1 if store_signals else np.zeros(0)
-            sig = ({"residual_arcsec": FakeSignal(np.column_stack([np.sin(t), np.cos(t)]) * 0.01,
-                                                  "arcsec")} if store_signals else {})
-            out.append(FakeResult(m, t, sig))
-        return out
+        v = float("nan") if kw["controller"] == self.nan_for else self.std_mas(kw, seed)
+        m = {f"residual_{k}_mas_{a}": v for k in ("std", "rms", "p2v") for a in "xy"}
+        m["residual_std_mas_x"] = v / 2.0
+        m.update(exposure_window_s=self.window_s, saturated_fraction=0.0,
+                 max_command_mrad_x=0.1, max_command_mrad_y=0.2,
+                 field_rotation_std_arcsec=0.3)
+        t = np.arange(200) * 0.1 if store_signals else np.zeros(0)
+        sig = ({"residual_arcsec": FakeSignal(np.column_stack([np.sin(t), np.cos(t)]) * 0.01,
+                                              "arcsec")} if store_signals else {})
+        return FakeResult(m, t, sig)
 
     @property
     def simulations(self) -> int:
-        return sum(len(c["seeds"]) for c in self.calls)
+        return len(self.calls)
 
 
 class MissingSimulator:
-    """A simulator whose API does not exist yet."""
+    """A simulator whose API does not exist yet: its executor's plan preparation raises
+    ``ImportError`` (the cases become ``not_run``)."""
 
-    def unavailable_reason(self):
-        return "simulation API fgs_verify.sim.api.simulate_batch is not available (test)"
+    REASON = "simulation API fgs_verify.sim.api.simulate_batch is not available (test)"
+
+    def executor(self):
+        from fgs_verify.campaign.mock import MockExecutor
+
+        def prepare(model, scenario):
+            raise ImportError(self.REASON)
+
+        return MockExecutor(self, prepare=prepare, name="missing")
 
     def __call__(self, *a, **k):  # pragma: no cover - never called
         raise AssertionError("must not be called when unavailable")

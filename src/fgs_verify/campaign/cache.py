@@ -17,16 +17,23 @@ Safety:
   sharing a cache never corrupt it;
 * every read checks the record's digest and key: a corrupt entry is reported
   (:attr:`ResultCache.corrupt`), removed and treated as a miss — never trusted.
+
+A run key holds the code identity, so records of other simulation code are never read;
+``<dir>/code-identity.json`` keeps the identity that last stored runs, and
+:meth:`ResultCache.identity_change` says once (the first time another identity stores) why
+the cached runs are simulated again.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from .fingerprint import canonical_json, identity_mismatch
 from .record import CorruptRecord, RunRecord, decode, encode
 
 #: Environment variable naming the cache folder.
@@ -63,6 +70,8 @@ class ResultCache:
     def __init__(self, root: str | Path):
         self.root = Path(root)
         self.corrupt: list[str] = []    # one line per corrupt entry met (path: reason)
+        self._identity: dict | None = None
+        self._identity_stored = False
 
     @staticmethod
     def _hex(key: str) -> str:
@@ -102,11 +111,56 @@ class ResultCache:
         """Store ``record`` under ``key`` atomically (temp file + ``os.replace``)."""
         path = self.path_for(key)
         self._ensure_root()
+        self._store_identity()
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=path.parent)
         try:
             with os.fdopen(fd, "wb") as fh:
                 fh.write(encode(key, record))
+            os.replace(tmp, path)
+        except BaseException:
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+            raise
+
+    def identity_change(self, identity: dict) -> str | None:
+        """Why this cache's runs do not serve ``identity`` (``code_identity()``): one line
+        naming the first difference from the identity that last stored runs here, or None
+        (same identity, or an empty cache). The new identity is recorded, so the line is
+        given once per change."""
+        self._identity = identity
+        try:
+            old = json.loads(self._identity_path.read_bytes())
+        except (OSError, ValueError):
+            old = None
+        if old == identity:
+            self._identity_stored = True
+            return None
+        if not self._entries():
+            return None
+        self._store_identity()
+        why = (identity_mismatch(old, identity) if isinstance(old, dict) else
+               "runs of an earlier fgs-verify, which recorded no code identity")
+        return (f"{self.root}: the simulation code changed since these runs were cached "
+                f"({why or 'the code identity'}): they are simulated again")
+
+    @property
+    def _identity_path(self) -> Path:
+        return self.root / "code-identity.json"
+
+    def _store_identity(self) -> None:
+        if self._identity is not None and not self._identity_stored:
+            self._ensure_root()
+            self._write(self._identity_path, canonical_json(self._identity))
+            self._identity_stored = True
+
+    def _write(self, path: Path, data: bytes) -> None:
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
             os.replace(tmp, path)
         except BaseException:
             try:

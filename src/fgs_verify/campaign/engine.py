@@ -2,9 +2,9 @@
 
 ::
 
-    req = ScenarioRequest(model, ScenarioSettings("lqr", "fsc+gyro", duration_s=320.0,
-                                                   settle_s=10.0), seeds=range(1000, 1020),
-                          evidence=EVIDENCE, evidence_seed=1000)
+    sc = Scenario(controller="lqr", sensors="fsc+gyro", duration_s=320.0, settle_s=10.0)
+    req = ScenarioRequest(model, sc, seeds=range(1000, 1020), evidence=EVIDENCE,
+                          evidence_seed=1000)
     result = run_scenarios([req], executor=ExecutorSpec("processes", 2),
                            cache=ResultCache(".fgs-verify/cache"), progress=Progress("bar"))
     result.outcomes[0].records[1003].metrics["residual_std_mas_x"]
@@ -13,14 +13,15 @@
 Order of work:
 
 1. every (request, seed) gets a **run key** (:func:`run_key`): the digest of the model's
-   validated content (free text excluded), the scenario settings (a replayed telemetry file
+   validated content (free text excluded; it carries the scenario's model changes), the
+   :class:`~fgs_verify.sim.scenario.Scenario`'s simulation fields (a replayed telemetry file
    by its content digest, not its path), the seed and the code identity (package version,
    simulation source digest, numpy / scipy / numba / llvmlite / python versions, CPU).
    Equal keys are one run, whichever request asked;
 2. the cache answers what it can; a record lacking a product asked for now (evidence of a
    scenario's first seed, later per-run pointing statistics) is re-simulated and merged;
-3. each scenario still missing seeds is prepared once here (``sim.api.prepare_scenario``:
-   FSM discretisation, controller and estimator design) and its seeds are cut into tasks of
+3. each scenario still missing seeds is prepared once here (``Executor.prepare``, by
+   default ``sim.api.prepare_scenario``: FSM discretisation, controller and estimator design) and its seeds are cut into tasks of
    about :data:`TARGET_TASK_S` seconds; the executor is opened only when something must be
    simulated (a warm rerun starts no worker); each worker warms up once;
 4. results are checked to come from the same code identity, stored, and handed back.
@@ -38,10 +39,10 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..sim.scenario import Scenario
 from .cache import ResultCache
 from .executors import Executor, ExecutorSpec, ExecutorUnavailable
-from .fingerprint import (code_identity, digest, file_digest, identity_mismatch,
-                          model_simulation_content)
+from .fingerprint import digest, file_digest, identity_mismatch, model_simulation_content
 from .progress import Progress
 from .record import RunRecord
 from .tasks import Product, SimTask, TaskResult, run_task, warm_plans, warm_up
@@ -55,40 +56,12 @@ TICK_COST_S = 3e-7
 
 
 @dataclass(frozen=True)
-class ScenarioSettings:
-    """Everything of a simulation apart from the model and the seed (see
-    ``sim.api.prepare_scenario``): ``duration_s`` and ``settle_s`` in s (``settle_s`` None:
-    the model's), ``elevation_deg`` in deg (None: the model's), ``disturbance``
-    ``"synthetic"`` or a telemetry file path."""
-
-    controller: str
-    sensors: str
-    duration_s: float
-    settle_s: float | None = None
-    elevation_deg: float | None = None
-    disturbance: str = "synthetic"
-
-    def kwargs(self) -> dict:
-        """``prepare_scenario`` keyword arguments."""
-        return dict(controller=self.controller, sensors=self.sensors,
-                    duration_s=float(self.duration_s), settle_s=self.settle_s,
-                    elevation_deg=self.elevation_deg, disturbance=self.disturbance)
-
-    def key_content(self) -> dict:
-        """The settings as they enter a run key (telemetry by content digest)."""
-        out = {**self.kwargs()}
-        if self.disturbance != "synthetic":
-            out["disturbance"] = {"telemetry": file_digest(self.disturbance)}
-        return out
-
-
-@dataclass(frozen=True)
 class ScenarioRequest:
     """Seeds of one scenario. ``products`` are made for every seed, ``evidence`` only for
     ``evidence_seed`` (the run whose signals become the report's plots)."""
 
     model: Any
-    settings: ScenarioSettings
+    scenario: Scenario
     seeds: Sequence[int]
     products: tuple[Product, ...] = ()
     evidence: Product | None = None
@@ -148,14 +121,14 @@ def _batch_size(plan: Any, n: int, workers: int, fixed: int | None) -> int:
     return max(1, min(cap, round(TARGET_TASK_S / est_s)))
 
 
-def _plan_runs(requests: Sequence[ScenarioRequest], outcomes: list[ScenarioOutcome]
-               ) -> dict[str, _Run]:
-    ident = digest(code_identity())
+def _plan_runs(requests: Sequence[ScenarioRequest], outcomes: list[ScenarioOutcome],
+               identity: dict) -> dict[str, _Run]:
+    ident = digest(identity)
     runs: dict[str, _Run] = {}
     for i, req in enumerate(requests):
         try:
             mdig = digest(model_simulation_content(req.model))
-            content = req.settings.key_content()
+            content = req.scenario.key_content(file_digest)
         except Exception as exc:   # e.g. a telemetry file that vanished since validation
             outcomes[i].status, outcomes[i].reason = (
                 "error", f"simulation failed: {type(exc).__name__}: {exc}")
@@ -169,15 +142,13 @@ def _plan_runs(requests: Sequence[ScenarioRequest], outcomes: list[ScenarioOutco
     return runs
 
 
-def _prepare(req: ScenarioRequest) -> tuple[Any, str, str]:
+def _prepare(req: ScenarioRequest, prepare: Callable) -> tuple[Any, str, str]:
     """(plan, "", "") or (None, status, reason)."""
     try:
-        from ..sim.api import prepare_scenario
+        return prepare(req.model, req.scenario), "", ""
     except ImportError as exc:
         return None, "not_run", (f"simulation API fgs_verify.sim.api is not available "
                                  f"({type(exc).__name__}: {exc})")
-    try:
-        return prepare_scenario(req.model, **req.settings.kwargs()), "", ""
     except Exception as exc:
         return None, "error", f"simulation failed: {type(exc).__name__}: {exc}"
 
@@ -204,10 +175,15 @@ def run_scenarios(requests: Sequence[ScenarioRequest], *,
     requests = list(requests)
     progress = progress or Progress(None)
     outcomes = [ScenarioOutcome() for _ in requests]
-    runs = _plan_runs(requests, outcomes)
+    opened = executor if isinstance(executor, Executor) else None
+    identity = (opened or Executor()).code_identity()
+    runs = _plan_runs(requests, outcomes, identity)
     found: dict[str, RunRecord] = {}
     partial: dict[str, RunRecord] = {}
     if cache is not None:
+        rebuilt = cache.identity_change(identity)
+        if rebuilt:
+            warn(rebuilt)
         before = len(cache.corrupt)
         for key, run in runs.items():
             rec = cache.get(key)
@@ -227,7 +203,7 @@ def run_scenarios(requests: Sequence[ScenarioRequest], *,
             f"{len(missing)} to simulate")
     if missing:
         _simulate(requests, missing, found, partial, result, executor, cache, progress,
-                  seeds_per_task, head)
+                  seeds_per_task, head, identity)
     else:
         progress.stage(head)
     for run in runs.values():
@@ -243,13 +219,14 @@ def run_scenarios(requests: Sequence[ScenarioRequest], *,
 
 def _simulate(requests, missing: list[_Run], found: dict, partial: dict,
               result: CampaignResult, executor, cache, progress: Progress,
-              seeds_per_task: int | None, head: str) -> None:
+              seeds_per_task: int | None, head: str, identity: dict) -> None:
     by_owner: dict[int, list[_Run]] = {}
     for run in missing:
         by_owner.setdefault(run.owner, []).append(run)
     plans: dict[int, Any] = {}
+    prepare = executor.prepare if isinstance(executor, Executor) else Executor.prepare_plan
     for i in sorted(by_owner):
-        plan, status, reason = _prepare(requests[i])
+        plan, status, reason = _prepare(requests[i], prepare)
         if plan is None:
             for run in by_owner[i]:
                 for j in run.wanted_by:
@@ -292,12 +269,11 @@ def _simulate(requests, missing: list[_Run], found: dict, partial: dict,
     n = sum(len(t.records) for t in done)
     rate = n / result.elapsed_s if result.elapsed_s > 0 else 0.0
     progress.stage(f"simulated {n} runs in {result.elapsed_s:.3g} s ({rate:.3g} runs/s)")
-    _collect(done, task_runs, found, partial, result, cache)
+    _collect(done, task_runs, found, partial, result, cache, identity)
 
 
 def _collect(done: Iterable[TaskResult], task_runs, found, partial,
-             result: CampaignResult, cache) -> None:
-    local = code_identity()
+             result: CampaignResult, cache, local: dict) -> None:
     for tr, part in zip(done, task_runs, strict=True):
         why = identity_mismatch(local, tr.identity)
         if why:

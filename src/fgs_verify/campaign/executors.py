@@ -113,6 +113,24 @@ class Executor:
     def warm_up(self, fn: Callable, *args: Any) -> None:
         """Run ``fn(*args)`` once on every worker before tasks (no-op in-process)."""
 
+    def code_identity(self) -> dict:
+        """The identity of the code that simulates here (part of every run key):
+        :func:`~.fingerprint.code_identity` of this process (the workers must match it)."""
+        from .fingerprint import code_identity
+
+        return code_identity()
+
+    @staticmethod
+    def prepare_plan(model: Any, scenario: Any) -> Any:
+        """The seed-independent plan of ``scenario`` (``sim.api.prepare_scenario``)."""
+        from ..sim.api import prepare_scenario
+
+        return prepare_scenario(model, scenario)
+
+    def prepare(self, model: Any, scenario: Any) -> Any:
+        """The plan the tasks of ``scenario`` carry (built once, in this process)."""
+        return self.prepare_plan(model, scenario)
+
     @property
     def workers(self) -> int:
         return 1

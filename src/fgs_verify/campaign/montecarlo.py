@@ -2,13 +2,15 @@
 
 ::
 
-    records = monte_carlo(model, settings, seeds=range(1, 101), executor=spec)
+    records = simulate_batch(model, scenario, seeds=range(1, 101), executor=spec)
     summary = summarize(records)     # {metric: {"mean", "std", "min", "p95", "max"}}
     print(format_runs(records)); print(format_summary(summary, len(records)))
 
-Used by ``fgs-verify simulate --runs N``. ``std`` is the sample standard deviation
-(``ddof=1``; 0 for one run), ``p95`` the linear-interpolation percentile (as the
-verification's ``p95`` statistic). Values are in the unit their name says (mas, mrad, 0..1).
+Used by ``fgs-verify simulate --runs N`` and ``fgs_verify.api.simulate_batch``. Every
+statistic over runs — these summaries and the verification's case statistics — is
+:func:`run_statistic`: ``std`` the sample standard deviation (``ddof=1``; 0 for one run),
+``p95`` the linear-interpolation percentile. Values are in the unit their name says (mas,
+mrad, 0..1).
 """
 
 from __future__ import annotations
@@ -17,7 +19,8 @@ from collections.abc import Iterable, Sequence
 
 import numpy as np
 
-from .engine import ScenarioRequest, ScenarioSettings, run_scenarios
+from ..sim.scenario import Scenario
+from .engine import ScenarioRequest, run_scenarios
 from .progress import Progress
 from .record import RunRecord
 
@@ -27,22 +30,48 @@ SUMMARY_METRICS = ("residual_std_mas_x", "residual_std_mas_y", "residual_rms_mas
                    "input_std_mas_x", "input_std_mas_y", "max_command_mrad_x",
                    "max_command_mrad_y", "saturated_fraction")
 STATISTICS = ("mean", "std", "min", "p95", "max")
+#: Every statistic :func:`run_statistic` knows.
+RUN_STATISTICS = ("value", "mean", "median", "std", "min", "p95", "max")
 
 
 class MonteCarloFailed(RuntimeError):
     """The scenario could not be simulated (reason in the message)."""
 
 
-def monte_carlo(model, settings: ScenarioSettings, seeds: Iterable[int], *, executor=None,
-                cache=None, progress: Progress | None = None) -> list[RunRecord]:
-    """The records of ``seeds`` (in seed order) through :func:`.engine.run_scenarios`."""
+def simulate_batch(model, scenario: Scenario, seeds: Iterable[int], *, executor=None,
+                   cache=None, progress: Progress | None = None) -> list[RunRecord]:
+    """The records of ``seeds`` (in seed order) of ``scenario`` simulating ``model``,
+    through :func:`.engine.run_scenarios` (the executor and the cache: bit-identical on
+    every executor). Raises :class:`MonteCarloFailed` with the reason when the scenario
+    cannot be simulated."""
     seeds = sorted({int(s) for s in seeds})
-    res = run_scenarios([ScenarioRequest(model, settings, seeds)], executor=executor,
+    res = run_scenarios([ScenarioRequest(model, scenario, seeds)], executor=executor,
                         cache=cache, progress=progress)
     out = res.outcomes[0]
     if out.status != "ok":
         raise MonteCarloFailed(out.reason)
     return [out.records[s] for s in seeds]
+
+
+def run_statistic(values: Sequence[float], name: str) -> float:
+    """``name`` (one of :data:`RUN_STATISTICS`) of the runs' ``values``: ``value`` needs
+    exactly one run; ``std`` is the sample standard deviation (0 for one run); ``p95`` the
+    linear-interpolation percentile."""
+    arr = np.asarray(values, dtype=float)
+    if arr.size == 0:
+        raise ValueError("no runs to take a statistic over")
+    if name == "value":
+        if arr.size != 1:
+            raise ValueError(f"statistic 'value' needs one run, got {arr.size}")
+        return float(arr[0])
+    if name == "std":
+        return float(np.std(arr, ddof=1)) if arr.size > 1 else 0.0
+    if name == "p95":
+        return float(np.percentile(arr, 95.0))
+    fn = {"mean": np.mean, "median": np.median, "min": np.min, "max": np.max}.get(name)
+    if fn is None:
+        raise ValueError(f"unknown statistic {name!r}")
+    return float(fn(arr))
 
 
 def summarize(records: Sequence[RunRecord], names: Sequence[str] = SUMMARY_METRICS
@@ -52,11 +81,8 @@ def summarize(records: Sequence[RunRecord], names: Sequence[str] = SUMMARY_METRI
     for name in names:
         if not records or any(name not in r.metrics for r in records):
             continue
-        v = np.array([r.metrics[name] for r in records], dtype=float)
-        out[name] = {"mean": float(np.mean(v)),
-                     "std": float(np.std(v, ddof=1)) if v.size > 1 else 0.0,
-                     "min": float(np.min(v)), "p95": float(np.percentile(v, 95.0)),
-                     "max": float(np.max(v))}
+        v = [r.metrics[name] for r in records]
+        out[name] = {s: run_statistic(v, s) for s in STATISTICS}
     return out
 
 

@@ -7,7 +7,8 @@
 
 A task carries the :class:`~fgs_verify.sim.api.ScenarioPlan` built once in the parent
 (plant, controller and estimator design are not repeated per seed or per worker) and runs
-``sim.api.run_plan(plan, seed)`` for each seed; signals are stored only for seeds with a
+``sim.api.run_plan(plan, seed)`` for each seed (or ``plan.run(seed, store_signals)`` and
+``plan.identity`` for a plan of another simulator, e.g. :class:`~.mock.MockExecutor`'s); signals are stored only for seeds with a
 product that needs them, products are computed in the worker and the signals dropped, so
 only compact records travel back. A failing seed ends the task with ``error`` (the seeds
 before it keep their records). ``identity`` is the worker's
@@ -19,7 +20,6 @@ Functions here are module-level (picklable by reference) for process pools and D
 
 from __future__ import annotations
 
-import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -62,36 +62,44 @@ class TaskResult:
 
 def run_task(task: SimTask) -> TaskResult:
     """Run every seed of ``task`` (see the module docstring)."""
-    from ..sim import api
-    from .fingerprint import code_identity
+    run = getattr(task.plan, "run", None)
+    if run is None:
+        from ..sim import api
+        from .fingerprint import code_identity
 
+        identity = code_identity()
+
+        def run(seed: int, store_signals: bool):
+            return api.run_plan(task.plan, seed, store_signals=store_signals)
+    else:
+        identity = task.plan.identity
     records = []
     for seed, products in zip(task.seeds, task.products, strict=True):
         try:
             store = any(p.needs_signals for p in products)
-            res = api.run_plan(task.plan, seed, store_signals=store)
+            res = run(seed, store)
             made = {p.name: p.fn(res) for p in products}
         except Exception as exc:  # reported as the scenario's error; the campaign goes on
-            return TaskResult(tuple(records), code_identity(),
+            return TaskResult(tuple(records), identity,
                               f"simulation failed: {type(exc).__name__}: {exc}", seed)
         records.append(RunRecord(int(seed), {k: float(v) for k, v in res.metrics.items()},
                                  made))
-    return TaskResult(tuple(records), code_identity())
+    return TaskResult(tuple(records), identity)
 
 
 def warm_plans(plans: Sequence[Any]) -> list[Any]:
     """One short synthetic-disturbance copy of each distinct (sensors, controller) plan:
     running them compiles (or loads from numba's cache) every kernel variant the campaign
     uses, before the first real task."""
+    from ..sim.api import ScenarioPlan, warm_copy
+
     seen, out = set(), []
     for plan in plans:
         kind = (plan.sensors, getattr(plan.controller, "name", None))
-        if kind in seen:
+        if kind in seen or not isinstance(plan, ScenarioPlan):
             continue
         seen.add(kind)
-        out.append(dataclasses.replace(plan, duration_s=min(plan.duration_s,
-                                                            plan.settle_s + 1.0),
-                                       disturbance="synthetic"))
+        out.append(warm_copy(plan))
     return out
 
 

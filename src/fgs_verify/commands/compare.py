@@ -15,7 +15,7 @@ from .simulate import (
     overrides_json,
     overrides_lines,
     result_json,
-    scenario_kwargs,
+    scenario_from_args,
 )
 
 
@@ -35,9 +35,9 @@ def _compare(args: argparse.Namespace) -> int:
     from ..sim import simulate_scenario
 
     loaded = load_sim_model(args)
-    kw = scenario_kwargs(args, loaded.spec)
-    results = [simulate_scenario(loaded, controller=c, store_signals=bool(args.plot), **kw)
-               for c in CONTROLLER_CHOICES]
+    base = scenario_from_args(args, loaded, CONTROLLER_CHOICES[0])
+    results = [simulate_scenario(loaded, base.replace(controller=c), seed=args.seed,
+                                 store_signals=bool(args.plot)) for c in CONTROLLER_CHOICES]
     written = []
     if args.plot:
         from ..sim.plots import plot_results

@@ -162,7 +162,7 @@ def format_psf(d: dict) -> str:
 
 
 def _budget(args: argparse.Namespace) -> int:
-    from ..optics.performance import jitter_budget
+    from ..optics.budget import jitter_budget
 
     loaded, tel = _telescope(args)
     budget = jitter_budget(tel, args.allocation_arcsec, statistic=args.statistic)

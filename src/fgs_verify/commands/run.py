@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from ..api import project_trades  # noqa: F401 (commands/report.py takes it from here)
 from .common import add_set_argument, overrides_of
 from .executor_args import (add_cache_arguments, add_executor_arguments, cache_from_args,
                             executor_from_args, progress_from_args)
@@ -63,15 +64,6 @@ def print_summary(results: dict, file=None) -> None:
         print(f"{STATUS_TEXT[r['status']]:<13} {r['id']:<11} {r['title']}", file=file)
 
 
-def project_trades(root, formats) -> list[dict]:
-    """The project's trade-study results for the report (none when no HTML/PDF is asked)."""
-    if not ({"html", "pdf"} & set(formats)):
-        return []
-    from ..trade.report import load_trade_results
-
-    return load_trade_results(root)
-
-
 def report_rendering(rendered, written) -> int:
     """Print the renderers' notes (third-party warnings, e.g. a missing optional system
     library; they are in the report's provenance too), the outputs this machine could not
@@ -87,36 +79,19 @@ def report_rendering(rendered, written) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from ..api import verify_and_report
     from ..errors import NO_PLACE, Issue, SpecError
-    from ..campaign.progress import Progress
-    from ..report.render_worker import render_worker_for
-    from ..report.writer import publish_reports
-    from ..verify import exit_code_for, load_project, run_verification, select_ids
+    from ..verify import exit_code_for
 
     if (args.jobs is not None and args.jobs < 1) or (args.max_runs is not None
                                                      and args.max_runs < 1):
         raise SpecError(Issue("<command line>", *NO_PLACE, "--jobs and --max-runs must be >= 1"))
     executor = executor_from_args(args)
     check_out_dir(args.out, args.formats)
-    project = load_project(args.project, overrides=overrides_of(args))
-    project.raise_for_errors()
-    for issue in project.warnings:
-        print(issue.format(), file=sys.stderr)
-    select_ids(project, args.only)   # an unknown --only id is an input error: nothing written
-    for line in prepare_out_dir(args.out):
-        print(f"fgs-verify: {args.out}: {line}", file=sys.stderr)
-    max_runs = 2 if args.quick else args.max_runs
-    cache = cache_from_args(args, args.project)
-    # the report's second process imports matplotlib and WeasyPrint while the cases run:
-    # from the start without a cache, else once something is to be simulated
-    with render_worker_for(args.formats, now=cache is None) as slot:
-        progress = Progress(progress_from_args(args), on_start=slot.start)
-        results = run_verification(project, only=args.only, jobs=executor.jobs,
-                                   max_runs=max_runs, progress=progress,
-                                   executor=executor, cache=cache)
-        written, rendered = publish_reports(
-            results, args.out, args.formats,
-            figure_cache_dir=cache.figures_dir if cache else None,
-            trades=project_trades(project.root, args.formats), worker=slot.worker)
+    results, written, rendered = verify_and_report(
+        args.project, args.out, args.formats, only=args.only,
+        max_runs=2 if args.quick else args.max_runs, overrides=overrides_of(args),
+        executor=executor, cache=cache_from_args(args, args.project),
+        progress_mode=progress_from_args(args), prepare_out=prepare_out_dir)
     print_summary(results)
     return report_rendering(rendered, written) or exit_code_for(results)

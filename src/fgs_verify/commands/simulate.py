@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_model_argument, add_set_argument, overrides_json, print_json
+from .common import (add_model_argument, add_set_argument, overrides_json, overrides_of,
+                     print_json)
 from .executor_args import add_executor_arguments
 
 CONTROLLER_CHOICES = ("p", "pid", "lqr")
@@ -66,11 +67,15 @@ def register(sub) -> None:
     p.set_defaults(func=_simulate)
 
 
-def scenario_kwargs(args: argparse.Namespace, spec) -> dict:
-    """simulate_scenario keyword arguments from the parsed options."""
-    return dict(sensors=args.sensors or spec.control.default_sensors,
-                duration_s=args.duration, seed=args.seed, elevation_deg=args.elevation,
-                disturbance=args.disturbance, settle_s=args.settle)
+def scenario_from_args(args: argparse.Namespace, loaded, controller: str):
+    """The :class:`~fgs_verify.sim.scenario.Scenario` the options name (``--set`` included)."""
+    from ..sim.scenario import Scenario
+
+    return Scenario(model=str(loaded.path), controller=controller,
+                    sensors=args.sensors or loaded.spec.control.default_sensors,
+                    duration_s=args.duration, settle_s=args.settle,
+                    elevation_deg=args.elevation, disturbance=args.disturbance,
+                    overrides=overrides_of(args))
 
 
 def load_sim_model(args: argparse.Namespace):
@@ -169,11 +174,10 @@ def _simulate(args: argparse.Namespace) -> int:
     if monte_carlo:
         from .simulate_mc import monte_carlo_command
 
-        return monte_carlo_command(args, loaded, controller, scenario_kwargs(args, loaded.spec),
+        return monte_carlo_command(args, loaded, scenario_from_args(args, loaded, controller),
                                    executor)
-    r = simulate_scenario(loaded, controller=controller,
-                          store_signals=bool(args.plot or save),
-                          **scenario_kwargs(args, loaded.spec))
+    r = simulate_scenario(loaded, scenario_from_args(args, loaded, controller), seed=args.seed,
+                          store_signals=bool(args.plot or save))
     written = []
     if save is not None:
         from ..pointing.series import save_simulation

@@ -10,12 +10,11 @@ from .common import overrides_json, print_json
 from .executor_args import executor_from_args, progress_from_args
 
 
-def monte_carlo_command(args: argparse.Namespace, loaded, controller: str, kw: dict,
-                        executor=None) -> int:
-    """Run ``args.runs`` seeds from ``args.seed``; print the tables or ``--json``."""
-    from ..campaign.engine import ScenarioSettings
+def monte_carlo_command(args: argparse.Namespace, loaded, scenario, executor=None) -> int:
+    """Run ``args.runs`` seeds of ``scenario`` from ``args.seed``; print the tables or
+    ``--json``."""
     from ..campaign.montecarlo import (MonteCarloFailed, format_runs, format_summary,
-                                       monte_carlo, summarize)
+                                       simulate_batch, summarize)
     from ..campaign.progress import Progress
     from ..errors import BuildError, SimulationError
 
@@ -25,11 +24,10 @@ def monte_carlo_command(args: argparse.Namespace, loaded, controller: str, kw: d
         raise BuildError("--plot and --save show one run; use them without --runs, "
                          "--executor, --jobs or --scheduler")
     executor = executor or executor_from_args(args)
-    settings = ScenarioSettings(controller, kw["sensors"], kw["duration_s"], kw["settle_s"],
-                                kw["elevation_deg"], kw["disturbance"])
+    settings, controller = scenario, scenario.controller
     seeds = list(range(args.seed, args.seed + args.runs))
     try:
-        records = monte_carlo(loaded, settings, seeds, executor=executor,
+        records = simulate_batch(loaded, scenario, seeds, executor=executor,
                               progress=Progress(progress_from_args(args)))
     except MonteCarloFailed as exc:
         raise SimulationError(str(exc)) from None

@@ -124,9 +124,10 @@ def max_jitter_for_strehl(telescope: TelescopeSpec, band_nm, strehl_limit: float
     return _largest_sigma(g, g(0.0))
 
 
-def compute_jitter_budget(telescope: TelescopeSpec, fgs_allocation_arcsec: float = 0.03, *,
-                          statistic: Statistic = "worst") -> JitterBudget:
-    """Budget of every ``telescope.fwhm_benchmarks`` band against the GB-FGS-010 allocation."""
+def jitter_budget(telescope: TelescopeSpec, fgs_allocation_arcsec: float = 0.03, *,
+                  statistic: Statistic = "worst") -> JitterBudget:
+    """The GB-OTA-050 / GB-OTA-060 jitter budget of every ``telescope.fwhm_benchmarks`` band
+    beside GB-FGS-010's allocation (``.bands``, ``.conflicts``; module docstring)."""
     if not fgs_allocation_arcsec >= 0.0:
         raise ValueError(f"fgs_allocation_arcsec must be >= 0, got {fgs_allocation_arcsec}")
     alloc = float(fgs_allocation_arcsec)
@@ -183,5 +184,5 @@ def _band_conflicts(b: BandBudget) -> list[Conflict]:
     return out
 
 
-__all__ = ["BandBudget", "Conflict", "JitterBudget", "compute_jitter_budget",
+__all__ = ["BandBudget", "Conflict", "JitterBudget", "jitter_budget",
            "max_jitter_for_fwhm", "max_jitter_for_strehl"]

@@ -180,17 +180,6 @@ def min_throughput(telescope: TelescopeSpec, band_nm: tuple[float, float],
     return _tp.min_throughput_in_band(telescope, band_nm, include_detector_qe)[0]
 
 
-def jitter_budget(telescope: TelescopeSpec, fgs_allocation_arcsec: float = 0.03, *,
-                  statistic: Statistic = "worst"):
-    """The GB-OTA-050 / GB-OTA-060 jitter budget beside GB-FGS-010's allocation.
-
-    Returns a :class:`~fgs_verify.optics.budget.JitterBudget` (``.bands``, ``.conflicts``).
-    """
-    from .budget import compute_jitter_budget
-
-    return compute_jitter_budget(telescope, fgs_allocation_arcsec, statistic=statistic)
-
-
 @dataclass(frozen=True)
 class ElevationImageQuality:
     """Image quality at one elevation (GB-OTA-010); ``not_covered`` lists what is missing."""
@@ -232,7 +221,6 @@ __all__ = [
     "field_of_view_deg2",
     "gravity_sag_wfe_rms_nm",
     "image_quality_at_elevation",
-    "jitter_budget",
     "min_throughput",
     "strehl_ratio",
     "total_wfe_rms_nm",

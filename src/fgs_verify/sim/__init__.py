@@ -1,7 +1,8 @@
 """Model-in-the-loop simulation: scenario -> arrays -> numba kernel -> SimResult."""
 
-from .api import prepare_scenario, run_plan, simulate_batch, simulate_scenario
+from .api import prepare_scenario, run_plan, simulate_scenario
 from .result import Signal, SimResult
+from .scenario import ModelChange, Scenario
 
-__all__ = ["Signal", "SimResult", "prepare_scenario", "run_plan", "simulate_batch",
+__all__ = ["ModelChange", "Scenario", "Signal", "SimResult", "prepare_scenario", "run_plan",
            "simulate_scenario"]

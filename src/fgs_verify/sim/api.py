@@ -1,9 +1,13 @@
-"""Public simulation API: a model file + scenario settings -> :class:`SimResult`.
+"""Public simulation API: a model + a :class:`~.scenario.Scenario` -> :class:`SimResult`.
 
 ::
 
-    simulate_scenario(model, controller="lqr", sensors="fsc+gyro", duration_s=310, seed=1)
-    simulate_batch(model, seeds=[1, 2, ...], jobs=2, controller=..., ...)
+    sc = Scenario(controller="lqr", sensors="fsc+gyro", duration_s=310)
+    simulate_scenario(model, sc, seed=1)            # or simulate_scenario(model, seed=1, **fields)
+    plan = prepare_scenario(model, sc); run_plan(plan, seed)
+
+Many seeds of a scenario run through the campaign executors and the result cache
+(:func:`fgs_verify.api.simulate_batch`), not here.
 
 The run length is ``duration_s``; metrics cover the exposure window
 ``[settle_s, duration_s]`` (``settle_s`` defaults to the model's ``control.settle_s``).
@@ -42,6 +46,7 @@ from .inputs import Disturbance, SensorTiming, draw_sensor_inputs, sensor_timing
 from .kernel import SENSOR_MODES
 from .loop import run_loop
 from .result import Signal, SimResult
+from .scenario import Scenario
 
 
 # MAX_DURATION_S (s) and the tick limit are shared with validation: spec/limits.py
@@ -123,32 +128,40 @@ def _plan_key(spec: ModelSpec, args: tuple) -> str:
     return h.hexdigest()
 
 
-def prepare_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors: str,
-                     duration_s: float, elevation_deg: float | None = None,
-                     disturbance: str = "synthetic", settle_s: float | None = None,
-                     use_cache: bool = True) -> ScenarioPlan:
-    """Build plant, controller and estimator for a scenario (see :func:`simulate_scenario`).
+def scenario_of(scenario: Scenario | None, fields: dict) -> Scenario:
+    """``scenario``, or one made of ``fields`` (its field names as keywords), not both."""
+    if scenario is None:
+        return Scenario(**fields)
+    if fields:
+        raise TypeError(f"give a Scenario or its fields, not both ({', '.join(fields)})")
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario must be a Scenario, got {type(scenario).__name__}")
+    return scenario
 
-    Memoised: the same model content and arguments return the same (immutable) plan from a
-    small LRU of :data:`PLAN_CACHE_SIZE` entries, so preparing per batch of seeds costs a
-    hash, not a design. ``use_cache=False`` (no on-disk LQR cache) always builds anew.
+
+def prepare_scenario(model: LoadedModel | ModelSpec, scenario: Scenario | None = None, *,
+                     use_cache: bool = True, **fields) -> ScenarioPlan:
+    """Build plant, controller and estimator for ``scenario`` (or a :class:`Scenario` of
+    ``fields``), simulating ``model`` (which already carries ``scenario.overrides``).
+
+    Memoised: the same model content and simulation fields return the same (immutable) plan
+    from a small LRU of :data:`PLAN_CACHE_SIZE` entries, so preparing per batch of seeds
+    costs a hash, not a design. ``use_cache=False`` (no on-disk LQR cache) always builds anew.
     """
+    sc = scenario_of(scenario, fields)
     spec = _spec_of(model)
-    args = (controller, sensors, duration_s, elevation_deg, disturbance, settle_s)
-    try:  # one key for 310, 310.0 and np.float64(310.0)
-        key = _plan_key(spec, (str(controller), str(sensors), float(duration_s),
-                               None if elevation_deg is None else float(elevation_deg),
-                               str(disturbance), None if settle_s is None else float(settle_s)))
+    try:  # one key for 310, 310.0 and np.float64(310.0) (the Scenario made them floats)
+        key = _plan_key(spec, tuple(sc.simulation_fields().values()))
     except (TypeError, ValueError):
         key = None       # not numbers: _prepare says what is wrong
     if not use_cache or key is None:
-        return _prepare(spec, *args, use_cache=use_cache)
+        return _prepare(spec, sc, use_cache=use_cache)
     with _PLANS_LOCK:
         plan = _PLANS.get(key)
         if plan is not None:
             _PLANS.move_to_end(key)
             return plan
-    plan = _prepare(spec, *args, use_cache=True)
+    plan = _prepare(spec, sc, use_cache=True)
     with _PLANS_LOCK:
         _PLANS[key] = plan
         while len(_PLANS) > PLAN_CACHE_SIZE:
@@ -156,10 +169,11 @@ def prepare_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors
     return plan
 
 
-def _prepare(spec: ModelSpec, controller: str, sensors: str, duration_s: float,
-             elevation_deg: float | None, disturbance: str, settle_s: float | None, *,
-             use_cache: bool) -> ScenarioPlan:
+def _prepare(spec: ModelSpec, sc: Scenario, *, use_cache: bool) -> ScenarioPlan:
     from ..optics.los import build_los_model
+
+    controller, sensors, duration_s = sc.controller, sc.sensors, sc.duration_s
+    elevation_deg, disturbance, settle_s = sc.elevation_deg, sc.disturbance, sc.settle_s
 
     if controller not in CONTROLLERS:
         raise BuildError(f"unknown controller {controller!r}; choose one of "
@@ -167,13 +181,14 @@ def _prepare(spec: ModelSpec, controller: str, sensors: str, duration_s: float,
     if sensors not in SENSOR_MODES:
         raise BuildError(f"unknown sensor mode {sensors!r}; choose one of "
                          f"{', '.join(SENSOR_MODES)}")
-    if not (np.isfinite(duration_s) and duration_s > 0):
+    if not (isinstance(duration_s, float) and np.isfinite(duration_s) and duration_s > 0):
         raise BuildError(f"duration_s must be > 0, got {duration_s!r}")
     too_long = run_length_problem(duration_s, spec.control.base_rate_hz)
     if too_long:
         raise BuildError(f"{too_long} (memory grows with duration x base rate); split the "
                          "run or use a shorter window")
-    if elevation_deg is not None and not (np.isfinite(elevation_deg)
+    if elevation_deg is not None and not (isinstance(elevation_deg, float)
+                                          and np.isfinite(elevation_deg)
                                           and 0.0 <= elevation_deg <= 90.0):
         raise BuildError(f"elevation_deg must be within [0, 90] deg, got {elevation_deg!r}")
     ctl = spec.control
@@ -298,22 +313,14 @@ def run_plan(plan: ScenarioPlan, seed: int, *, store_signals: bool = True,
                      warnings=plan.warnings)
 
 
-def simulate_scenario(model: LoadedModel | ModelSpec, *, controller: str, sensors: str,
-                      duration_s: float, seed: int, elevation_deg: float | None = None,
-                      disturbance: str = "synthetic", settle_s: float | None = None,
-                      store_signals: bool = True) -> SimResult:
-    """Run one closed-loop scenario.
-
-    ``controller``: "p" | "pid" | "lqr"; ``sensors``: "ideal" | "fsc" | "fsc+gyro";
-    ``duration_s``: run length, s; ``seed``: non-negative int (all randomness derives from
-    it); ``elevation_deg``: None = the model's default; ``disturbance``: "synthetic" or a
-    telemetry file path; ``settle_s``: transient excluded from the metrics (None: model's).
-    ``store_signals=False`` skips the per-tick signals (metrics are identical).
-    """
-    plan = prepare_scenario(model, controller=controller, sensors=sensors,
-                            duration_s=duration_s, elevation_deg=elevation_deg,
-                            disturbance=disturbance, settle_s=settle_s)
-    return run_plan(plan, seed, store_signals=store_signals)
+def simulate_scenario(model: LoadedModel | ModelSpec, scenario: Scenario | None = None, *,
+                      seed: int, store_signals: bool = True, **fields) -> SimResult:
+    """Run one closed-loop scenario: ``scenario`` (or a :class:`Scenario` of ``fields``:
+    ``controller``, ``sensors``, ``duration_s``, ``settle_s``, ``elevation_deg``,
+    ``disturbance``) for ``seed`` (non-negative int; all randomness derives from it).
+    ``store_signals=False`` skips the per-tick signals (metrics are identical)."""
+    return run_plan(prepare_scenario(model, scenario_of(scenario, fields)), seed,
+                    store_signals=store_signals)
 
 
 def warm_copy(plan: ScenarioPlan) -> ScenarioPlan:
@@ -322,48 +329,3 @@ def warm_copy(plan: ScenarioPlan) -> ScenarioPlan:
     e.g. in a parent process before it forks its workers."""
     return dataclasses.replace(plan, duration_s=min(plan.duration_s, plan.settle_s + 1.0),
                                disturbance="synthetic")
-
-
-#: The plan of the batch a worker process runs (set once per worker by the pool initialiser).
-_WORKER_PLAN: tuple[ScenarioPlan, bool] | None = None
-
-
-def _init_worker(plan: ScenarioPlan, store: bool) -> None:
-    global _WORKER_PLAN
-    _WORKER_PLAN = (plan, store)
-
-
-def _run_worker_seed(seed: int) -> SimResult:
-    plan, store = _WORKER_PLAN
-    return run_plan(plan, seed, store_signals=store)
-
-
-def simulate_batch(model: LoadedModel | ModelSpec, *, seeds: list[int], jobs: int = 1,
-                   store_signals: bool = False, **same_kwargs) -> list[SimResult]:
-    """Run the same scenario for every seed, in ``seeds`` order, on ``jobs`` processes.
-
-    Each seed's randomness comes only from the seed, so the results are bit-identical
-    whatever ``jobs`` is. Signals are not stored by default (Monte Carlo needs metrics); then
-    the runs stream: each keeps only its metrics, so memory does not grow with the number of
-    seeds. The plan goes to each worker once (not per seed), after the parent has loaded the
-    compiled code the runs use (inherited by the forked workers: none compiles again).
-    """
-    if jobs < 1:
-        raise BuildError(f"jobs must be >= 1, got {jobs}")
-    for s in seeds:
-        if isinstance(s, bool) or not isinstance(s, (int, np.integer)) or s < 0:
-            raise BuildError(f"seeds must be non-negative integers, got {s!r}")
-    plan = prepare_scenario(model, **same_kwargs)
-    seeds = [int(s) for s in seeds]
-    if jobs == 1 or len(seeds) < 2:
-        return [run_plan(plan, s, store_signals=store_signals) for s in seeds]
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    run_plan(warm_copy(plan), 0, store_signals=store_signals)
-    ctx = multiprocessing.get_context("fork")
-    workers = min(jobs, len(seeds))
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx, initializer=_init_worker,
-                             initargs=(plan, store_signals)) as pool:
-        return list(pool.map(_run_worker_seed, seeds,
-                             chunksize=max(1, len(seeds) // (4 * workers))))

@@ -20,11 +20,12 @@ Results depend neither on the executor nor on the number of workers.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..verify.verdicts import statistic, worst_verdict
+from ..campaign.montecarlo import run_statistic
+from ..verify.verdicts import worst_verdict
 from .plan import Point, TradePlan, scenario_with
 from .verdict import clearly_fails, judge, meets
 
@@ -103,7 +104,8 @@ def points_project(plan: TradePlan, points: Sequence[Point], seeds: Sequence[int
         spec = plan.case.spec.model_copy(update={
             "scenario": scenario, "id": f"{plan.case.spec.id}-P{point.index:05d}"})
         runs = len(seeds) if seeds else plan.case.runs
-        cases.append(dataclasses.replace(plan.case, spec=spec, model_path=key, runs=runs))
+        cases.append(dataclasses.replace(plan.case, spec=spec, model_path=key, runs=runs,
+                                         model_changes=tuple(point.setting.overrides)))
     project = dataclasses.replace(plan.project, cases={c.spec.id: c for c in cases},
                                   models=models)
     return project, cases
@@ -158,7 +160,7 @@ def point_result(plan: TradePlan, point: Point, runs: Sequence, unit: str,
                            reason=why + more, **base)
     values = [float(r.value) for r in runs]
     name = plan.case.spec.statistic
-    value = statistic(values, "max" if name == "value" and len(values) > 1 else name)
+    value = run_statistic(values, "max" if name == "value" and len(values) > 1 else name)
     checks = []
     for link in plan.case.links:
         label = f"{link.requirement_id}#{link.criterion_id}"
@@ -208,27 +210,27 @@ def _run_look(plan: TradePlan, points: list[Point], seeds, **runner) -> list:
 
 
 def evaluate_points(plan: TradePlan, *, jobs: int = 1, executor=None, cache=None,
-                    progress: bool | str | None = False, early: bool = True,
-                    simulator: Callable | None = None) -> list[PointResult]:
+                    progress: bool | str | None = False, early: bool = True
+                    ) -> list[PointResult]:
     """Every point of ``plan``, in point order (see the module docstring).
 
     ``executor`` (an open ``Executor`` or an ``ExecutorSpec``; default: ``jobs`` processes
-    when ``jobs`` > 1), ``cache``, ``progress`` and ``simulator`` go to the runner.
+    when ``jobs`` > 1; a ``MockExecutor`` in tests), ``cache`` and ``progress`` go to the
+    runner.
     """
     points = list(plan.points)
     seeds = list(plan.seeds)
     looks = ([seeds[:EARLY_LOOK_RUNS], seeds[EARLY_LOOK_RUNS:]]
              if plan.needs_simulation and early and len(seeds) > EARLY_LOOK_RUNS
              else [seeds or None])
-    if simulator is None and not hasattr(executor, "map"):   # open it once for both looks
+    if not hasattr(executor, "map"):   # open it once for both looks
         from ..campaign.executors import ExecutorSpec
 
         spec = executor or (ExecutorSpec("processes", jobs) if jobs > 1 else ExecutorSpec())
         with spec.open() as opened:
             return evaluate_points(plan, jobs=jobs, executor=opened, cache=cache,
                                    progress=progress, early=early)
-    runner = dict(jobs=jobs, executor=executor, cache=cache, progress=progress,
-                  simulator=simulator)
+    runner = dict(jobs=jobs, executor=executor, cache=cache, progress=progress)
     runs: dict[int, list] = {p.index: [] for p in points}
     units: dict[int, str] = {}
     early_fail: set[int] = set()

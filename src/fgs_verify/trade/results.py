@@ -43,7 +43,7 @@ def value_interval(r: PointResult, statistic_name: str, confidence: float
                    ) -> list[float] | None:
     """Two-sided bootstrap percentile interval of the point's statistic over its runs at
     level ``confidence`` (seeded by the point index: deterministic)."""
-    from ..verify.verdicts import statistic
+    from ..campaign.montecarlo import run_statistic
 
     v = np.asarray(r.run_values, dtype=float)
     if v.size < 2 or r.value is None:
@@ -51,7 +51,7 @@ def value_interval(r: PointResult, statistic_name: str, confidence: float
     rng = np.random.default_rng(r.index)
     samples = v[rng.integers(0, v.size, size=(BOOTSTRAP_REPLICATES, v.size))]
     name = "max" if statistic_name == "value" else statistic_name
-    stats = np.array([statistic(s, name) for s in samples])
+    stats = np.array([run_statistic(s, name) for s in samples])
     a = 0.5 * (1.0 - confidence)
     return [float(np.quantile(stats, a)), float(np.quantile(stats, 1.0 - a))]
 

@@ -7,7 +7,6 @@
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
 from typing import Any
 
 from .evaluate import EARLY_LOOK_RUNS, evaluate_points
@@ -16,15 +15,14 @@ from .plan import TradePlan
 
 def run_trade(plan: TradePlan, *, jobs: int = 1, executor=None, cache=None,
               progress: bool | str | None = False, early: bool = True,
-              options: dict[str, Any] | None = None,
-              simulator: Callable | None = None) -> tuple[dict, dict[str, bytes]]:
+              options: dict[str, Any] | None = None) -> tuple[dict, dict[str, bytes]]:
     """Evaluate ``plan`` and render its outputs (see the module docstring); ``executor``,
-    ``cache``, ``progress`` and ``simulator`` go to the runner."""
+    ``cache`` and ``progress`` go to the runner."""
     from .figures import trade_figures
     from .results import build_trade_results, trade_csv
 
     results = evaluate_points(plan, jobs=jobs, executor=executor, cache=cache,
-                              progress=progress, early=early, simulator=simulator)
+                              progress=progress, early=early)
     opts = {**(options or {}), "early_look_runs": EARLY_LOOK_RUNS if early else None}
     doc = build_trade_results(plan, results, options=opts)
     figures = trade_figures(doc)

@@ -4,8 +4,7 @@ Public API::
 
     load_project(dir, registry=None) -> Project          # every issue, one pass
     default_registry() -> MetricRegistry                  # the shipped metrics
-    run_verification(project, registry=None, *, only=None, jobs=1, max_runs=None,
-                     progress=False, simulator=None) -> dict   # the results document
+    (run_verification: fgs_verify.api, the layer above)
     exit_code_for(results) -> int                         # 0 all verified, else 1
     trace_rows(project) -> list[dict]                     # matrix without running
 """
@@ -23,7 +22,7 @@ _EXPORTS = {
     "LoadedCase": "project", "LoadedRequirement": "project", "Project": "project",
     "load_project": "project",
     "build_results": "results", "exit_code_for": "results",
-    "run_verification": "run", "select_ids": "run", "trace_rows": "run",
+    "select_ids": "run", "trace_rows": "run",
 }
 
 __all__ = sorted(_EXPORTS)
@@ -38,4 +37,4 @@ if TYPE_CHECKING:   # for type checkers and IDEs: the eager imports
                           MetricRegistry, MetricUnavailable, NoConditions)
     from .project import LoadedCase, LoadedRequirement, Project, load_project  # noqa: F401
     from .results import build_results, exit_code_for  # noqa: F401
-    from .run import run_verification, select_ids, trace_rows  # noqa: F401
+    from .run import select_ids, trace_rows  # noqa: F401

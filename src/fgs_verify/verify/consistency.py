@@ -63,7 +63,7 @@ def requirement_consistency(project: Project) -> list[dict]:
         entry = {"model": loaded.spec.name, "file": relative_path(path, project.root),
                  "allocation_source": source}
         try:
-            from ..optics.performance import jitter_budget
+            from ..optics.budget import jitter_budget
 
             entry.update(jitter_budget(loaded.spec.telescope, allocation).to_dict())
         except Exception as exc:  # the budget is evidence, not a verdict: report and go on

@@ -84,6 +84,9 @@ class LoadedCase:
     #: (requirement, criterion) pairs the case links to, even when a link could not be
     #: resolved further (bad threshold unit, unknown metric): the coverage warnings use it.
     claimed: tuple[tuple[str, str], ...] = ()
+    #: model changes of this case alone on top of ``model_path`` (a trade point's factors;
+    #: ``Override``), part of its scenarios (``Project.overrides`` apply to every case)
+    model_changes: tuple = ()
 
     @property
     def path(self) -> str:

@@ -21,7 +21,8 @@ from .. import units
 from .consistency import model_sections, requirement_consistency
 from .provenance import relative_path, stamp, utc_timestamp
 from .project import Project, sha256_file
-from .runner import CaseOutcome, ScenarioKey
+from ..sim.scenario import Scenario
+from .runner import CaseOutcome
 from .verdicts import STATUSES, VERDICTS, criterion_status, requirement_status
 
 SCHEMA = "fgs-verify/results"
@@ -48,7 +49,7 @@ def _rounded(evidence: dict | None) -> dict | None:
             for k, val in evidence.items()}
 
 
-def _scenario_ids(scenarios: dict[ScenarioKey, dict]) -> dict[ScenarioKey, str]:
+def _scenario_ids(scenarios: dict[Scenario, dict]) -> dict[Scenario, str]:
     return {k: f"S{i + 1:02d}" for i, k in enumerate(scenarios)}
 
 
@@ -184,7 +185,7 @@ def exit_code_for(document: dict) -> int:
 
 
 def build_results(project: Project, outcomes: Sequence[CaseOutcome],
-                  scenarios: dict[ScenarioKey, dict], *, requirement_ids: Sequence[str],
+                  scenarios: dict[Scenario, dict], *, requirement_ids: Sequence[str],
                   options: dict, consistency: dict | None = None) -> dict:
     """Assemble the results document (deterministic apart from ``generated_at``).
     ``consistency``: :func:`~.consistency.requirement_consistency` of ``project`` when
@@ -223,7 +224,7 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
         "requirements": requirements,
         "cases": [cases[k] for k in sorted(cases)],
         "scenarios": [{"id": sids[k], "label": k.label(), "model_file": relative_path(
-            k.model_path, root), "controller": k.controller, "sensors": k.sensors,
+            k.model, root), "controller": k.controller, "sensors": k.sensors,
             "disturbance": k.disturbance, "duration_s": k.duration_s, "settle_s": k.settle_s,
             "elevation_deg": k.elevation_deg, **v} for k, v in scenarios.items()],
         "matrix": _matrix(requirements, cases),

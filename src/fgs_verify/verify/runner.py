@@ -5,7 +5,7 @@ Order of work (one-way):
 1. every selected case expands into runs (seed x elevation), grouped into scenarios
    (:mod:`.planning`); one simulation per (scenario, seed) serves every case sharing it;
 2. each (scenario, seed) gets a run record (:mod:`.sim_runs`): from the result cache, or
-   simulated on the chosen executor (serial, processes, Dask), or from an injected simulator;
+   simulated on the chosen executor (serial, processes, Dask; a ``MockExecutor`` in tests);
 3. each run's metric value is computed from its record, then the case's statistic, checks
    and verdict.
 
@@ -17,18 +17,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .metrics import MetricInconclusive, MetricInput, MetricRegistry, MetricUnavailable
-from .planning import (SIM_SECTIONS, PlannedRun, ScenarioKey, plan_cases, scenario_products,
-                       select_cases)
+from ..sim.scenario import Scenario
+from .planning import SIM_SECTIONS, PlannedRun, plan_cases, scenario_products, select_cases
 from .project import LoadedCase, Project
-from .sim_runs import CampaignLog, SimApiSimulator, callable_records, engine_records
-from .verdicts import MIN_RUNS, check_verdict, margin, statistic, worst_verdict
+from .sim_runs import CampaignLog, engine_records
+from ..campaign.montecarlo import run_statistic
+from .verdicts import MIN_RUNS, check_verdict, margin, worst_verdict
 
-__all__ = ["SIM_SECTIONS", "CampaignLog", "CaseOutcome", "Check", "RunOutcome",
-           "ScenarioKey", "SimApiSimulator", "run_cases", "select_cases"]
+__all__ = ["SIM_SECTIONS", "CampaignLog", "CaseOutcome", "Check", "RunOutcome", "run_cases",
+           "select_cases"]
 
 
 @dataclass(frozen=True)
@@ -77,7 +78,7 @@ class CaseOutcome:
     reason: str
     checks: tuple[Check, ...]
     runs: tuple[RunOutcome, ...]
-    scenario_keys: tuple[ScenarioKey, ...] = ()
+    scenario_keys: tuple[Scenario, ...] = ()
     evidence: dict | None = None
     #: frequency-domain cross-check of statistical RPE criteria (see :mod:`.statistical`)
     cross_check: list[dict] | None = None
@@ -112,7 +113,7 @@ def _case_evidence(metric, inp: MetricInput, store: dict, case_id: str) -> None:
 
 
 def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
-               keys: tuple[ScenarioKey, ...], max_runs: int | None = None) -> CaseOutcome:
+               keys: tuple[Scenario, ...], max_runs: int | None = None) -> CaseOutcome:
     spec = case.spec
     for status in ("error", "not_run", "inconclusive"):
         bad = [r for r in runs if r.status == status]
@@ -122,7 +123,7 @@ def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
                                keys)
     if case.is_statistical:
         return _aggregate_statistical(case, unit, runs, keys, max_runs)
-    value = statistic([r.value for r in runs], spec.statistic)
+    value = run_statistic([r.value for r in runs], spec.statistic)
     checks = []
     for link in case.links:
         m, pct = margin(value, link.operator, link.threshold)
@@ -146,7 +147,7 @@ def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
 
 
 def _aggregate_statistical(case: LoadedCase, unit: str, runs: list[RunOutcome],
-                           keys: tuple[ScenarioKey, ...], max_runs: int | None) -> CaseOutcome:
+                           keys: tuple[Scenario, ...], max_runs: int | None) -> CaseOutcome:
     """Confidence-bounded verdicts, one per linked criterion (see :mod:`.statistical`)."""
     import numpy as np
 
@@ -178,7 +179,7 @@ def _aggregate_statistical(case: LoadedCase, unit: str, runs: list[RunOutcome],
 def _section_failures(project: Project, needs) -> dict:
     out = {}
     for key in needs:
-        model = project.models[key.model_path]
+        model = project.models[key.model]
         missing = [s for s in SIM_SECTIONS if getattr(model.spec, s, None) is None]
         if missing:
             out[key] = ("not_run", f"model {model.spec.name!r} has no "
@@ -188,50 +189,40 @@ def _section_failures(project: Project, needs) -> dict:
 
 def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[LoadedCase], *,
               jobs: int = 1, max_runs: int | None = None, progress: bool | str | None = False,
-              simulator: Callable | None = None, executor=None, cache=None,
+              executor=None, cache=None,
               log: CampaignLog | None = None) -> tuple[list[CaseOutcome], dict]:
-    """Evaluate ``cases``; returns their outcomes and ``{ScenarioKey: scenario record}``.
+    """Evaluate ``cases``; returns their outcomes and ``{Scenario: scenario record}``.
 
     ``executor``: an ``ExecutorSpec`` / open ``Executor`` (default: serial, or ``jobs``
     processes when ``jobs`` > 1); ``cache``: a ``ResultCache`` or None (no caching);
-    ``progress``: True / "bar", "lines" or False; ``simulator``: an injected simulator
-    (in-process, uncached; see :mod:`.sim_runs`); ``log`` receives what ran.
+    ``progress``: True / "bar", "lines" or False; ``log`` receives what ran.
     """
     log = log if log is not None else CampaignLog()
     static_runs = static_evidence = None
     plans, needs = plan_cases(project, registry, cases, max_runs)
     products = scenario_products(project, cases, plans)
-    failures: dict[ScenarioKey, tuple[str, str]] = {}
-    if simulator is not None:
-        reason = getattr(simulator, "unavailable_reason", lambda: None)() if needs else None
-        if not reason:
-            failures = _section_failures(project, needs)
-        todo = {k: v for k, v in needs.items() if k not in failures}
-        records, more = callable_records(project, todo, simulator, jobs=jobs,
-                                         progress=progress, log=log, products=products)
-    else:
-        failures = _section_failures(project, needs)
-        todo = {k: v for k, v in needs.items() if k not in failures}
-        if executor is None:
-            from ..campaign.executors import ExecutorSpec
-            executor = ExecutorSpec("processes", jobs) if jobs > 1 else ExecutorSpec()
-        if getattr(executor, "kind", "serial") != "serial" and todo:
-            # the cases without simulations are evaluated while the workers simulate
-            from concurrent.futures import ThreadPoolExecutor
+    failures = _section_failures(project, needs)
+    todo = {k: v for k, v in needs.items() if k not in failures}
+    if executor is None:
+        from ..campaign.executors import ExecutorSpec
+        executor = ExecutorSpec("processes", jobs) if jobs > 1 else ExecutorSpec()
+    if getattr(executor, "kind", "serial") != "serial" and todo:
+        # the cases without simulations are evaluated while the workers simulate
+        from concurrent.futures import ThreadPoolExecutor
 
-            with ThreadPoolExecutor(1, thread_name_prefix="fgs-verify-cases") as pool:
-                static = pool.submit(_static_outcomes, project, registry, cases, plans)
-                records, more = engine_records(project, todo, executor=executor, cache=cache,
-                                               progress=progress, log=log, products=products)
-                static_runs, static_evidence = static.result()
-        else:
+        with ThreadPoolExecutor(1, thread_name_prefix="fgs-verify-cases") as pool:
+            static = pool.submit(_static_outcomes, project, registry, cases, plans)
             records, more = engine_records(project, todo, executor=executor, cache=cache,
                                            progress=progress, log=log, products=products)
+            static_runs, static_evidence = static.result()
+    else:
+        records, more = engine_records(project, todo, executor=executor, cache=cache,
+                                       progress=progress, log=log, products=products)
     failures.update(more)
     if static_runs is None:
         static_runs, static_evidence = _static_outcomes(project, registry, cases, plans)
 
-    scenarios: dict[ScenarioKey, dict] = {}
+    scenarios: dict[Scenario, dict] = {}
     outcomes_by_run: dict[tuple[str, int | None, float | None], RunOutcome] = {}
     evidence: dict[str, dict] = {}
     for key, seeds in needs.items():
@@ -296,7 +287,7 @@ def _case_outcome(case: LoadedCase, registry, plan: list[PlannedRun], outcomes_b
 
 def _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec, out,
                        evidence: dict) -> None:
-    model = project.models[key.model_path]
+    model = project.models[key.model]
     for case in cases:
         for s, e, k in plans[case.spec.id]:
             if k == key and s == seed:

@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 
-import numpy as np
 
 VERDICTS = ("pass", "fail", "inconclusive", "error", "not_run")
 STATUSES = ("verified", "failed", "partial", "not_verified")
@@ -23,28 +22,6 @@ STATUSES = ("verified", "failed", "partial", "not_verified")
 MIN_RUNS = {"value": 1, "mean": 1, "median": 1, "max": 1, "min": 1, "p95": 20}
 
 _UPPER = ("<", "<=")
-
-
-def statistic(values: Sequence[float], name: str) -> float:
-    """``name`` of ``values`` (``value`` needs exactly one; ``p95``: linear interpolation)."""
-    arr = np.asarray(values, dtype=float)
-    if arr.size == 0:
-        raise ValueError("no runs to take a statistic over")
-    if name == "value":
-        if arr.size != 1:
-            raise ValueError(f"statistic 'value' needs one run, got {arr.size}")
-        return float(arr[0])
-    if name == "mean":
-        return float(np.mean(arr))
-    if name == "median":
-        return float(np.median(arr))
-    if name == "p95":
-        return float(np.percentile(arr, 95.0))
-    if name == "max":
-        return float(np.max(arr))
-    if name == "min":
-        return float(np.min(arr))
-    raise ValueError(f"unknown statistic {name!r}")
 
 
 def meets(value: float, operator: str, threshold: float) -> bool:
