@@ -11,7 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from fgs_verify.campaign.fingerprint import digest, field_changes, model_content
+from fgs_verify.campaign.fingerprint import digest, model_content
+from fgs_verify.trace.inputs import field_changes
 from fgs_verify.campaign.record import CorruptRecord, RunRecord, decode, encode
 
 KEY = "sha256:" + "ab" * 32

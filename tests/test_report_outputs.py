@@ -222,7 +222,7 @@ def test_report_elsewhere_without_the_inputs_is_not_stamped_stale(results, tmp_p
 
 def test_stale_check_never_reads_the_current_directory(tmp_path, monkeypatch):
     from fgs_verify.verify.project import sha256_file
-    from fgs_verify.verify.provenance import stale_files
+    from fgs_verify.trace.provenance import stale_files
 
     here = tmp_path / "cwd"
     write(here / "requirements" / "GB-X-01.yaml", "id: GB-X-01\n")

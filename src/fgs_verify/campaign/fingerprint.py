@@ -6,17 +6,12 @@ canonical JSON (:func:`canonical_json`: sorted keys, no whitespace, floats by ``
 round-trips exactly) with SHA-256, written ``sha256:<hex>``.
 
 * :func:`model_content` — a model's validated spec (``ModelSpec.model_dump(mode="json")``);
-* :func:`project_inputs` — every input file of a loaded project as
-  ``{path: {"kind", "digest", "content"}}`` (``results.json`` records it, ``status`` and
-  ``diff`` compare it field by field);
 * :func:`code_identity` — the simulation code (package version + a digest of the source
   files a simulation depends on) and the numeric environment (python, numpy, scipy, numba,
-  llvmlite, CPU target); a run record is only valid for the identity it was made with;
-* :func:`field_changes` — the dotted paths where two contents differ
-  (``sensors.gyro.arw_deg_per_sqrt_h``).
+  llvmlite, CPU target); a run record is only valid for the identity it was made with.
 
-The project is read duck-typed (``requirements``, ``objectives``, ``cases``, ``models``,
-``root``), so this package does not import :mod:`fgs_verify.verify`.
+A project's input files and their field-level changes are the record of a run, not of a
+simulation: :mod:`fgs_verify.trace.inputs`.
 """
 
 from __future__ import annotations
@@ -59,13 +54,18 @@ def digest(value: Any) -> str:
     return "sha256:" + hashlib.sha256(canonical_json(value)).hexdigest()
 
 
-def file_digest(path: str | Path) -> str:
-    """``sha256:<hex>`` of a file's bytes (data files such as telemetry)."""
+def file_sha256(path: str | Path) -> str:
+    """Hex SHA-256 of a file's bytes (read in 1 MiB blocks)."""
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
             h.update(block)
-    return "sha256:" + h.hexdigest()
+    return h.hexdigest()
+
+
+def file_digest(path: str | Path) -> str:
+    """``sha256:<hex>`` of a file's bytes (data files such as telemetry)."""
+    return "sha256:" + file_sha256(path)
 
 
 def model_content(model: Any) -> dict:
@@ -156,89 +156,3 @@ def identity_mismatch(a: Mapping, b: Mapping) -> str:
         if ea.get(k) != eb.get(k):
             return f"{k} {ea.get(k)} -> {eb.get(k)}"
     return ""
-
-
-# --- project inputs ----------------------------------------------------------------------
-
-def relative_path(path: str | Path, root: str | Path) -> str:
-    """``path`` relative to ``root`` when inside it (posix separators), else as given."""
-    p, r = Path(path).resolve(), Path(root).resolve()
-    try:
-        return p.relative_to(r).as_posix()
-    except ValueError:
-        return Path(path).as_posix()
-
-
-def _entry(kind: str, content: Any) -> dict:
-    return {"kind": kind, "digest": digest(content), "content": content}
-
-
-def project_inputs(project: Any) -> dict[str, dict]:
-    """``{path: {"kind", "digest", "content"}}`` for the project's requirement, objective,
-    case and model files (validated canonical content) and replayed telemetry (``content``
-    None: a data file, compared by digest). Paths are project-relative, sorted."""
-    root = project.root
-    out: dict[str, dict] = {}
-    for r in project.requirements.values():
-        out[relative_path(r.path, root)] = _entry("requirement", r.spec.model_dump(mode="json"))
-    by_file: dict[str, dict] = {}
-    for o in project.objectives.values():
-        by_file.setdefault(relative_path(o.document.path, root), {})[o.id] = {
-            "title": o.title, "statement": o.statement, "parents": list(o.parents)}
-    for rel, objectives in by_file.items():
-        out[rel] = _entry("objectives", {"objectives": objectives})
-    for c in project.cases.values():
-        out[relative_path(c.path, root)] = _entry("case", c.spec.model_dump(mode="json"))
-        tele = getattr(c, "disturbance_path", None)   # resolved by the loader
-        if tele is not None and Path(tele).is_file():
-            out[relative_path(tele, root)] = {"kind": "telemetry", "digest": file_digest(tele),
-                                     "content": None}
-    for path, model in project.models.items():
-        out[relative_path(path, root)] = _entry("model", model_content(model))
-    return dict(sorted(out.items()))
-
-
-# --- field-level differences -------------------------------------------------------------
-
-def _keyed(items: list) -> dict | None:
-    """A list of dicts with unique ``id`` values as ``{id: item}`` (criteria), else None."""
-    if not items or not all(isinstance(i, dict) and isinstance(i.get("id"), str)
-                            for i in items):
-        return None
-    ids = [i["id"] for i in items]
-    return dict(zip(ids, items, strict=True)) if len(set(ids)) == len(ids) else None
-
-
-def field_changes(old: Any, new: Any, prefix: str | None = None) -> list[str]:
-    """Dotted paths (``criteria.rms.threshold``, ``sensors.gyro.arw_deg_per_sqrt_h``) where
-    ``new`` differs from ``old``; lists of items with ids are compared by id, other lists of
-    equal length by index, else as a whole. ``[]`` when equal."""
-    if old == new:
-        return []
-    if isinstance(old, dict) and isinstance(new, dict):
-        out = []
-        for k in sorted(set(old) | set(new), key=str):
-            path = f"{prefix}.{k}" if prefix is not None else str(k)
-            if k not in old:
-                out.append(f"{path} added")
-            elif k not in new:
-                out.append(f"{path} removed")
-            else:
-                out.extend(field_changes(old[k], new[k], path))
-        return out
-    if isinstance(old, list) and isinstance(new, list):
-        ko, kn = _keyed(old), _keyed(new)
-        if ko is not None and kn is not None:
-            return field_changes(ko, kn, prefix)
-        if len(old) == len(new):
-            out = []
-            for i, (a, b) in enumerate(zip(old, new, strict=True)):
-                out.extend(field_changes(a, b, f"{prefix}.{i}" if prefix is not None
-                                         else str(i)))
-            return out
-    return [prefix if prefix is not None else "(content)"]
-
-
-def top_field(change: str) -> str:
-    """The first component of a :func:`field_changes` path (``criteria``, ``sensors``)."""
-    return change.split(" ", 1)[0].split(".", 1)[0]

@@ -26,7 +26,7 @@ def register(sub) -> None:
 
 
 def _diff(args: argparse.Namespace) -> int:
-    from ..campaign.diff import diff_results, format_markdown, format_text
+    from ..trace.diff import diff_results, format_markdown, format_text
     from .common import print_json
     from .report import load_results
 

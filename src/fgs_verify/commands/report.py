@@ -52,7 +52,7 @@ def load_results(path: str | Path) -> dict:
 def _report(args: argparse.Namespace) -> int:
     from ..report.render_worker import render_worker_for
     from ..report.writer import publish_reports
-    from ..verify.provenance import stale_files
+    from ..trace.provenance import stale_files
     from .run import project_trades, report_rendering
 
     results = load_results(args.results)

@@ -6,7 +6,7 @@ import argparse
 import sys
 
 #: Kept in step with ``fgs_verify.interchange.schemas.KINDS`` (a test checks it).
-KINDS = ("requirement", "case", "objectives", "model", "trade")
+KINDS = ("requirement", "case", "objectives", "model", "trade", "results")
 
 
 def register(sub) -> None:
@@ -25,7 +25,8 @@ def register(sub) -> None:
                "2 unknown or unavailable kind.")
     p.add_argument("kind", nargs="?", choices=KINDS, metavar="KIND",
                    help=f"spec kind: {' | '.join(KINDS)} (objectives: "
-                        "requirements/_science_objectives.yaml); with --out and no KIND, "
+                        "requirements/_science_objectives.yaml; results: the results.json "
+                        "that 'run' writes); with --out and no KIND, "
                         "every kind available in this build")
     p.add_argument("--out", metavar="DIR", default=None,
                    help="write KIND.schema.json files into DIR (created if needed) instead "

@@ -39,8 +39,9 @@ def _overrides(results: dict) -> tuple:
 
 
 def _status(args: argparse.Namespace) -> int:
-    from ..campaign.fingerprint import code_identity, project_inputs
-    from ..campaign.status import format_text, freshness, summary
+    from ..campaign.fingerprint import code_identity
+    from ..trace.inputs import project_inputs
+    from ..trace.status import format_text, freshness, summary
     from ..verify import load_project
     from .common import print_json
     from .report import load_results

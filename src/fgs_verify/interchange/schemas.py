@@ -29,10 +29,11 @@ KINDS = {
     "objectives": "fgs_verify.verify.schema:ObjectivesFile",
     "model": "fgs_verify.spec.model:ModelSpec",
     "trade": "fgs_verify.trade.spec:TradeSpec",
+    "results": "fgs_verify.trace.document:ResultsDocument",
 }
 #: Project folder of each kind's files (``objectives``: ``requirements/_*.yaml``).
 FOLDERS = {"requirement": "requirements", "case": "verification", "objectives": "requirements",
-           "model": "models", "trade": "trades"}
+           "model": "models", "trade": "trades", "results": "reports"}
 DRAFT = "http://json-schema.org/draft-07/schema#"
 
 _UNITS = {"s": "s", "ms": "ms", "hz": "Hz", "deg": "deg", "rad": "rad", "mrad": "mrad",

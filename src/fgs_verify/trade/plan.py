@@ -21,7 +21,7 @@ from ..spec.loader import LoadedModel
 from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
 from ..verify.project import LoadedCase, Project, load_project, sha256_file
-from ..verify.provenance import relative_path
+from ..trace.inputs import relative_path
 from .factors import (Setting, Target, checked_values, design_points, factor_targets, merge,
                       setting_of, value_locations)
 from .spec import TradeSpec

@@ -125,7 +125,7 @@ def _factor_record(f) -> dict:
 def build_trade_results(plan: TradePlan, results: list[PointResult], *,
                         options: dict[str, Any]) -> dict:
     """The ``trade.json`` document (deterministic apart from ``generated_at``)."""
-    from ..verify.provenance import stamp, utc_timestamp
+    from ..trace.provenance import stamp, utc_timestamp
 
     link = binding_link(plan)
     bounds = boundaries(plan, results, link)

@@ -8,7 +8,7 @@ from __future__ import annotations
 from ..model_assumptions import model_record
 from ..units import convert, parse_quantity
 from .project import Project
-from .provenance import relative_path
+from ..trace.inputs import relative_path
 
 #: The metric whose threshold is the LOS jitter allocation (per axis) the budget checks,
 #: and the pointing index (per-axis windowed RMS) that states the same allocation.

@@ -5,18 +5,38 @@ from __future__ import annotations
 import difflib
 import math
 import os
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from pydantic import ValidationError
 
 from .. import units
+from ..campaign.fingerprint import file_sha256
 from ..errors import Issue, SpecError
 from ..spec.loader import is_model_path, load_model, resolve_model_path
 from ..spec.validation import _describe
 from ..spec.yaml_source import YamlDocument
 from .metrics import Metric, MetricRegistry
 from .schema import CaseSpec, split_link
+
+
+@dataclass(frozen=True)
+class ResolvedLink:
+    """A case -> criterion link with the threshold converted to the metric's unit."""
+
+    requirement_id: str
+    criterion_id: str
+    operator: str
+    threshold: float
+    threshold_text: str
+    #: the criterion itself (its pointing index and statistical fields)
+    criterion: Any = None
+
+    @property
+    def is_statistical(self) -> bool:
+        """True for a confidence-bounded criterion (probability and confidence given)."""
+        return self.criterion is not None and self.criterion.is_statistical
 
 
 #: Significant digits kept after a unit conversion. Scale factors such as arcsec -> mas
@@ -262,7 +282,6 @@ def _inside(path: Path, root: Path) -> bool:
 
 def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list[Issue],
                      models: dict, model_hashes: dict, overrides=()) -> str | None:
-    from .project import sha256_file
     ref = spec.scenario.model
     case_dir = Path(doc.path).parent
     if is_model_path(ref) and not Path(ref).is_absolute() and not _inside(case_dir / ref, root):
@@ -282,7 +301,7 @@ def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list
             models[key] = load_model(path, root, overrides=overrides)
         except SpecError as exc:
             issues.extend(exc.issues)
-        model_hashes[key] = sha256_file(path)
+        model_hashes[key] = file_sha256(path)
     return key if key in models else None
 
 
@@ -291,7 +310,6 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
                  broken: set[str] = frozenset(), overrides=()) -> dict[str, Any]:
     """Check ``spec`` against everything else; return the LoadedCase fields it resolves
     (``overrides``: ``--set`` values applied to the case's model)."""
-    from .project import ResolvedLink
     model_path = _load_case_model(root, spec, doc, issues, models, model_hashes, overrides)
     disturbance_path = None
     if spec.metric not in registry:

@@ -10,15 +10,15 @@ input; :meth:`Project.raise_for_errors` turns errors into one :class:`SpecError`
 from __future__ import annotations
 
 import difflib
-import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..campaign.fingerprint import file_sha256 as sha256_file  # noqa: F401 (re-exported)
 from ..errors import NO_PLACE, Issue, SpecError
 from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
-from .links import claimed_links, resolve_case
+from .links import ResolvedLink, claimed_links, resolve_case  # noqa: F401 (re-exported)
 from .metrics import MetricRegistry
 from .schema import POINTING_METRIC, CaseSpec, ObjectivesFile, RequirementSpec
 
@@ -47,24 +47,6 @@ class LoadedObjective:
     document: YamlDocument
     index: int
     sha256: str
-
-
-@dataclass(frozen=True)
-class ResolvedLink:
-    """A case -> criterion link with the threshold converted to the metric's unit."""
-
-    requirement_id: str
-    criterion_id: str
-    operator: str
-    threshold: float
-    threshold_text: str
-    #: the criterion itself (its pointing index and statistical fields)
-    criterion: Any = None
-
-    @property
-    def is_statistical(self) -> bool:
-        """True for a confidence-bounded criterion (probability and confidence given)."""
-        return self.criterion is not None and self.criterion.is_statistical
 
 
 @dataclass(frozen=True)
@@ -138,11 +120,6 @@ class Project:
         """Cases linked to ``requirement_id``, in id order."""
         return [c for _, c in sorted(self.cases.items())
                 if requirement_id in c.requirement_ids]
-
-
-def sha256_file(path: str | Path) -> str:
-    """Hex sha256 of a file's bytes."""
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
 def _load(path: Path, issues: list[Issue]) -> YamlDocument | None:

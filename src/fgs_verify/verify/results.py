@@ -1,11 +1,13 @@
-"""The results document (``results.json``): cases, requirement roll-up, trace matrix,
-scenarios with evidence, provenance. Every renderer reads only this document.
+"""Build the results document (``results.json``) from the case outcomes: cases, requirement
+roll-up, trace matrix, scenarios with evidence, provenance. Every renderer reads only this
+document; its typed model and published schema are
+:class:`fgs_verify.trace.document.ResultsDocument` (checked here before it is returned).
 
 Top-level keys: ``schema``, ``schema_version``, ``generated_at`` (the only timestamp),
 ``provenance``, ``summary``, ``objectives``, ``requirements``, ``cases``, ``scenarios``,
 ``matrix``, ``inputs`` (``{path: {kind, digest, content}}``: the validated canonical
 content of every requirement, objective, case and model file, telemetry by digest; see
-:func:`fgs_verify.campaign.fingerprint.project_inputs`), ``models`` (each model's named
+:func:`fgs_verify.trace.inputs.input_files`, the same walk as ``provenance.files``), ``models`` (each model's named
 readings of the paper's ambiguities, Phase-A assumptions and warnings), ``consistency``
 (the jitter budget per GB-OTA-050 band at the GB-FGS-010 allocation, with the requirement
 pairs that cannot both hold). Values of a case
@@ -18,15 +20,16 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from .. import units
-from .consistency import model_sections, requirement_consistency
-from .provenance import relative_path, stamp, utc_timestamp
-from .project import Project, sha256_file
 from ..sim.scenario import Scenario
+from ..trace.document import SCHEMA, SCHEMA_VERSION, check_results
+from ..trace.inputs import input_files, inputs_record, provenance_files, relative_path
+from ..trace.provenance import stamp, utc_timestamp
+from .consistency import model_sections, requirement_consistency
+from .project import Project
 from .runner import CaseOutcome
 from .verdicts import STATUSES, VERDICTS, criterion_status, requirement_status
 
-SCHEMA = "fgs-verify/results"
-SCHEMA_VERSION = 1
+__all__ = ["SCHEMA", "SCHEMA_VERSION", "build_results", "criterion_terms", "exit_code_for"]
 
 
 def _threshold_unit_margin(check, unit: str) -> dict | None:
@@ -194,21 +197,10 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
     cases = {o.case.spec.id: _case_record(o, project, sids) for o in outcomes}
     requirements = [_requirement_record(rid, project, cases) for rid in sorted(requirement_ids)]
     root = project.root
-    files: dict[str, str] = {}
-    for r in project.requirements.values():
-        files[relative_path(r.path, root)] = r.sha256
-    for o in project.objectives.values():
-        files[relative_path(o.document.path, root)] = o.sha256
-    for c in project.cases.values():
-        files[relative_path(c.path, root)] = c.sha256
-    for path, sha in project.model_hashes.items():
-        files[relative_path(path, root)] = sha
-    for c in project.cases.values():   # replayed telemetry is an input too
-        if c.disturbance_path is not None:
-            files[relative_path(c.disturbance_path, root)] = sha256_file(c.disturbance_path)
-    from ..campaign.fingerprint import code_identity, project_inputs
+    inputs = input_files(project)   # one walk: the bytes' and the contents' digests
+    from ..campaign.fingerprint import code_identity
 
-    provenance = stamp(root, files, options)
+    provenance = stamp(root, provenance_files(inputs), options)
     provenance["simulation_code"] = code_identity()   # status: evidence made by other code
     doc = {
         "schema": SCHEMA, "schema_version": SCHEMA_VERSION, "generated_at": utc_timestamp(),
@@ -232,8 +224,8 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
         "consistency": (requirement_consistency(project) if consistency is None
                         else consistency),
         # validated canonical content of every input (status / diff name changed fields)
-        "inputs": project_inputs(project),
+        "inputs": inputs_record(inputs),
     }
     doc["summary"]["exit_code"] = exit_code_for(doc)
-    return doc
+    return check_results(doc)
 

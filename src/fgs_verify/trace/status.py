@@ -18,8 +18,10 @@ Each requirement and case of ``results.json`` is
 * ``never run`` — in the project but not in the results (new, or outside ``--only``).
 
 Stale wins over suspect. Inputs are compared through the ``inputs`` section of the results
-(:func:`~fgs_verify.campaign.fingerprint.project_inputs`, recorded at run time) and
-``provenance.simulation_code``.
+(:func:`~fgs_verify.trace.inputs.project_inputs`, recorded at run time) and
+``provenance.simulation_code``. The results are read through their typed model
+(:class:`~fgs_verify.trace.document.ResultsDocument`); the project through the
+:class:`~fgs_verify.trace.inputs.ProjectFiles` attributes and its cases' links.
 """
 
 from __future__ import annotations
@@ -29,7 +31,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .fingerprint import field_changes, identity_mismatch, relative_path, top_field
+from ..campaign.fingerprint import identity_mismatch
+from .inputs import field_changes, relative_path, top_field
 
 STATES = ("current", "stale", "suspect", "never run")
 

@@ -17,7 +17,7 @@ pipe tables) fits a CI job summary or a pull-request comment.
 
 from __future__ import annotations
 
-from .fingerprint import identity_mismatch
+from ..campaign.fingerprint import identity_mismatch
 from .status import input_changes
 
 

@@ -13,7 +13,7 @@ import subprocess
 from pathlib import Path
 
 from .. import __version__
-from ..campaign.fingerprint import relative_path  # noqa: F401 (one definition, used here too)
+from ..campaign.fingerprint import file_sha256
 
 
 def git_state(root: str | Path) -> dict[str, object]:
@@ -55,8 +55,6 @@ def stamp(root: str | Path, files: dict[str, str], options: dict[str, object]) -
 
 def stale_files(root: str | Path, files: dict[str, str]) -> list[str]:
     """Files of a stamp whose sha256 differs from (or that are missing on) disk now."""
-    from .project import sha256_file
-
     out = []
     for rel, sha in sorted(files.items()):
         # Project-relative paths are looked up under root only (never in the current
@@ -65,6 +63,6 @@ def stale_files(root: str | Path, files: dict[str, str]) -> list[str]:
         p = Path(rel) if Path(rel).is_absolute() else Path(root) / rel
         if not p.is_file():
             out.append(f"{rel} (missing)")
-        elif sha256_file(p) != sha:
+        elif file_sha256(p) != sha:
             out.append(f"{rel} (changed)")
     return out

@@ -1,0 +1,246 @@
+"""The results document (``results.json``) as a typed model, and its published schema.
+
+::
+
+    doc = ResultsDocument.model_validate(results)      # typed access: doc.cases[0].verdict
+    check_results(results)                              # validate, return the same dict
+    results_schema()                                    # JSON Schema (``fgs-verify schema``)
+
+``verify.results.build_results`` assembles the document as plain JSON values and checks it
+here before anything is written, so a field added without being declared, or a value of the
+wrong type, fails the run's own tests instead of a reader's. Every level that this project
+defines is closed (``extra="forbid"``); what another room owns and describes itself — a
+criterion's statistics, the PSD cross-check, evidence curves, the consistency analysis,
+the inputs' validated contents — is an open JSON value here.
+
+Validation never rewrites the document: readers get the dict they were given (so
+``results.json`` stays byte-for-byte what the builder made); :class:`ResultsDocument`
+instances are for typed reading (``status``, ``diff``).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+SCHEMA = "fgs-verify/results"
+SCHEMA_VERSION = 1
+
+Verdict = Literal["pass", "fail", "inconclusive", "error", "not_run"]
+Status = Literal["verified", "failed", "partial", "not_verified"]
+RunStatus = Literal["ok", "not_run", "inconclusive", "error"]
+Json = Any
+
+
+class _Closed(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Git(_Closed):
+    commit: str = Field(description="commit of the repository holding the project, or 'unknown'")
+    dirty: bool | None = Field(description="uncommitted changes (None: not a git checkout)")
+
+
+class Provenance(_Closed):
+    """What made the document: versions, options, the input files' byte digests."""
+
+    git: Git
+    package_version: str
+    python: str
+    numpy: str
+    options: dict[str, Json] = Field(description="run options: only, max_runs, overrides")
+    files: dict[str, str] = Field(description="project-relative path -> hex SHA-256 of the "
+                                              "file's bytes")
+    simulation_code: dict[str, Json] = Field(description="code identity of the simulations "
+                                                         "(version, source digest, numeric "
+                                                         "environment)")
+    cache_notes: list[str] | None = None
+    render_notes: list[str] | None = None
+
+
+class Summary(_Closed):
+    requirements: dict[Status, int]
+    cases: dict[Verdict, int]
+    simulations: int
+    scenarios: int
+    exit_code: int = Field(description="0 when every requirement in the run is verified, "
+                                       "else 1")
+
+
+class Objective(_Closed):
+    id: str
+    title: str
+    statement: str
+    parents: list[str]
+
+
+class Criterion(_Closed):
+    id: str
+    description: str
+    metric: str
+    operator: str
+    threshold: str = Field(description="the threshold as the requirement wrote it, with unit")
+    conditions: dict[str, Json]
+    status: str
+    terms: dict[str, Json] = Field(description="stated pointing index / statistical fields")
+    cases: list[str]
+
+
+class Requirement(_Closed):
+    id: str
+    title: str
+    statement: str
+    rationale: str | None
+    source: str | None
+    parents: list[str]
+    method: str
+    spec_status: str | None
+    tags: list[str]
+    notes: str | None
+    status: Status
+    criteria: list[Criterion]
+    cases: list[str]
+    file: str
+    sha256: str
+
+
+class MarginInUnit(_Closed):
+    value: float
+    unit: str
+
+
+class Check(_Closed):
+    requirement: str
+    criterion: str
+    operator: str
+    threshold: float = Field(description="in the case's unit")
+    threshold_text: str
+    verdict: Verdict
+    margin: float | None
+    margin_pct: float | None
+    margin_in_threshold_unit: MarginInUnit | None
+    value: float | None = None
+    statistics: dict[str, Json] | None = None
+
+
+class Run(_Closed):
+    seed: int | None
+    elevation_deg: float | None
+    value: float | None
+    status: RunStatus
+    reason: str
+
+
+class Case(_Closed):
+    """One verification case: its value in ``unit``, the binding check, its runs."""
+
+    id: str
+    title: str
+    description: str | None
+    verifies: list[str]
+    links: list[str]
+    metric: str
+    unit: str
+    statistic: str
+    conditions: dict[str, Json]
+    value: float | None
+    verdict: Verdict
+    reason: str
+    threshold: float | None
+    threshold_text: str | None
+    operator: str | None
+    margin: float | None
+    margin_pct: float | None
+    uncertainty: float
+    role: str
+    checks: list[Check]
+    statistics: dict[str, Json] | None
+    window_values: list[float]
+    cross_check: list[dict[str, Json]] | None
+    runs: list[Run]
+    seeds: list[int]
+    scenario: dict[str, Json] = Field(description="the case file's scenario block")
+    window: dict[str, Json]
+    scenario_ids: list[str]
+    assumptions: list[str]
+    tags: list[str]
+    evidence: dict[str, Json] | None
+    file: str
+    sha256: str
+    model_file: str | None
+    model_sha256: str | None
+
+
+class Scenario(_Closed):
+    """One simulated scenario (``S01`` ...): its fields, seeds and first run's evidence."""
+
+    id: str
+    label: str
+    model_file: str
+    controller: str
+    sensors: str
+    disturbance: str
+    duration_s: float
+    settle_s: float | None
+    elevation_deg: float | None
+    seeds: list[int]
+    simulations: int
+    evidence: dict[str, Json] | None
+    status: str
+
+
+class MatrixRow(_Closed):
+    requirement: str
+    requirement_status: Status
+    criterion: str
+    case: str | None
+    role: str | None
+    verdict: str | None
+    value: float | None
+    unit: str | None
+    operator: str
+    threshold: str
+    margin: float | None
+    margin_pct: float | None
+
+
+class InputRecord(_Closed):
+    kind: Literal["requirement", "objectives", "case", "model", "telemetry"]
+    digest: str = Field(description="sha256: of the validated canonical content (telemetry: "
+                                    "of the bytes)")
+    content: Json = Field(description="the validated content (None for telemetry)")
+
+
+class ResultsDocument(_Closed):
+    """``results.json``: the one document every report, ``status`` and ``diff`` read."""
+
+    schema_: Literal["fgs-verify/results"] = Field(alias="schema")
+    schema_version: Literal[1]
+    generated_at: str = Field(description="UTC, ISO 8601 to the second (the only timestamp)")
+    provenance: Provenance
+    summary: Summary
+    objectives: list[Objective]
+    requirements: list[Requirement]
+    cases: list[Case]
+    scenarios: list[Scenario]
+    matrix: list[MatrixRow]
+    models: list[dict[str, Json]] = Field(description="each model's named readings, "
+                                                      "assumptions and warnings")
+    consistency: list[dict[str, Json]] = Field(description="the jitter budget per model")
+    inputs: dict[str, InputRecord] = Field(description="project-relative path -> validated "
+                                                       "content and its digest")
+
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+
+
+def check_results(doc: dict) -> dict:
+    """``doc`` itself after validating it as a :class:`ResultsDocument` (pydantic's
+    ``ValidationError`` names the field otherwise)."""
+    ResultsDocument.model_validate(doc)
+    return doc
+
+
+def results_schema() -> dict:
+    """The JSON Schema of ``results.json`` (``fgs-verify schema results``)."""
+    return ResultsDocument.model_json_schema(mode="validation", by_alias=True)
