@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from fgs_verify.disturbance.analysis import (
-    amplitude_spectrum,
+    windowed_amplitude_spectrum,
     analyze_telemetry,
     find_peaks,
     fsc_gyro_lag,
@@ -84,7 +84,7 @@ def test_spectrum_amplitude_and_frequency_of_a_pure_tone():
     t = np.arange(0.0, 600.0, 1 / 20.0)
     xy = np.stack([0.5 * np.sin(2 * math.pi * 0.37 * t),
                    0.2 * np.cos(2 * math.pi * 0.83 * t) + 0.05 * t], axis=1)
-    spec = amplitude_spectrum(t, xy, 20.0)
+    spec = windowed_amplitude_spectrum(t, xy, 20.0)
     px, py = find_peaks(spec, 0), find_peaks(spec, 1)
     assert px[0].frequency_hz == pytest.approx(0.37, abs=1e-3)
     assert px[0].amplitude_arcsec == pytest.approx(0.5, rel=0.02)  # Hann coherent gain
@@ -96,7 +96,7 @@ def test_peaks_are_sorted_strongest_first():
     t = np.arange(0.0, 400.0, 1 / 10.0)
     y = 0.1 * np.sin(2 * math.pi * 0.3 * t) + 0.4 * np.sin(2 * math.pi * 0.5 * t) \
         + 0.2 * np.sin(2 * math.pi * 0.7 * t)
-    pk = find_peaks(amplitude_spectrum(t, np.stack([y, y], 1), 10.0), 0)
+    pk = find_peaks(windowed_amplitude_spectrum(t, np.stack([y, y], 1), 10.0), 0)
     assert [round(p.frequency_hz, 2) for p in pk] == [0.5, 0.7, 0.3]
 
 

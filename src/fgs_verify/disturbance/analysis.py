@@ -115,8 +115,11 @@ def sensor_angle_arcsec(tel: Telemetry, s: SensorSeries) -> np.ndarray:
     return ang - a @ coef
 
 
-def amplitude_spectrum(t_s: np.ndarray, xy: np.ndarray, rate_hz: float) -> Spectrum:
-    """One-sided Hann-windowed amplitude spectrum of (K, 2) samples resampled at rate_hz."""
+def windowed_amplitude_spectrum(t_s: np.ndarray, xy: np.ndarray, rate_hz: float) -> Spectrum:
+    """One-sided Hann-windowed amplitude spectrum of (K, 2) samples at times ``t_s`` (K,),
+    resampled at ``rate_hz`` and linearly detrended (amplitude-corrected by the window sum).
+    The simulation figures' spectrum is the unwindowed DFT of uniform samples:
+    :func:`fgs_verify.sim.plots.dft_amplitude_spectrum`."""
     n = int(np.floor((t_s[-1] - t_s[0]) * rate_hz * (1.0 + 1e-12))) + 1  # (K-1)/T * T = K-1
     grid = t_s[0] + np.arange(n) / rate_hz
     y = np.stack([np.interp(grid, t_s, xy[:, i]) for i in range(2)], axis=1)
@@ -225,7 +228,7 @@ def analyze_telemetry(tel: Telemetry, *, min_peak_hz: float = 0.05, max_peak_hz:
         ang = sensor_angle_arcsec(tel, s)
         dur = float(s.t_s[-1] - s.t_s[0])
         rate = (s.samples - 1) / dur
-        spec = amplitude_spectrum(s.t_s, ang, rate)
+        spec = windowed_amplitude_spectrum(s.t_s, ang, rate)
         pk = {ax: find_peaks(spec, i, min_hz=min_peak_hz, max_hz=max_peak_hz,
                              smooth_hz=smooth_hz, n_max=n_peaks) for i, ax in enumerate(AXES)}
         if s.kind == "gyro":
@@ -238,7 +241,7 @@ def analyze_telemetry(tel: Telemetry, *, min_peak_hz: float = 0.05, max_peak_hz:
                                      (float(std[0]), float(std[1])), pk, spec, s.t_s, ang)
     t_f, fsc_mean = _mean_fsc(tel)
     rate_f = (t_f.size - 1) / (t_f[-1] - t_f[0])
-    spec_f = amplitude_spectrum(t_f, fsc_mean, rate_f)
+    spec_f = windowed_amplitude_spectrum(t_f, fsc_mean, rate_f)
     peaks = {ax: find_peaks(spec_f, i, min_hz=min_peak_hz, max_hz=max_peak_hz,
                             smooth_hz=smooth_hz, n_max=n_peaks) for i, ax in enumerate(AXES)}
     lag = corr = note = None

@@ -7,26 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..plotting import pyplot, save_figure
 from .analysis import AXES, FlightAnalysis
 from .telemetry import Telemetry
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, out_dir: Path, stem: str) -> list[Path]:
-    paths = []
-    for ext in ("png", "svg"):
-        p = out_dir / f"{stem}.{ext}"
-        fig.savefig(p, dpi=120, bbox_inches="tight")
-        paths.append(p)
-    return paths
 
 
 def _grid(ax, xy: np.ndarray, quantum_px: float) -> None:
@@ -56,7 +39,7 @@ def plot_scatter(tel: Telemetry, out_dir: Path, *, quantum_px: float = 0.1) -> l
     """Centroid scatter of each FSC in px with the quantisation grid drawn, each beside a
     zoom of a few grid cells around the median, where the discrete 1/10-px positions are
     visible point by point."""
-    plt = _plt()
+    plt = pyplot()
     cams = tel.fsc
     fig, axes = plt.subplots(1, 2 * len(cams), figsize=(4.2 * 2 * len(cams), 4.6),
                              squeeze=False)
@@ -85,15 +68,14 @@ def plot_scatter(tel: Telemetry, out_dir: Path, *, quantum_px: float = 0.1) -> l
         zax.set_xlabel("x centroid [px]")
     fig.suptitle(f"FSC centroids (grid: {quantum_px:g} px)"
                  + (" — SYNTHETIC" if tel.synthetic else ""))
-    paths = _save(fig, out_dir, "centroid_scatter")
-    plt.close(fig)
+    paths = save_figure(fig, out_dir, "centroid_scatter")
     return paths
 
 
 def plot_time_series(analysis: FlightAnalysis, out_dir: Path, *, window_s: float = 10.0
                      ) -> list[Path]:
     """FSC1/FSC2 (zero-order hold) and the integrated gyro over a window, per axis."""
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
     fscs = [s for s in analysis.sensors.values() if s.kind == "fsc"]
     t0 = max(s.angle_t_s[0] for s in analysis.sensors.values())
@@ -115,8 +97,7 @@ def plot_time_series(analysis: FlightAnalysis, out_dir: Path, *, window_s: float
     axes[-1].set_xlabel(f"time since {t0:.2f} s [s]")
     fig.suptitle(f"{len(fscs)} FSC (zero-order hold) and integrated gyro "
                  "(offset and drift fitted to the FSC in the window)", fontsize=10)
-    paths = _save(fig, out_dir, "time_series")
-    plt.close(fig)
+    paths = save_figure(fig, out_dir, "time_series")
     return paths
 
 
@@ -139,7 +120,7 @@ def plot_spectrum(analysis: FlightAnalysis, out_dir: Path, *, max_hz: float = 1.
     """FFT amplitude spectrum per sensor and axis, with the detected peaks marked (the
     amplitude axis is scaled to the band above ``min_peak_hz``; drift leakage below it is
     clipped)."""
-    plt = _plt()
+    plt = pyplot()
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
     # gyro first and thinner, so the FSC curves (the paper's figure) stay visible on top
     order = sorted(analysis.sensors.values(), key=lambda s: s.kind != "gyro")
@@ -160,8 +141,7 @@ def plot_spectrum(analysis: FlightAnalysis, out_dir: Path, *, max_hz: float = 1.
     axes[0].legend(loc="upper right", fontsize=8)
     axes[-1].set_xlabel("frequency [Hz]")
     fig.suptitle("FFT amplitude spectrum (Hann window)")
-    paths = _save(fig, out_dir, "amplitude_spectrum")
-    plt.close(fig)
+    paths = save_figure(fig, out_dir, "amplitude_spectrum")
     return paths
 
 

@@ -6,26 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..plotting import pyplot, save_figure
 from ..spec.telescope import TelescopeSpec
 from . import performance as perf
 from .psf import RadialPsf, psf_image
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig, out_dir: Path, stem: str) -> list[Path]:
-    out_dir.mkdir(parents=True, exist_ok=True)
-    paths = [out_dir / f"{stem}.png", out_dir / f"{stem}.svg"]
-    fig.savefig(paths[0], dpi=130)
-    fig.savefig(paths[1])
-    return paths
 
 
 def _band_psf(telescope: TelescopeSpec, band_nm, jitter_arcsec: float, wfe: bool,
@@ -43,7 +27,7 @@ def plot_psf(telescope: TelescopeSpec, band_nm: tuple[float, float], jitter_rms_
     Profiles are normalised to the diffraction peak, so the peak height is the Strehl.
     Returns the PNG and SVG paths.
     """
-    plt = _pyplot()
+    plt = pyplot()
     diff = _band_psf(telescope, band_nm, 0.0, False, elevation_deg)
     stat = _band_psf(telescope, band_nm, 0.0, True, elevation_deg)
     full = _band_psf(telescope, band_nm, jitter_rms_arcsec, True, elevation_deg)
@@ -85,14 +69,13 @@ def plot_psf(telescope: TelescopeSpec, band_nm: tuple[float, float], jitter_rms_
     a1.grid(alpha=0.3)
     fig.tight_layout()
     stem = f"psf_{model_name}_{lo:g}-{hi:g}nm_{jitter_rms_arcsec * 1e3:g}mas"
-    paths = _save(fig, Path(out_dir), stem)
-    plt.close(fig)
+    paths = save_figure(fig, out_dir, stem)
     return paths
 
 
 def plot_budget(budget, out_dir: str | Path, *, model_name: str) -> list[Path]:
     """Largest jitter per band (FWHM and Strehl limits) against the GB-FGS-010 allocation."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(7.5, 4.2))
     labels = [f"{b.band_nm[0]:g}-{b.band_nm[1]:g}" for b in budget.bands]
     x = np.arange(len(labels))
@@ -112,8 +95,7 @@ def plot_budget(budget, out_dir: str | Path, *, model_name: str) -> list[Path]:
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
-    paths = _save(fig, Path(out_dir), f"jitter_budget_{model_name}")
-    plt.close(fig)
+    paths = save_figure(fig, out_dir, f"jitter_budget_{model_name}")
     return paths
 
 

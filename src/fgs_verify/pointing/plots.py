@@ -8,21 +8,13 @@ from pathlib import Path
 import numpy as np
 
 from ..decimate import envelope_indices
+from ..plotting import pyplot, save_figure
 from ..units import MAS_PER_ARCSEC
 from .indices import DESCRIPTIONS, IndexValues, formula_of
 
 #: Most points drawn per curve; longer series are drawn as their min-max envelope (the same
 #: picture, :mod:`fgs_verify.decimate`) and the CDF at this many quantiles.
 MAX_POINTS = 4000
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _ecdf(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -40,7 +32,7 @@ def plot_index(iv: IndexValues, out_dir: str | Path, stem: str, *, title: str = 
     """``<stem>.png`` and ``.svg`` in ``out_dir``: left, ``iv``'s per-window values (mas)
     vs window start (s); right, their empirical CDF, with the threshold and P_C marked
     when given."""
-    plt = _plt()
+    plt = pyplot()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     fig, (ax_t, ax_c) = plt.subplots(1, 2, figsize=(11, 4))
@@ -74,10 +66,4 @@ def plot_index(iv: IndexValues, out_dir: str | Path, stem: str, *, title: str = 
     fig.suptitle(f"{title + ': ' if title else ''}{iv.index} ({what}{win}), "
                  f"{iv.n_windows} windows", fontsize=10)
     fig.tight_layout()
-    paths = []
-    for ext in ("png", "svg"):
-        p = out / f"{stem}.{ext}"
-        fig.savefig(p, dpi=120, bbox_inches="tight")
-        paths.append(p)
-    plt.close(fig)
-    return paths
+    return save_figure(fig, out, stem)

@@ -8,23 +8,18 @@ from pathlib import Path
 
 import numpy as np
 
+from ..plotting import pyplot, save_figure
 from .result import SimResult
 
 AXES = ("x", "y")
 
 
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def amplitude_spectrum(values: np.ndarray, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
-    """One-sided amplitude spectrum (same unit as ``values``) of (N,) or (N, c) samples after
-    removing the mean: returns (frequencies Hz (F,), amplitudes (F,) or (F, c))."""
+def dft_amplitude_spectrum(values: np.ndarray, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided DFT amplitude spectrum, unwindowed (same unit as ``values``: a sinusoid on a
+    bin reads its amplitude) of (N,) or (N, c) samples after removing the mean: returns
+    (frequencies Hz (F,), amplitudes (F,) or (F, c)). The flight analysis' spectrum of
+    resampled telemetry is Hann-windowed and detrended:
+    :func:`fgs_verify.disturbance.analysis.windowed_amplitude_spectrum`."""
     v = np.asarray(values, dtype=float)
     v = v - v.mean(axis=0)
     n = v.shape[0]
@@ -32,26 +27,10 @@ def amplitude_spectrum(values: np.ndarray, rate_hz: float) -> tuple[np.ndarray, 
     return np.fft.rfftfreq(n, 1.0 / rate_hz), amp
 
 
-def _save(fig, folder: Path, stem: str) -> list[Path]:
-    from ..errors import BuildError
-
-    out = []
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-        for ext in ("png", "svg"):
-            p = folder / f"{stem}.{ext}"
-            fig.savefig(p, dpi=120, bbox_inches="tight")
-            out.append(p)
-    except OSError as exc:
-        raise BuildError(f"{folder}: cannot write the figures there "
-                         f"({exc.strerror or exc}); give --plot a writable folder") from None
-    return out
-
-
 def plot_results(results: list[SimResult], folder: str | Path, *, stem: str = "sim",
                  max_points: int = 20_000) -> list[Path]:
     """Write the three figures for ``results`` (one or more controllers, same disturbance)."""
-    plt = _pyplot()
+    plt = pyplot()
     folder = Path(folder)
     written: list[Path] = []
     first = results[0]
@@ -71,25 +50,23 @@ def plot_results(results: list[SimResult], folder: str | Path, *, stem: str = "s
         ax.grid(alpha=0.3)
     axs[-1].set_xlabel("time [s]")
     fig.suptitle(f"{first.model}: residual centroid, sensors {first.sensors}")
-    written += _save(fig, folder, f"{stem}_residual")
-    plt.close(fig)
+    written += save_figure(fig, folder, f"{stem}_residual")
     # 2. amplitude spectra before / after (mas)
     fig, axs = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     rate = first.base_rate_hz
-    f_in, a_in = amplitude_spectrum(first.signals["input_arcsec"].values[k0:], rate)
+    f_in, a_in = dft_amplitude_spectrum(first.signals["input_arcsec"].values[k0:], rate)
     keep = (f_in > 0) & (f_in <= 5.0)
     for i, ax in enumerate(axs):
         ax.semilogy(f_in[keep], a_in[keep, i] * 1e3, lw=0.8, color="k", label="input (FGS off)")
         for r in results:
-            f, a = amplitude_spectrum(r.signals["residual_arcsec"].values[k0:], rate)
+            f, a = dft_amplitude_spectrum(r.signals["residual_arcsec"].values[k0:], rate)
             ax.semilogy(f[keep], a[keep, i] * 1e3, lw=0.7, label=r.controller.upper())
         ax.set_xlabel("frequency [Hz]")
         ax.set_title(f"{AXES[i]} axis")
         ax.grid(alpha=0.3, which="both")
     axs[0].set_ylabel("amplitude [mas]")
     axs[0].legend(fontsize=8)
-    written += _save(fig, folder, f"{stem}_spectrum")
-    plt.close(fig)
+    written += save_figure(fig, folder, f"{stem}_spectrum")
     # 3. FSM commands (mrad)
     fig, axs = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     for i, ax in enumerate(axs):
@@ -100,6 +77,5 @@ def plot_results(results: list[SimResult], folder: str | Path, *, stem: str = "s
         ax.grid(alpha=0.3)
         ax.legend(loc="upper right", fontsize=8)
     axs[-1].set_xlabel("time [s]")
-    written += _save(fig, folder, f"{stem}_command")
-    plt.close(fig)
+    written += save_figure(fig, folder, f"{stem}_command")
     return written

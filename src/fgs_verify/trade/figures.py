@@ -14,8 +14,9 @@ matplotlib is imported inside the functions (Agg backend).
 
 from __future__ import annotations
 
-import io
 import math
+
+from ..plotting import png_bytes, pyplot
 
 #: Marker and colour per verdict (the legend names the verdict too).
 MARKERS = {"pass": "o", "fail": "x", "inconclusive": "^", "error": "s", "not_run": "s"}
@@ -27,22 +28,6 @@ CURVE_COLOURS = ["#1f77b4", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f
                  "#bcbd22", "#17becf"]
 STYLE = {"font.size": 8, "axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 6.5,
          "figure.facecolor": "white", "savefig.facecolor": "white"}
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=130, bbox_inches="tight")
-    _plt().close(fig)
-    return buf.getvalue()
 
 
 def _numeric(values) -> bool:
@@ -69,7 +54,7 @@ def draw_map(doc: dict) -> bytes:
     """Statistic map of two numeric grid factors with the threshold contour."""
     import numpy as np
 
-    plt = _plt()
+    plt = pyplot()
     fx, fy = doc["factors"][:2]
     xs = sorted({p["factors"][fx["name"]] for p in doc["points"]})
     ys = sorted({p["factors"][fy["name"]] for p in doc["points"]})
@@ -111,7 +96,7 @@ def draw_map(doc: dict) -> bytes:
                      f"{thr['threshold_text']} at {_pct(doc)}")
         ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=6,
                   frameon=False)
-        return _png(fig)
+        return png_bytes(fig, dpi=130)
 
 
 def _plain_log_labels(axis) -> None:
@@ -134,7 +119,7 @@ def _pct(doc: dict) -> str:
 def draw_curve(doc: dict, numeric: dict, others: list[dict]) -> bytes:
     """Statistic against one numeric factor, one curve per combination of the others, with
     its bootstrap band and the deciding statistic."""
-    plt = _plt()
+    plt = pyplot()
     thr = _threshold(doc)
     groups: dict[tuple, list[dict]] = {}
     for p in doc["points"]:
@@ -169,12 +154,12 @@ def draw_curve(doc: dict, numeric: dict, others: list[dict]) -> bytes:
         uniq = dict(zip(labels, handles, strict=True))
         ax.legend(uniq.values(), uniq.keys(), loc="upper center", bbox_to_anchor=(0.5, -0.14),
                   ncol=3, fontsize=6, frameon=False)
-        return _png(fig)
+        return png_bytes(fig, dpi=130)
 
 
 def draw_pairs(doc: dict) -> bytes:
     """Pair plots of the points (colour: statistic; marker: verdict)."""
-    plt = _plt()
+    plt = pyplot()
     fs = doc["factors"]
     d = len(fs)
 
@@ -219,7 +204,7 @@ def draw_pairs(doc: dict) -> bytes:
             fig.colorbar(sc, ax=axes, label=f"{doc['base']['statistic']} "
                                             f"[{doc['base']['unit']}]")
         fig.suptitle(f"{doc['title']} (x: fail at {_pct(doc)})")
-        return _png(fig)
+        return png_bytes(fig, dpi=130)
 
 
 #: Most curves in one curve figure (one per combination of the other factors).

@@ -51,7 +51,7 @@ class MetricInput:
     seed: int | None = None
     elevation_deg: float | None = None
     #: pointing criteria: the run's per-window magnitudes (J,), arcsec, of the criterion's
-    #: index and axis (see :mod:`fgs_verify.verify.pointing_checks`)
+    #: index and axis (see :mod:`fgs_verify.verify.statistical`)
     windows: Any = None
 
 
