@@ -84,16 +84,36 @@ def _init_worker(payload: bytes | None) -> None:
         fn(*args)
 
 
-def _mp_context():
-    """A fork server that has imported the simulation (:mod:`._preload`) where available
-    (workers start in milliseconds, from a clean single-threaded process), else spawn."""
+#: What the fork server imports before it forks a worker: the simulation and its kernels.
+SIMULATION_PRELOAD = ("fgs_verify.campaign._preload",)
+
+
+def mp_context(preload: Sequence[str] | None = SIMULATION_PRELOAD):
+    """The multiprocessing context of every fgs-verify process pool: the fork server where
+    there is one (workers start in milliseconds from a clean single-threaded process, never
+    a fork of this possibly threaded one), else spawn. ``preload``: modules the fork server
+    imports before its first fork (None: leave its list as it is; the server is one per
+    process, started by the first pool that needs it)."""
     import multiprocessing
 
     if "forkserver" in multiprocessing.get_all_start_methods():
         ctx = multiprocessing.get_context("forkserver")
-        ctx.set_forkserver_preload(["fgs_verify.campaign._preload"])
+        if preload is not None:
+            ctx.set_forkserver_preload(list(preload))
         return ctx
     return multiprocessing.get_context("spawn")
+
+
+def process_pool(workers: int, *, initializer: Callable | None = None, initargs: tuple = (),
+                 preload: Sequence[str] | None = SIMULATION_PRELOAD):
+    """A ``concurrent.futures.ProcessPoolExecutor`` of ``workers`` processes on
+    :func:`mp_context` (the one process-pool implementation: the campaign's
+    :class:`ProcessExecutor` uses it, and so can any other room that needs a worker, e.g. the
+    report's drawing process with ``preload=None``)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    return ProcessPoolExecutor(max_workers=workers, mp_context=mp_context(preload),
+                               initializer=initializer, initargs=initargs)
 
 
 class Executor:
@@ -176,10 +196,7 @@ class ProcessExecutor(Executor):
             self._payload = pickle.dumps((fn, args))
 
     def _new_pool(self):
-        from concurrent.futures import ProcessPoolExecutor
-
-        return ProcessPoolExecutor(max_workers=self.jobs, mp_context=_mp_context(),
-                                   initializer=_init_worker, initargs=(self._payload,))
+        return process_pool(self.jobs, initializer=_init_worker, initargs=(self._payload,))
 
     def close(self) -> None:
         if self._pool is not None:
@@ -373,7 +390,7 @@ class ExecutorSpec:
         project, instead of after it (~1 s each). A no-op for the serial executor, an existing
         Dask cluster, and where there is no fork server."""
         if self.kind == "processes":
-            ctx = _mp_context()
+            ctx = mp_context()
         elif self.kind == "dask" and not self.scheduler:
             ctx = _dask_mp_context()
         else:
