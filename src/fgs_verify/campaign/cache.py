@@ -113,17 +113,7 @@ class ResultCache:
         self._ensure_root()
         self._store_identity()
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=path.parent)
-        try:
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(encode(key, record))
-            os.replace(tmp, path)
-        except BaseException:
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
-            raise
+        self._write(path, encode(key, record))
 
     def identity_change(self, identity: dict) -> str | None:
         """Why this cache's runs do not serve ``identity`` (``code_identity()``): one line
@@ -156,8 +146,10 @@ class ResultCache:
             self._write(self._identity_path, canonical_json(self._identity))
             self._identity_stored = True
 
-    def _write(self, path: Path, data: bytes) -> None:
-        fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=path.parent)
+    @staticmethod
+    def _write(path: Path, data: bytes) -> None:
+        """``data`` into ``path`` atomically (temp file in its folder + ``os.replace``)."""
+        fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=path.suffix, dir=path.parent)
         try:
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)

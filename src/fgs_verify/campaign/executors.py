@@ -9,7 +9,8 @@
 * ``serial`` — in this process, one task after the other (tests, debugging, one core);
 * ``processes`` — a ``ProcessPoolExecutor`` of ``jobs`` workers forked from a fork server
   that imported the simulation once (``spawn`` where there is no fork server): never a
-  fork of this possibly threaded process, thread limits set before numpy loads.
+  fork of this possibly threaded process, thread limits set before numpy loads
+  (:func:`process_pool`, the one process-pool implementation, public for other rooms).
   A worker that dies takes the pool with it: the unfinished tasks are resubmitted to a new
   pool (up to :data:`RESUBMITS` times);
 * ``dask`` — ``distributed.Client(scheduler)`` for an existing cluster (``--scheduler`` or
