@@ -44,7 +44,7 @@ def test_records_equal_the_public_simulator_bit_for_bit(model):
     res = run_scenarios([ScenarioRequest(model, SETTINGS, [3, 1, 2])])
     assert sorted(res.outcomes[0].records) == [1, 2, 3] and res.simulated == 3
     for seed, rec in res.outcomes[0].records.items():
-        ref = simulate_scenario(model, seed=seed, store_signals=False, **SETTINGS.simulation_fields())
+        ref = simulate_scenario(model, SETTINGS, seed=seed, store_signals=False)
         assert dict(rec.metrics) == ref.metrics
 
 

@@ -128,8 +128,8 @@ def test_a_worker_killed_mid_campaign_changes_nothing(cluster, superbit_path):
     from fgs_verify.spec import load_model
 
     model = load_model(superbit_path)
-    req = [ScenarioRequest(model, Scenario(controller="lqr", sensors="fsc+gyro", duration_s=20.0, settle_s=1.0),
-                           list(range(100, 130)))]
+    sc = Scenario(controller="lqr", sensors="fsc+gyro", duration_s=20.0, settle_s=1.0)
+    req = [ScenarioRequest(model, sc, list(range(100, 130)))]
     serial = run_scenarios(req)
     killer = KillAfterFirst(cluster.workers[0])
     with DaskExecutor(jobs=1, scheduler=cluster.address) as ex:

@@ -40,7 +40,8 @@ def test_one_simulation_per_scenario_and_seed_serves_every_case(proj):
     sim = FakeSimulator()
     res = run_verification(load_project(proj), executor=sim.executor())
     assert sim.simulations == 4                       # not 8: both cases share the scenario
-    assert [c["store_signals"] for c in sim.calls] == [True, False, False, False]  # evidence: seed 1
+    # evidence from seed 1 only
+    assert [c["store_signals"] for c in sim.calls] == [True, False, False, False]
     assert res["summary"]["simulations"] == 4 and res["summary"]["scenarios"] == 1
     c = case(res, "VC-FGS-010-01")
     # fake std = 10 + seed (y axis; x is half of it); seeds 1..4 -> max 14 mas (both-max)
@@ -118,7 +119,8 @@ def test_p95_over_too_few_runs_is_inconclusive(proj):
 def test_uncertainty_makes_a_close_call_inconclusive(proj):
     write(proj / "verification" / "VC-FGS-010-01.yaml",
           sim_case("VC-FGS-010-01", "[GB-FGS-010]", extra="uncertainty: 0.002 arcsec\n"))
-    res = run_verification(load_project(proj), executor=FakeSimulator(lambda kw, s: 29.0).executor())
+    sim = FakeSimulator(lambda kw, s: 29.0)
+    res = run_verification(load_project(proj), executor=sim.executor())
     assert case(res, "VC-FGS-010-01")["verdict"] == "inconclusive"   # |margin| 1 mas <= 2 mas
 
 

@@ -20,10 +20,11 @@ Order of work:
    Equal keys are one run, whichever request asked;
 2. the cache answers what it can; a record lacking a product asked for now (evidence of a
    scenario's first seed, later per-run pointing statistics) is re-simulated and merged;
-3. each scenario still missing seeds is prepared once here (``Executor.prepare``, by
-   default ``sim.api.prepare_scenario``: FSM discretisation, controller and estimator design) and its seeds are cut into tasks of
-   about :data:`TARGET_TASK_S` seconds; the executor is opened only when something must be
-   simulated (a warm rerun starts no worker); each worker warms up once;
+3. each scenario still missing seeds is prepared once here (``Executor.prepare``, by default
+   ``sim.api.prepare_scenario``: FSM discretisation, controller and estimator design) and
+   its seeds are cut into tasks of about :data:`TARGET_TASK_S` seconds; the executor is
+   opened only when something must be simulated (a warm rerun starts no worker); each worker
+   warms up once;
 4. results are checked to come from the same code identity, stored, and handed back.
 
 A scenario that cannot be prepared, or whose task fails, gets ``error`` with the reason

@@ -8,12 +8,12 @@
 A task carries the :class:`~fgs_verify.sim.api.ScenarioPlan` built once in the parent
 (plant, controller and estimator design are not repeated per seed or per worker) and runs
 ``sim.api.run_plan(plan, seed)`` for each seed (or ``plan.run(seed, store_signals)`` and
-``plan.identity`` for a plan of another simulator, e.g. :class:`~.mock.MockExecutor`'s); signals are stored only for seeds with a
-product that needs them, products are computed in the worker and the signals dropped, so
-only compact records travel back. A failing seed ends the task with ``error`` (the seeds
-before it keep their records). ``identity`` is the worker's
-:func:`~fgs_verify.campaign.fingerprint.code_identity`, so the parent can refuse results
-made by other code or another numeric environment.
+``plan.identity`` for a plan of another simulator, e.g. :class:`~.mock.MockExecutor`'s);
+signals are stored only for seeds with a product that needs them, products are computed in
+the worker and the signals dropped, so only compact records travel back. A failing seed ends
+the task with ``error`` (the seeds before it keep their records). ``identity`` is the
+worker's :func:`~fgs_verify.campaign.fingerprint.code_identity`, so the parent can refuse
+results made by other code or another numeric environment.
 
 Functions here are module-level (picklable by reference) for process pools and Dask.
 """

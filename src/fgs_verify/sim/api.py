@@ -3,7 +3,7 @@
 ::
 
     sc = Scenario(controller="lqr", sensors="fsc+gyro", duration_s=310)
-    simulate_scenario(model, sc, seed=1)            # or simulate_scenario(model, seed=1, **fields)
+    simulate_scenario(model, sc, seed=1)       # or simulate_scenario(model, seed=1, **fields)
     plan = prepare_scenario(model, sc); run_plan(plan, seed)
 
 Many seeds of a scenario run through the campaign executors and the result cache

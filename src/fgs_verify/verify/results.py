@@ -5,14 +5,14 @@ document; its typed model and published schema are
 
 Top-level keys: ``schema``, ``schema_version``, ``generated_at`` (the only timestamp),
 ``provenance``, ``summary``, ``objectives``, ``requirements``, ``cases``, ``scenarios``,
-``matrix``, ``inputs`` (``{path: {kind, digest, content}}``: the validated canonical
-content of every requirement, objective, case and model file, telemetry by digest; see
-:func:`fgs_verify.trace.inputs.input_files`, the same walk as ``provenance.files``), ``models`` (each model's named
-readings of the paper's ambiguities, Phase-A assumptions and warnings), ``consistency``
-(the jitter budget per GB-OTA-050 band at the GB-FGS-010 allocation, with the requirement
-pairs that cannot both hold). Values of a case
-are in the metric's ``unit``; ``checks[].margin_in_threshold_unit``
-repeats the margin in the unit the requirement wrote its threshold in.
+``matrix``, ``inputs`` (``{path: {kind, digest, content}}``: the validated canonical content
+of every requirement, objective, case and model file, telemetry by digest; see
+:func:`fgs_verify.trace.inputs.input_files`, the same walk as ``provenance.files``),
+``models`` (each model's named readings of the paper's ambiguities, Phase-A assumptions and
+warnings), ``consistency`` (the jitter budget per GB-OTA-050 band at the GB-FGS-010
+allocation, with the requirement pairs that cannot both hold). Values of a case are in the
+metric's ``unit``; ``checks[].margin_in_threshold_unit`` repeats the margin in the unit the
+requirement wrote its threshold in.
 """
 
 from __future__ import annotations
