@@ -11,7 +11,7 @@ from scipy.signal import lfilter
 from fgs_verify.pointing.psd import (cross_check, default_nperseg,
                                      expected_window_mean_variance,
                                      expected_windowed_variance, welch_psd)
-from fgs_verify.pointing.windows import WindowSpec, window_moments
+from fgs_verify.pointing.windows import PointingError, WindowSpec, window_moments
 
 RATE = 100.0
 TAU_S = 0.5                             # correlation time of the first-order low-pass
@@ -60,6 +60,29 @@ def test_windowed_variance_formulas_against_the_exact_discrete_values(window_s):
     assert both.shape == (2,) and both[1] == pytest.approx(4 * both[0])
 
 
+@pytest.mark.parametrize("n_freq", [2_001, 8_001])
+def test_an_analytic_psd_on_a_coarse_grid_has_no_dc_rectangle_bias(n_freq):
+    """The window-mean weight is 1 at DC: the rectangle rule would add S(0)·df/2 (a quarter
+    of the 10 s window-mean variance on the 0.025 Hz grid, 7 % on the 0.00625 Hz one)."""
+    f, s = _analytic_psd(n_freq)
+    L = round(10.0 * RATE) + 1
+    var_exact, mean_exact = _exact_window_stats(L)
+    got = expected_window_mean_variance(f, s, L / RATE)
+    rectangle = float(np.sum(s * np.sinc(f * L / RATE) ** 2) * (f[1] - f[0]))
+    assert abs(rectangle - mean_exact) > 0.05 * mean_exact    # the bias this guards against
+    assert got == pytest.approx(mean_exact, rel=0.02)
+    assert expected_windowed_variance(f, s, L / RATE) == pytest.approx(var_exact, rel=0.02)
+
+
+def test_a_periodogram_sums_to_the_variance_by_parseval():
+    x = _ar1(2_000_000, seed=5)
+    f, s = welch_psd([x], RATE, nperseg=x.shape[0])
+    total = expected_windowed_variance(f, s, 1e9, periodogram=True)  # sinc² ~ 0 except DC
+    np.testing.assert_allclose(total, np.var(x, axis=0), rtol=0.02)
+    with pytest.raises(PointingError, match="uniform grid from 0"):
+        expected_windowed_variance(f[1:], s[1:], 1.0, periodogram=True)
+
+
 def test_time_domain_windowed_variance_matches_the_psd_prediction():
     x = _ar1(2_000_000, seed=21)
     window_s = 2.0
@@ -71,8 +94,8 @@ def test_time_domain_windowed_variance_matches_the_psd_prediction():
     # and the Welch estimate from the same data, split into "runs"
     runs = np.array_split(x, 20)
     fw, sw = welch_psd(list(runs), RATE, window_s=window_s)
-    np.testing.assert_allclose(expected_windowed_variance(fw, sw, window_s), predicted,
-                               rtol=0.02)
+    np.testing.assert_allclose(expected_windowed_variance(fw, sw, window_s, periodogram=True),
+                               predicted, rtol=0.02)
     check = cross_check([window_moments(r, RATE, WindowSpec(window_s)).std for r in runs],
                         fw, sw, window_s, rate_hz=RATE)
     assert not check["warning"] and check["effective_window_s"] == pytest.approx(2.01)

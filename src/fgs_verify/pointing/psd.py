@@ -97,14 +97,22 @@ def one_segment_psd(a: np.ndarray, rate_hz: float, nfft: int) -> tuple[np.ndarra
     return np.fft.rfftfreq(nfft, 1.0 / rate_hz), p
 
 
-def _integrate(f: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """∫ y df over the grid ``f``: the rectangle rule on a uniform grid from 0 (Welch bins,
-    where it is Parseval's sum), the trapezoid rule otherwise."""
+def _integrate(f: np.ndarray, y: np.ndarray, *, periodogram: bool) -> np.ndarray:
+    """∫ y df over the grid ``f``.
+
+    ``periodogram`` True: ``y`` holds Welch / periodogram bins (uniform grid from 0, DC not
+    doubled), whose plain sum times ``df`` is Parseval's sum — the rectangle rule is exact
+    there. False: ``y`` samples a continuous density (an analytic PSD), integrated by the
+    trapezoid rule; the rectangle rule would add ``y(0)·df/2``, which for the window-mean
+    weight (``sinc² = 1`` at DC) is a bias of the order of the result on a coarse grid.
+    """
     f = np.asarray(f, dtype=float)
     if f.ndim != 1 or f.shape[0] < 2:
         raise PointingError("the PSD needs at least two frequencies")
-    df = np.diff(f)
-    if f[0] == 0.0 and np.allclose(df, df[0], rtol=1e-9, atol=0.0):
+    if periodogram:
+        df = np.diff(f)
+        if not (f[0] == 0.0 and np.allclose(df, df[0], rtol=1e-9, atol=0.0)):
+            raise PointingError("a periodogram PSD must be on a uniform grid from 0 Hz")
         return np.sum(y, axis=0) * df[0]
     return np.trapezoid(y, f, axis=0)
 
@@ -123,20 +131,24 @@ def _shape(S: np.ndarray, f: np.ndarray) -> np.ndarray:
     return S
 
 
-def expected_windowed_variance(f: np.ndarray, S: np.ndarray, window_s: float):
+def expected_windowed_variance(f: np.ndarray, S: np.ndarray, window_s: float, *,
+                               periodogram: bool = False):
     """``∫ S(f) [1 - sinc²(π f Δt)] df``: expected variance about the window mean, per
-    column of ``S`` (F,) or (F, 2) (one-sided PSD); float or (2,)."""
+    column of ``S`` (F,) or (F, 2) (one-sided PSD); float or (2,). ``periodogram``: ``S``
+    is a Welch estimate (True) or a sampled density (False; see :func:`_integrate`)."""
     S = _shape(S, f)
     w = 1.0 - _weights(f, window_s)
-    out = _integrate(f, S * (w if S.ndim == 1 else w[:, None]))
+    out = _integrate(f, S * (w if S.ndim == 1 else w[:, None]), periodogram=periodogram)
     return float(out) if np.ndim(out) == 0 else out
 
 
-def expected_window_mean_variance(f: np.ndarray, S: np.ndarray, window_s: float):
-    """``∫ S(f) sinc²(π f Δt) df``: variance of the window mean (about the process mean)."""
+def expected_window_mean_variance(f: np.ndarray, S: np.ndarray, window_s: float, *,
+                                  periodogram: bool = False):
+    """``∫ S(f) sinc²(π f Δt) df``: variance of the window mean (about the process mean);
+    ``periodogram`` as in :func:`expected_windowed_variance`."""
     S = _shape(S, f)
     w = _weights(f, window_s)
-    out = _integrate(f, S * (w if S.ndim == 1 else w[:, None]))
+    out = _integrate(f, S * (w if S.ndim == 1 else w[:, None]), periodogram=periodogram)
     return float(out) if np.ndim(out) == 0 else out
 
 
@@ -152,7 +164,8 @@ def _stack_std(per_window_std) -> np.ndarray:
 
 
 def cross_check(per_window_std, f: np.ndarray, S: np.ndarray, window_s: float,
-                tolerance: float = 0.25, *, rate_hz: float | None = None) -> dict:
+                tolerance: float = 0.25, *, rate_hz: float | None = None,
+                periodogram: bool = True) -> dict:
     """The PSD prediction of the windowed RMS beside the Monte Carlo one.
 
     ``per_window_std``: the per-axis windowed std, an (n, 2) array over all runs and
@@ -164,7 +177,8 @@ def cross_check(per_window_std, f: np.ndarray, S: np.ndarray, window_s: float,
 
     ``rate_hz``: the sample rate of the Monte Carlo windows; a closed window of
     ``L = round(Δt f_s) + 1`` samples then enters the integrals as ``L / f_s`` (the span
-    its discrete mean filter has; matters for windows of few samples only).
+    its discrete mean filter has; matters for windows of few samples only). ``periodogram``:
+    ``S`` is a Welch estimate (the default, as :func:`welch_psd` gives) or an analytic density.
     """
     std = _stack_std(per_window_std)
     stated_s = float(window_s)
@@ -173,9 +187,11 @@ def cross_check(per_window_std, f: np.ndarray, S: np.ndarray, window_s: float,
     S = _shape(S, f)
     if S.ndim != 2 or S.shape[1] != 2:
         raise PointingError(f"the PSD must be (F, 2), got {S.shape}")
-    pred_var = np.asarray(expected_windowed_variance(f, S, window_s), dtype=float)
+    pred_var = np.asarray(expected_windowed_variance(f, S, window_s, periodogram=periodogram),
+                          dtype=float)
     mc_var = np.mean(std ** 2, axis=0)
-    mean_var = np.asarray(expected_window_mean_variance(f, S, window_s), dtype=float)
+    mean_var = np.asarray(expected_window_mean_variance(f, S, window_s,
+                                                        periodogram=periodogram), dtype=float)
     return compare_variances(pred_var, mc_var, mean_var, stated_s, float(window_s),
                              int(std.shape[0]), tolerance)
 

@@ -120,11 +120,12 @@ def compute_psd(window_s: tuple[float, ...], result) -> dict[str, np.ndarray]:
         return {}
     spans = [window_length(s.rate_hz, w) / s.rate_hz for w in window_s]
     fb, Sb = _log_bins(f, S)
+    welch = dict(periodogram=True)   # Welch bins: Parseval's sum, not a sampled density
     return {"window_s": np.asarray(window_s, dtype=float),
             "span_s": np.asarray(spans, dtype=float),
-            "expected_var": np.array([psd.expected_windowed_variance(f, S, w)
+            "expected_var": np.array([psd.expected_windowed_variance(f, S, w, **welch)
                                       for w in spans], dtype=float),
-            "expected_mean_var": np.array([psd.expected_window_mean_variance(f, S, w)
+            "expected_mean_var": np.array([psd.expected_window_mean_variance(f, S, w, **welch)
                                            for w in spans], dtype=float),
             "f_hz": fb, "psd_arcsec2_per_hz": Sb}
 
