@@ -210,7 +210,10 @@ telescope:
     pixel_pitch_um: 3.76
     format_px: {x: 9568, y: 6380}
     detector_count: 16
-  design_band_nm: [300.0, 800.0]   # GB-OTA-030 (paper); every table must cover it
+  # Design data: the band the optical design is specified for (the paper: "spectral coverage
+  # between 300 and 800 nm"). The GB-OTA-030 verdict does not use it: the coverage is computed
+  # from the tables below (response >= a stated fraction of its peak), which end at 800 nm.
+  design_band_nm: [300.0, 800.0]
   coatings:
     al_mcpeak:   # bare evaporated Al, normal incidence, from McPeak et al. 2015 n,k
       source: "McPeak+2015 (ACS Photonics 2, 326) via refractiveindex.info; domain-notes §5.5"

@@ -97,7 +97,9 @@ def test_summary_json(capsys, repo_root):
     d = _json(capsys, repo_root, ["optics", "summary", "--model", "gigabit"])
     tel = load_model("gigabit", repo_root).spec.telescope
     assert d["field_of_view_deg2"] == perf.field_of_view_deg2(tel)
-    assert d["wavelength_coverage_nm"] == [300.0, 800.0]
+    assert d["wavelength_coverage_nm"] == list(perf.wavelength_coverage_nm(tel))
+    assert 300.0 < d["wavelength_coverage_nm"][0] < 320.0    # QE 0.009 at 300 nm: < 10 % of peak
+    assert d["coverage_min_relative_response"] == 0.1 and d["coverage_includes_qe"] is True
     assert d["min_throughput"] == perf.min_throughput(tel, (300.0, 800.0), False)
     assert d["min_throughput_with_qe"] == perf.min_throughput(tel, (300.0, 800.0), True)
     assert {a["id"] for a in d["assumptions"]} == {a.id for a in tel.assumptions}

@@ -33,7 +33,8 @@ def test_run_optics_requirements_writes_all_outputs(proj, tmp_path, capsys):
     assert set(statuses) == {"GB-OTA-020", "GB-OTA-030"}
     assert code == (0 if set(statuses.values()) == {"verified"} else 1)
     junit = ET.parse(out / "junit.xml").getroot()
-    assert len(junit.findall("./testsuite/testcase")) == len(res["cases"]) == 3
+    linked = [f for f in (proj / "verification").glob("VC-OTA-0[23]0-*.yaml")]
+    assert len(junit.findall("./testsuite/testcase")) == len(res["cases"]) == len(linked)
     for c in res["cases"]:
         assert c["verdict"] in ("pass", "fail")
         assert math.isfinite(c["value"]) and c["unit"] in ("deg2", "nm")

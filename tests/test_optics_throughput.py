@@ -6,6 +6,7 @@ import re
 from pathlib import Path
 
 import astropy.units as u
+import numpy as np
 import pytest
 
 from fgs_verify.errors import BuildError, SpecError
@@ -13,6 +14,7 @@ from fgs_verify.optics import performance as perf
 from fgs_verify.optics.fov import plate_scale_arcsec_per_px
 from fgs_verify.optics.throughput import (
     min_throughput_in_band,
+    spectral_coverage,
     system_throughput,
     wavelength_coverage_nm,
 )
@@ -89,7 +91,75 @@ def test_coverage_from_tables():
     dead_blue = hand_telescope(detector_qe={"wavelength_nm": [300.0, 320.0, 800.0],
                                             "qe": [0.0, 0.0, 0.5]})
     lo, hi = wavelength_coverage_nm(dead_blue)
-    assert 320.0 < lo <= 321.0 and hi == 800.0
+    assert 320.0 < lo < 400.0 and hi == 800.0   # QE rising from 0 at 320 nm
+
+
+@pytest.mark.parametrize("fraction", [0.1, 0.5, 0.9])
+def test_coverage_edges_are_where_the_response_crosses_the_threshold(fraction):
+    """Oracle: the crossing of the continuous response found by brentq (independent of the
+    grid) on a telescope whose response rises, peaks and falls inside its tables."""
+    from scipy.optimize import brentq
+
+    tel = hand_telescope(detector_qe={"wavelength_nm": [300.0, 500.0, 800.0],
+                                      "qe": [0.02, 0.9, 0.05]})
+    c = spectral_coverage(tel, min_relative_response=fraction, include_detector_qe=True)
+    wl = np.linspace(300.0, 800.0, 50_001)
+    r = system_throughput(tel, wl, include_detector_qe=True)
+    assert c.peak == pytest.approx(r.max(), rel=1e-6)
+    level = fraction * c.peak
+
+    def f(x):
+        return float(system_throughput(tel, [x], include_detector_qe=True)[0]) - level
+
+    assert c.low_nm == pytest.approx(brentq(f, 300.0, c.peak_nm), abs=0.05)
+    assert c.high_nm == pytest.approx(brentq(f, c.peak_nm, 800.0), abs=0.05)
+    assert c.low_nm > 300.0 and c.high_nm < 800.0 and c.gaps_nm == ()
+
+
+def test_a_vanishing_response_at_the_band_edges_is_not_coverage():
+    """QE 1e-9 at both ends used to pass (any response > 0 counted)."""
+    tel = hand_telescope(detector_qe={"wavelength_nm": [300.0, 310.0, 790.0, 800.0],
+                                      "qe": [1e-9, 0.5, 0.5, 1e-9]})
+    lo, hi = wavelength_coverage_nm(tel)
+    assert 300.0 < lo < 310.0 and 790.0 < hi < 800.0
+
+
+def test_a_table_short_of_the_band_is_valid_design_data_whose_coverage_misses_it():
+    tel = hand_telescope(detector_qe={"wavelength_nm": [320.0, 800.0], "qe": [0.5, 0.5]})
+    c = spectral_coverage(tel)
+    assert c.span_nm == (320.0, 800.0) and c.low_nm == 320.0
+    with pytest.raises(BuildError, match=r"detector_qe.*320-800 nm"):
+        perf.min_throughput(tel, (300.0, 800.0), True)
+
+
+def test_a_dip_inside_the_coverage_is_reported_as_a_gap():
+    tel = hand_telescope(detector_qe={"wavelength_nm": [300.0, 500.0, 550.0, 600.0, 800.0],
+                                      "qe": [0.5, 0.5, 0.01, 0.5, 0.5]})
+    c = spectral_coverage(tel, min_relative_response=0.5)
+    assert len(c.gaps_nm) == 1
+    a, b = c.gaps_nm[0]
+    assert 500.0 < a < 550.0 < b < 600.0
+
+
+def test_coverage_threshold_must_be_a_fraction():
+    with pytest.raises(ValueError, match="min_relative_response"):
+        spectral_coverage(hand_telescope(), min_relative_response=0.0)
+    with pytest.raises(BuildError, match="detector_qe"):
+        spectral_coverage(hand_telescope(detector_qe=None), include_detector_qe=True)
+
+
+@pytest.mark.parametrize("fraction, with_qe, low_range, high_range", [
+    (0.1, True, (305.0, 312.0), (800.0, 800.0)),     # the shipped reading: short edge fails
+    (0.5, True, (330.0, 345.0), (700.0, 760.0)),     # half-power passband: both edges fail
+    (0.1, False, (300.0, 300.0), (800.0, 800.0)),    # optics alone: the tables' whole span
+])
+def test_gigabit_coverage_under_each_reading(repo_root, fraction, with_qe, low_range,
+                                             high_range):
+    """Al^5 x window x KAI QE (0.009 at 300 nm, peak ~0.284 at 500 nm; domain notes §5.5)."""
+    tel = load_model("gigabit", repo_root).spec.telescope
+    lo, hi = wavelength_coverage_nm(tel, min_relative_response=fraction,
+                                    include_detector_qe=with_qe)
+    assert low_range[0] <= lo <= low_range[1] and high_range[0] <= hi <= high_range[1]
 
 
 def test_fov_and_plate_scale_by_hand(repo_root):
@@ -130,8 +200,6 @@ BROKEN = [
     ("central_obscuration: {value: 0.30, reading: linear}",
      "central_obscuration: {value: 1.0, reading: linear}",
      "telescope.central_obscuration.value", "central_obscuration: {value: 1.0"),
-    (WL + "      reflectance", WL.replace("[300", "[310") + "      reflectance",
-     "telescope.coatings.al_mcpeak", "source: \"McPeak"),
     (WL + "      reflectance", WL.replace("750, 800]", "800, 750]") + "      reflectance",
      "telescope.coatings.al_mcpeak.wavelength_nm", "700, 800, 750]"),
     ("- {name: M3, coating: al_mcpeak}", "- {name: M3, coating: silver}",
@@ -139,7 +207,7 @@ BROKEN = [
     ("transmission: [0.98, 0.98]", "transmission: [0.98, 1.2]",
      "telescope.filter.transmission[1]", "transmission: [0.98, 1.2]"),
     ("qe: [0.009, 0.120,", "qe: [0.120,", "telescope.detector_qe", "name: kai_ccd"),
-    # a GB-OTA-050 band the tables (checked against design_band_nm) do not cover
+    # a GB-OTA-050 band outside design_band_nm
     ("- {band_nm: [300, 350], fwhm_max_arcsec: 0.075}",
      "- {band_nm: [250, 350], fwhm_max_arcsec: 0.075}",
      "telescope.fwhm_benchmarks", "- {band_nm: [250, 350]"),
@@ -177,12 +245,10 @@ def test_messages_say_what_would_be_valid(tmp_path, gigabit_path):
         load_model(str(path))
     msg = info.value.issues[0].message
     assert "strictly increasing" in msg and "750 nm follows" in msg
-    cover = text.replace("design_band_nm: [300.0, 800.0]", "design_band_nm: [250.0, 800.0]")
-    path.write_text(cover, encoding="utf-8")
-    with pytest.raises(SpecError) as info:
-        load_model(str(path))
-    msgs = [i.message for i in info.value.issues]
-    assert any("covers 300-800 nm" in m and "design_band_nm is 250-800" in m for m in msgs)
+    # a table narrower than the design band is design data, not an input error
+    short = text.replace(WL + "      reflectance", WL.replace("[300", "[310") + "      reflectance")
+    path.write_text(short, encoding="utf-8")
+    assert load_model(str(path)).spec.telescope.coatings["al_mcpeak"].range_nm == (310, 800)
     bench = text.replace("- {band_nm: [600, 800], fwhm_max_arcsec: 0.13}",
                          "- {band_nm: [600, 850], fwhm_max_arcsec: 0.13}")
     path.write_text(bench, encoding="utf-8")

@@ -212,8 +212,10 @@ def _summary(args: argparse.Namespace) -> int:
         f"model {data['model']}  optics summary",
         f"  field_of_view_deg2         {data['field_of_view_deg2']:.4f} "
         f"({data['pixel_count'] / 1e6:.0f} Mpx at {data['plate_scale_arcsec_per_px']:.4f}\"/px)",
-        f"  wavelength_coverage_nm     {data['wavelength_coverage_nm'][0]:g}-"
-        f"{data['wavelength_coverage_nm'][1]:g} (limited to what the tables span)",
+        f"  wavelength_coverage_nm     {data['wavelength_coverage_nm'][0]:.1f}-"
+        f"{data['wavelength_coverage_nm'][1]:.1f} (response >= "
+        f"{100 * data['coverage_min_relative_response']:g} % of its peak, detector QE "
+        f"{'included' if data['coverage_includes_qe'] else 'not tabulated'}; within the tables)",
         f"  min_throughput             {data['min_throughput']:.4f} at "
         f"{data['min_throughput_wavelength_nm']:g} nm (mirrors x filter)",
         "  min_throughput_with_qe     " + (f"{qe:.4f} at "

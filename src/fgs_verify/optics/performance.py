@@ -169,9 +169,14 @@ def field_of_view_deg2(telescope: TelescopeSpec) -> float:
     return _fov.field_of_view_deg2(telescope)
 
 
-def wavelength_coverage_nm(telescope: TelescopeSpec) -> tuple[float, float]:
-    """Spectral coverage (low_nm, high_nm) from the tables (GB-OTA-030)."""
-    return _tp.wavelength_coverage_nm(telescope)
+def wavelength_coverage_nm(telescope: TelescopeSpec, *,
+                           min_relative_response: float = _tp.DEFAULT_MIN_RELATIVE_RESPONSE,
+                           include_detector_qe: bool | None = None) -> tuple[float, float]:
+    """Spectral coverage (low_nm, high_nm), GB-OTA-030: where the end-to-end response is at
+    least ``min_relative_response`` x its peak (see
+    :func:`fgs_verify.optics.throughput.spectral_coverage`)."""
+    return _tp.wavelength_coverage_nm(telescope, min_relative_response=min_relative_response,
+                                      include_detector_qe=include_detector_qe)
 
 
 def min_throughput(telescope: TelescopeSpec, band_nm: tuple[float, float],

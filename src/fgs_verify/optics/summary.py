@@ -81,6 +81,8 @@ def telescope_summary(telescope: TelescopeSpec, jitter_rms_arcsec: float = 0.03)
         "pixel_count": _fov.pixel_count(telescope),
         "field_of_view_deg2": perf.field_of_view_deg2(telescope),
         "wavelength_coverage_nm": list(perf.wavelength_coverage_nm(telescope)),
+        "coverage_min_relative_response": _tp.DEFAULT_MIN_RELATIVE_RESPONSE,
+        "coverage_includes_qe": telescope.detector_qe is not None,
         "design_band_nm": list(band),
         "min_throughput": t_no_qe,
         "min_throughput_wavelength_nm": wl_no_qe,

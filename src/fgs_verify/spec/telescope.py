@@ -9,8 +9,9 @@ range, the GB-OTA-050 FWHM benchmark bands and the Phase-A ``assumptions`` the v
 
 Validation errors are raised by pydantic validators on the offending field, so the model
 loader reports them as ``file:line:col`` with the field named (negative or >= 1
-obscuration, tables whose wavelengths are not strictly increasing, tables that do not cover
-``design_band_nm``, mirrors that name an unknown coating).
+obscuration, tables whose wavelengths are not strictly increasing, mirrors that name an
+unknown coating). A table narrower than ``design_band_nm`` is design data, not an input error:
+the spectral coverage computed from it then misses the band (a failing GB-OTA-030 verdict).
 """
 
 from __future__ import annotations
@@ -101,23 +102,6 @@ class QeTable(_Table):
     _value_field: ClassVar[str] = "qe"
 
 
-def _covers_design_band(table: _Table, info: ValidationInfo) -> _Table:
-    band = info.data.get("design_band_nm")
-    if band is None:  # design_band_nm itself was invalid; that error is reported already
-        return table
-    lo, hi = table.range_nm
-    if lo > band[0] or hi < band[1]:
-        raise ValueError(
-            f"table covers {lo:g}-{hi:g} nm but design_band_nm is {band[0]:g}-{band[1]:g} nm; "
-            f"extend the table (wavelength_nm) or narrow design_band_nm")
-    return table
-
-
-CoveringReflectance = Annotated[ReflectanceTable, AfterValidator(_covers_design_band)]
-CoveringTransmission = Annotated[TransmissionTable, AfterValidator(_covers_design_band)]
-CoveringQe = Annotated[QeTable, AfterValidator(_covers_design_band)]
-
-
 class CentralObscuration(StrictModel):
     """Central obscuration of the pupil.
 
@@ -190,7 +174,7 @@ class FwhmBenchmark(StrictModel):
 
 def _benchmarks_in_design_band(benches: list[FwhmBenchmark], info: ValidationInfo
                                ) -> list[FwhmBenchmark]:
-    """Each GB-OTA-050 band must lie inside ``design_band_nm`` (which the tables cover)."""
+    """Each GB-OTA-050 band must lie inside ``design_band_nm``."""
     band = info.data.get("design_band_nm")
     if band is None:  # design_band_nm itself was invalid; that error is reported already
         return benches
@@ -199,8 +183,7 @@ def _benchmarks_in_design_band(benches: list[FwhmBenchmark], info: ValidationInf
         if lo < band[0] or hi > band[1]:
             raise ValueError(
                 f"fwhm_benchmarks[{i}] band {lo:g}-{hi:g} nm lies outside design_band_nm "
-                f"{band[0]:g}-{band[1]:g} nm, which the coating/filter/QE tables are checked "
-                f"to cover; narrow the band or widen design_band_nm (and the tables)")
+                f"{band[0]:g}-{band[1]:g} nm; narrow the band or widen design_band_nm")
     return benches
 
 
@@ -240,11 +223,13 @@ class TelescopeSpec(StrictModel):
     focal_length_m: ranged(0.01, 1000.0, "m", "science focal length")
     science_camera: ScienceCamera
     design_band_nm: Annotated[Band, AfterValidator(_check_band)] = Field(
-        description="wavelength range every table must cover, nm")
-    coatings: Annotated[dict[str, CoveringReflectance], Field(min_length=1)]
+        description="the band the optical design is specified for (design data), nm; the "
+                    "GB-OTA-050 benchmark bands lie in it. The tables need not span it: the "
+                    "spectral coverage is computed from them (optics.throughput)")
+    coatings: Annotated[dict[str, ReflectanceTable], Field(min_length=1)]
     mirrors: Annotated[list[Mirror], Field(min_length=1), AfterValidator(_mirrors_known)]
-    filter: CoveringTransmission | None = None
-    detector_qe: CoveringQe | None = None
+    filter: TransmissionTable | None = None
+    detector_qe: QeTable | None = None
     psf: PsfSettings = PsfSettings()
     fwhm_benchmarks: Annotated[list[FwhmBenchmark],
                                AfterValidator(_benchmarks_in_design_band)] = Field(

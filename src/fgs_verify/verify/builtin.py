@@ -110,6 +110,16 @@ class ThroughputConditions(BandConditions):
     include_detector_qe: bool
 
 
+class CoverageConditions(StrictModel):
+    """Spectral coverage (GB-OTA-030): where the end-to-end response is at least
+    ``min_relative_response`` x its peak; ``include_detector_qe``: the response counts the
+    science detector's QE (True: the observatory's response to photo-electrons) or mirrors
+    and filters only (False). See :func:`fgs_verify.optics.throughput.spectral_coverage`."""
+
+    min_relative_response: Annotated[float, Field(gt=0.0, le=1.0)] = 0.1
+    include_detector_qe: bool = True
+
+
 class ThermalConditions(StrictModel):
     """``night_duration_h``: length of the night at float to cover, h."""
 
@@ -231,12 +241,19 @@ def _fov(inp: MetricInput) -> float:
     return float(_optics_function("field_of_view_deg2")(_telescope(inp)))
 
 
+def _coverage(inp: MetricInput) -> tuple[float, float]:
+    c = inp.conditions
+    return _optics_function("wavelength_coverage_nm")(
+        _telescope(inp), min_relative_response=c.min_relative_response,
+        include_detector_qe=c.include_detector_qe)
+
+
 def _wl_min(inp: MetricInput) -> float:
-    return float(_optics_function("wavelength_coverage_nm")(_telescope(inp))[0])
+    return float(_coverage(inp)[0])
 
 
 def _wl_max(inp: MetricInput) -> float:
-    return float(_optics_function("wavelength_coverage_nm")(_telescope(inp))[1])
+    return float(_coverage(inp)[1])
 
 
 def _throughput(inp: MetricInput) -> float:
@@ -353,11 +370,15 @@ def default_registry() -> MetricRegistry:
                "Science camera active field of view on the sky, from "
                "fgs_verify.optics.performance.field_of_view_deg2.", _fov),
         Metric("wavelength_min", "nm",
-               "Short-wavelength end of the spectral coverage, from "
-               "fgs_verify.optics.performance.wavelength_coverage_nm.", _wl_min),
+               "Short-wavelength end of the spectral coverage (the end-to-end response at "
+               "least min_relative_response x its peak), from "
+               "fgs_verify.optics.performance.wavelength_coverage_nm.", _wl_min,
+               CoverageConditions),
         Metric("wavelength_max", "nm",
-               "Long-wavelength end of the spectral coverage, from "
-               "fgs_verify.optics.performance.wavelength_coverage_nm.", _wl_max),
+               "Long-wavelength end of the spectral coverage (the end-to-end response at "
+               "least min_relative_response x its peak), from "
+               "fgs_verify.optics.performance.wavelength_coverage_nm.", _wl_max,
+               CoverageConditions),
         Metric("throughput_min", "",
                "Minimum optical throughput (0..1) over a band, from "
                "fgs_verify.optics.performance.min_throughput.", _throughput,
