@@ -204,3 +204,20 @@ def test_tighter_stability_allocation_removes_the_fwhm_conflicts(
     (cons,) = [c for c in res["consistency"] if c["model"] == "gigabit"]
     assert cons["allocation_arcsec"] == pytest.approx(1e-4)
     assert not [c for c in cons["conflicts"] if c["kind"] == "allocation_exceeds_fwhm_budget"]
+
+
+def test_a_qe_table_short_of_the_band_fails_gb_ota_030_instead_of_exit_2(proj, tmp_path):
+    """GB-OTA-030 used to pass by construction: every table had to span design_band_nm."""
+    model = proj / "models" / "gigabit.yaml"
+    text = model.read_text(encoding="utf-8")
+    old_wl = ("    wavelength_nm: [300, 325, 350, 375, 400, 450, 500, 550, 600, 650, 700, 750, 800]\n"
+              "    qe: [0.009, 0.120,")
+    assert text.count(old_wl) == 1
+    model.write_text(text.replace(old_wl, old_wl.replace("[300, 325,", "[320, 325,")),
+                     encoding="utf-8")
+    out = tmp_path / "out"
+    assert run(proj, out, "--only", "GB-OTA-030", "--format", "json") == 1
+    res = json.loads((out / "results.json").read_text())
+    short = next(c for c in res["cases"] if c["id"] == "VC-OTA-030-01")
+    assert short["verdict"] == "fail" and short["value"] >= 320.0
+    assert next(r for r in res["requirements"] if r["id"] == "GB-OTA-030")["status"] == "failed"
