@@ -3,6 +3,8 @@ written), the ``new trade`` template and ``trade list``. No simulation here."""
 
 from __future__ import annotations
 
+import json
+
 import math
 import re
 
@@ -53,10 +55,38 @@ def test_expressions(expr, x, want):
         evaluate(expr, x) == want
 
 
-@pytest.mark.parametrize("expr", ["__import__('os')", "x.real", "open('f')", "1 / (x - x)"])
+@pytest.mark.parametrize("expr", ["__import__('os')", "x.real", "open('f')", "1 / (x - x)",
+                                  "(-8) ** 0.5", "x" + " + x" * 300])
 def test_bad_expressions_are_value_errors(expr):
     with pytest.raises(ValueError):
         evaluate(expr, 2.0)
+
+
+@pytest.mark.parametrize("expr", ["9 ** 9 ** 9", "99 ** 99 ** 99", "2 ** 2 ** 2 ** 2 ** 2 ** 2",
+                                  "exp(exp(exp(x)))", "(" * 10 + "x" + " ** x)" * 10])
+def test_an_expression_is_evaluated_in_bounded_time(expr):
+    """An integer power tower used to compute a multi-gigabyte integer (minutes): the
+    evaluation now ends at once with an error (a thread so that a regression fails here
+    instead of hanging the suite)."""
+    import threading
+
+    outcome = []
+
+    def go():
+        try:
+            outcome.append(evaluate(expr, 3.0))
+        except ValueError as exc:
+            outcome.append(exc)
+
+    t = threading.Thread(target=go, daemon=True)
+    t.start()
+    t.join(timeout=5.0)
+    assert outcome, f"{expr!r} did not finish in 5 s"
+    assert isinstance(outcome[0], ValueError) and "overflows" in str(outcome[0])
+
+
+def test_nested_parentheses_alone_are_fine():
+    assert evaluate("(" * 100 + "x" + ")" * 100, 2.5) == 2.5
 
 
 def test_shrink_grid_keeps_the_ends():
@@ -169,6 +199,22 @@ BAD = {
             set: {sensors.fsc.exposure_s: "open(x)"}
         """, "not allowed", "values:"),
 }
+# Costs are checked at load (issue 25 fault 2: each of these hung or exited 3 mid-run).
+for _label, _cost, _needle in (
+        ("cost power tower", "9 ** 9 ** 9", "overflows"),
+        ("cost unparsable", "(x", "cannot parse"),
+        ("cost a word", "cheap", "not a number"),
+        ("cost overflow", "10.0 ** 400", "overflows"),
+        ("cost exp overflow", "exp(x * 1.0e6)", "overflows"),
+        ("cost nested too deep", "(" * 240 + "x + 1" + ")" * 240, "cannot parse"),
+        ("cost long", "x + " * 200 + "1", "at most 500"),
+        ("cost division by zero", "1 / (x - 0.001)", "division by zero")):
+    BAD[_label] = (f"""
+        factors:
+          - path: sensors.gyro.arw_deg_per_sqrt_h
+            values: [0.001, 0.002]
+            cost: "{_cost}"
+        """, _needle, "cost:")
 
 
 @pytest.mark.parametrize("name", list(BAD))
@@ -219,6 +265,15 @@ def test_new_trade_template_validates_and_lists(proj, capsys):
     assert main(["--project", str(proj), "trade", "list"]) == 0
     out = capsys.readouterr().out
     assert "my-trade" in out and "never run" in out and "gyro-vs-latency" in out
+
+
+def test_trade_list_shows_a_trade_with_a_hanging_cost_as_invalid(proj, capsys):
+    write_trade(proj, "tower", "title: t\nbase: {case: VC-FGS-010-01}\nfactors:\n"
+                "  - path: sensors.gyro.arw_deg_per_sqrt_h\n    values: [0.001]\n"
+                "    cost: '9 ** 9 ** 9'\n")
+    main(["--project", str(proj), "trade", "list", "--json"])
+    rows = {r["name"]: r for r in json.loads(capsys.readouterr().out)}
+    assert rows["tower"]["valid"] is False and "overflows" in rows["tower"]["error"]
 
 
 def test_base_scenario_with_criteria(proj):

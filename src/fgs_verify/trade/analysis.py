@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .expressions import evaluate
+from .expressions import evaluate_number
 from .plan import TradePlan
 
 SALIB_HINT = 'pip install "fgs-verify[trade]"'
@@ -192,7 +192,7 @@ def sensitivity(plan: TradePlan, results: list) -> dict:
 
 def point_cost(plan: TradePlan, factors: dict[str, Any]) -> float | None:
     """Sum of the factors' ``cost`` expressions at a point (None when no factor has one)."""
-    costs = [float(evaluate(f.cost, factors[f.key])) for f in plan.spec.factors
+    costs = [evaluate_number(f.cost, factors[f.key]) for f in plan.spec.factors
              if f.cost is not None]
     return sum(costs) if costs else None
 

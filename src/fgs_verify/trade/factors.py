@@ -116,13 +116,8 @@ def value_locations(f: Factor, i: int, values: list[Any]) -> list[tuple]:
 
 
 def checked_values(f: Factor) -> list[Any]:
-    """The values of ``f`` worth checking against the model: its grid values, or its
-    distribution's bounds (a sample lies between them)."""
-    if f.distribution is not None:
-        d = f.distribution
-        mid = math.sqrt(d.min * d.max) if d.kind == "log-uniform" else 0.5 * (d.min + d.max)
-        return [d.min, mid, d.max]
-    return f.grid_values()
+    """The values of ``f`` worth checking against the model (:meth:`Factor.check_values`)."""
+    return f.check_values()
 
 
 # --- design points -----------------------------------------------------------------------

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, ValidationInfo, field_validator, model_validator
 
 from ..spec.base import FiniteFloat, StrictModel
 from ..verify.schema import ID_PATTERN, Scenario, Statistic, Window
@@ -124,6 +124,34 @@ class Factor(StrictModel):
         None, description="Relative cost of a point from this factor: an expression of x "
                           "(e.g. '1 / x' for a gyro whose price grows as its ARW falls); the "
                           "cheapest feasible point sums the factors' costs")
+
+    @field_validator("cost")
+    @classmethod
+    def _cost_is_a_number_at_every_value(cls, cost, info: ValidationInfo):
+        """A cost must give a finite number at the factor's values (checked at load, so a
+        hang, an overflow or a word fails here, located, not minutes into a run)."""
+        if cost is None:
+            return cost
+        from .expressions import evaluate_number
+
+        data = info.data
+        probe = Factor.model_construct(values=data.get("values"), range=data.get("range"),
+                                       distribution=data.get("distribution"))
+        if probe.values is None and probe.range is None and probe.distribution is None:
+            return cost          # the values are invalid themselves: reported already
+        for v in probe.check_values():
+            evaluate_number(cost, v)
+        return cost
+
+    def check_values(self) -> list[Any]:
+        """The values worth checking against the model and the expressions: the grid
+        values, or the distribution's bounds and middle (a sample lies between them)."""
+        if self.distribution is not None:
+            d = self.distribution
+            mid = (math.sqrt(d.min * d.max) if d.kind == "log-uniform"
+                   else 0.5 * (d.min + d.max))
+            return [d.min, mid, d.max]
+        return self.grid_values()
 
     @model_validator(mode="after")
     def _check(self) -> Factor:
