@@ -234,7 +234,7 @@ def test_replayed_telemetry_must_exist_and_is_stamped(proj):
               "  duration_s:", "  disturbance: ../flights/night1.csv\n  duration_s:"))
     (err,) = [i.format() for i in load_project(proj).errors]
     assert "VC-FGS-010-01.yaml:8:16: error: disturbance '../flights/night1.csv' is neither" in err
-    tele = write(proj / "flights" / "night1.csv", "t_s,x\n0,0\n")
+    tele = write(proj / "flights" / "night1.csv", "# fgs-verify telemetry v1\nt_s,x\n0,0\n")
     sim = FakeSimulator()
     res = run_verification(load_project(proj), simulator=sim)
     assert {c["disturbance"] for c in sim.calls} >= {str(proj / "flights" / "night1.csv")}

@@ -241,6 +241,9 @@ def _check_disturbance(spec: CaseSpec, doc: YamlDocument, issues: list[Issue]) -
         ok, why = False, f" ({exc.strerror or exc})"
     else:
         why = ""
+    if ok:
+        why = _telemetry_sniff(path)
+        ok = not why
     if not ok:
         issues.append(doc.issue(("scenario", "disturbance"),
                                 f"disturbance {spec.scenario.disturbance[:80]!r} is neither "
@@ -249,6 +252,28 @@ def _check_disturbance(spec: CaseSpec, doc: YamlDocument, issues: list[Issue]) -
                                 "file's folder)"))
         return None
     return str(path)
+
+
+def _telemetry_sniff(path: Path) -> str:
+    """'' when ``path`` looks like fgs-verify telemetry v1 (a ``.csv`` whose first line is
+    the magic comment, or a ``.npz`` zip archive), else why not, in parentheses. Reads at
+    most a few hundred bytes: the full, located check is the reader's, at run time."""
+    from ..disturbance.telemetry_model import MAGIC
+
+    suffix = path.suffix.lower()
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(len(MAGIC) + 8)
+    except OSError as exc:
+        return f" ({exc.strerror or exc})"
+    if suffix == ".csv":
+        first = head.split(b"\n", 1)[0].strip()
+        if first != f"# {MAGIC}".encode():
+            return f" (its first line is not '# {MAGIC}')"
+        return ""
+    if suffix == ".npz":
+        return "" if head.startswith(b"PK") else " (not a zip archive, as .npz files are)"
+    return f" (suffix {path.suffix or 'none'!r}: telemetry files are .csv or .npz)"
 
 
 def _inside(path: Path, root: Path) -> bool:
