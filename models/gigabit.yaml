@@ -264,3 +264,46 @@ telescope:
     - {id: A-OTA-07, text: "dewar window transmission 0.98, no band filter", source: "Phase-A assumption"}
     - {id: A-OTA-08, text: "detector QE = SuperBIT collaboration KAI CCD curve", source: "kai_20952_QE.csv via domain-notes §5.5"}
     - {id: A-OTA-09, text: "PSF uniform over the FOV (the WFE budget is the worst field point); detector pixel not convolved", source: "modelling assumption"}
+
+# --- Uncertainty of the Phase-A assumptions (issue 22) -------------------------------------
+# Beside the nominal values above: which fields are uncertain and how much. Nominal runs do
+# not read this section; robust verification cases sample it. Every spread is an ASSUMPTION
+# until identified from data (`fgs-verify identify` writes `identified:` intervals).
+uncertainty:
+  parameters:
+    - path: fsm.natural_frequency_rad_s.x
+      normal: {sd_relative: 0.10}
+      source: "assumption: +-10 % (1 sigma) on the loaded resonance of a larger mirror"
+    - path: fsm.natural_frequency_rad_s.y
+      normal: {sd_relative: 0.10}
+      source: "assumption: +-10 % (1 sigma) on the loaded resonance of a larger mirror"
+    - path: fsm.damping_ratio.x
+      normal: {sd: 0.1, min: 0.3, max: 1.0}
+      source: "assumption: piezo stage damping not measured (paper: 0.7)"
+    - path: fsm.damping_ratio.y
+      normal: {sd: 0.1, min: 0.3, max: 1.0}
+      source: "assumption: piezo stage damping not measured (paper: 0.7)"
+    - path: sensors.gyro.arw_deg_per_sqrt_h
+      log_normal: {sd_factor: 1.5}
+      source: "assumption: a datasheet ARW is typical, not guaranteed (Astrix-120 class)"
+    - path: sensors.gyro.bias_instability_deg_per_h
+      log_normal: {sd_factor: 2.0}
+      source: "assumption: bias stability varies with temperature at float"
+    - path: sensors.fsc.latency_s
+      uniform: {min: 0.04, max: 0.085}
+      source: "assumption: ~1 frame at 12-20 Hz (paper: 'zero-order hold' latency)"
+    - path: sensors.fsc.cameras.0.centroid_noise_arcsec
+      log_normal: {sd_factor: 1.5}
+      source: "assumption: centroid noise depends on the guide star's brightness"
+    - path: sensors.fsc.cameras.1.centroid_noise_arcsec
+      log_normal: {sd_factor: 1.5}
+      source: "assumption: centroid noise depends on the guide star's brightness"
+    - path: disturbance.lines.0.frequency_hz
+      uniform: {min: 0.35, max: 0.45}
+      source: "paper: 0.4108 Hz in the 2023 flight; another payload and flight train differ"
+    - path: disturbance.target_rms_arcsec.x
+      log_normal: {sd_factor: 1.4}
+      source: "paper: 200 mas (x) in one 300 s case; other nights and elevations differ"
+    - path: disturbance.target_rms_arcsec.y
+      log_normal: {sd_factor: 1.4}
+      source: "paper: 400 mas (y) in one 300 s case; other nights and elevations differ"

@@ -30,8 +30,9 @@ from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-#: Top-level model fields that cannot change a simulation or a verdict (free text).
-MODEL_INFORMATIVE = frozenset({"description"})
+#: Top-level model fields that cannot change a nominal simulation or verdict (free text; the
+#: uncertainty section, which only robust cases read, through overrides of the nominal values).
+MODEL_INFORMATIVE = frozenset({"description", "uncertainty"})
 
 #: Source folders / files of ``fgs_verify`` that cannot change a run's record (CLI, reports,
 #: verdict logic, interchange, trades, the campaign machinery itself). Everything else —

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, ValidationInfo, field_validator
+from pydantic import Field, ValidationInfo, field_validator, model_serializer
 
 from .base import StrictModel
 from .control import ControlSpec
@@ -16,6 +16,7 @@ from .los import LosSpec
 from .plant import FsmSpec
 from .sensors import SensorsSpec
 from .telescope import TelescopeSpec
+from .uncertainty import UncertaintySpec, value_at_path
 
 
 class ModelSpec(StrictModel):
@@ -31,6 +32,9 @@ class ModelSpec(StrictModel):
     sensors: SensorsSpec
     control: ControlSpec
     telescope: TelescopeSpec
+    uncertainty: UncertaintySpec | None = Field(
+        default=None, description="uncertain fields (by --set path) and their distributions; "
+                                  "not part of a nominal run")
 
     @field_validator("control")
     @classmethod
@@ -42,3 +46,33 @@ class ModelSpec(StrictModel):
                              "takes at most one gyro sample per tick; raise base_rate_hz or "
                              "lower the gyro rate")
         return control
+
+    @model_serializer(mode="wrap")
+    def _without_absent_uncertainty(self, handler):
+        """A model without an ``uncertainty`` section dumps as before the section existed, so
+        every content digest (run keys, input stamps) of such a model is unchanged."""
+        out = handler(self)
+        if isinstance(out, dict) and out.get("uncertainty", 0) is None:
+            del out["uncertainty"]
+        return out
+
+    @field_validator("uncertainty")
+    @classmethod
+    def _nominal_values_exist(cls, unc: UncertaintySpec | None, info: ValidationInfo
+                              ) -> UncertaintySpec | None:
+        """Each uncertain path holds a number in this model (its nominal value)."""
+        if unc is None:
+            return unc
+        data = {k: v.model_dump(mode="python") if hasattr(v, "model_dump") else v
+                for k, v in info.data.items()}
+        for i, p in enumerate(unc.parameters):
+            try:
+                nominal = value_at_path(data, p.key_path)
+            except (KeyError, IndexError, TypeError):
+                raise ValueError(f"parameters[{i}].path {p.path!r} has no value in this model "
+                                 "(an optional section or list item that is absent): give "
+                                 "the nominal value in its section first") from None
+            if isinstance(nominal, bool) or not isinstance(nominal, (int, float)):
+                raise ValueError(f"parameters[{i}].path {p.path!r} holds {nominal!r}, not a "
+                                 "number: only numeric fields can be uncertain")
+        return unc
