@@ -17,11 +17,10 @@ import yaml
 from fgs_verify.cli import main
 from verify_builders import copy_shipped_project
 
-#: Cases known to be judged on their own configuration, each with the issue that fixes it.
+#: Cases known to be judged on their own configuration, each with the issue that fixes it
+#: (none now: VC-FGS-020-01 judged duration - settle = 310 s of its own YAML until issue 22).
 #: The test fails when one of them stops being flagged (remove it here) or another appears.
-KNOWN_COPIES = {
-    "VC-FGS-020-01": "issue 22: the exposure window is duration - settle of its own YAML",
-}
+KNOWN_COPIES: dict[str, str] = {}
 
 
 def _numbers(data) -> list[float]:
