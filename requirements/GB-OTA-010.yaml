@@ -14,15 +14,24 @@ tags: [ota, environment, elevation]
 notes: >-
   "Optical performance" is read as the FGS stability (GB-FGS-010) and the PSF benchmark of
   the binding band (GB-OTA-050, 400-600 nm, where diffraction alone nearly reaches the
-  limit), both over the elevation sweep 20/40/60 deg. The night-at-float (thermal) part needs
-  a thermal model that does not exist in Phase A: it is reported not covered, never passed.
+  limit), both over the elevation sweep 20/40/60 deg; the stability is judged at each
+  elevation with the same confidence rule as GB-FGS-010 (one case per elevation), never as a
+  bare percentile pooled over elevations. The night-at-float (thermal) part needs a thermal
+  model that does not exist in Phase A: it is reported not covered, never passed.
 criteria:
   - id: elevation-los
-    description: FGS LOS residual std over 20-60 deg elevation (both axes, larger one)
-    metric: los_residual_std
+    description: >-
+      GB-FGS-010's stability at each elevation of 20-60 deg: RPE over 310 s, larger axis,
+      < 30 mas for 95 % of exposures with 90 % confidence, judged per elevation
+    metric: pointing_index
+    index: RPE
+    window_s: 310
+    axis: both-max
+    interpretation: mixed
+    probability: 0.95
+    confidence: 0.90
     operator: "<"
-    threshold: 0.03 arcsec
-    conditions: {axis: both-max}
+    threshold: 30 mas
   - id: elevation-psf
     description: PSF FWHM of the binding band (400-600 nm) over 20-60 deg elevation
     metric: psf_fwhm

@@ -1,9 +1,10 @@
 id: VC-OTA-010-01
-title: LOS stability over the elevation range 20/40/60 deg
+title: LOS stability at 20.0 deg elevation (GB-OTA-010's elevation range)
 description: >-
-  The GB-FGS-010 closed loop at elevations 20, 40 and 60 deg (the disturbance projection
-  changes with elevation: yaw couples into cross-elevation by cos E), 10 seeds each; the
-  95th percentile over all 30 runs.
+  The GB-FGS-010 closed loop at 20.0 deg elevation (the disturbance projection changes with
+  elevation: yaw couples into cross-elevation by cos E). Each run's RPE over its 310 s window
+  (larger axis) against 30 mas; the verdict is the one-sided Clopper-Pearson bound over as many
+  runs as the confidence rule needs (runs: auto), at this elevation alone.
 verifies: [GB-OTA-010#elevation-los]
 scenario:
   model: gigabit
@@ -11,12 +12,13 @@ scenario:
   sensors: fsc+gyro
   disturbance: synthetic
   duration_s: 320.0
-  elevation_deg: [20.0, 40.0, 60.0]
-  monte_carlo: {runs: 10, seed: 2000}
+  elevation_deg: [20.0]
+  monte_carlo: {runs: auto, seed: 2000}   # not VC-FGS-010-01's seeds; the PSF case shares them
 window: {settle_s: 10.0}
-metric: los_residual_std
-statistic: p95
+metric: pointing_index
+role: verdict
 assumptions:
   - Elevation enters through the disturbance projection only; field rotation is not corrected by the FSM and is reported separately.
   - Realistic FSC + gyro sensors and LQR as in VC-FGS-010-01.
+  - The same seeds at every elevation (common random numbers); each elevation's verdict stands on its own runs.
 tags: [ota, elevation, monte-carlo]
