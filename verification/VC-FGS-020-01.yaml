@@ -12,7 +12,7 @@ scenario:
   sensors: fsc+gyro
   disturbance: synthetic
   duration_s: 410.0
-  monte_carlo: {runs: auto, seed: 2000}   # fresh seeds, independent of VC-FGS-010-01's
+  monte_carlo: {runs: auto, seed: 3000}   # fresh seeds, independent of the other cases'
 window: {settle_s: 10.0}
 metric: pointing_index
 role: verdict
