@@ -19,7 +19,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "fgs_verify"
 LAYERS: tuple[frozenset[str], ...] = tuple(frozenset(x) for x in (
     {"commands", "cli", "__main__"},
     {"api", "project_init"},
-    {"report", "trade", "interchange"},
+    {"report", "trade", "interchange", "robust"},
     {"verify"},
     {"trace"},
     {"campaign"},

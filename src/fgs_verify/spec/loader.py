@@ -112,4 +112,9 @@ def load_model(name_or_path: str | Path, project_dir: str | Path = ".", *,
         from .overrides import apply_overrides
         doc = apply_overrides(doc, overrides)
     spec = validate_document(doc, ModelSpec)
+    if spec.uncertainty is not None:
+        from .uncertainty_check import check_uncertainty
+        issues = check_uncertainty(spec, doc)
+        if issues:
+            raise SpecError(issues)
     return LoadedModel(spec=spec, document=doc)

@@ -16,7 +16,7 @@ from .los import LosSpec
 from .plant import FsmSpec
 from .sensors import SensorsSpec
 from .telescope import TelescopeSpec
-from .uncertainty import UncertaintySpec, value_at_path
+from .uncertainty import UncertaintySpec
 
 
 class ModelSpec(StrictModel):
@@ -55,24 +55,3 @@ class ModelSpec(StrictModel):
         if isinstance(out, dict) and out.get("uncertainty", 0) is None:
             del out["uncertainty"]
         return out
-
-    @field_validator("uncertainty")
-    @classmethod
-    def _nominal_values_exist(cls, unc: UncertaintySpec | None, info: ValidationInfo
-                              ) -> UncertaintySpec | None:
-        """Each uncertain path holds a number in this model (its nominal value)."""
-        if unc is None:
-            return unc
-        data = {k: v.model_dump(mode="python") if hasattr(v, "model_dump") else v
-                for k, v in info.data.items()}
-        for i, p in enumerate(unc.parameters):
-            try:
-                nominal = value_at_path(data, p.key_path)
-            except (KeyError, IndexError, TypeError):
-                raise ValueError(f"parameters[{i}].path {p.path!r} has no value in this model "
-                                 "(an optional section or list item that is absent): give "
-                                 "the nominal value in its section first") from None
-            if isinstance(nominal, bool) or not isinstance(nominal, (int, float)):
-                raise ValueError(f"parameters[{i}].path {p.path!r} holds {nominal!r}, not a "
-                                 "number: only numeric fields can be uncertain")
-        return unc

@@ -18,7 +18,9 @@ fields whose value is uncertain (by their ``--set`` path) and a distribution for
           identified: {interval: [0.071, 0.079], level: 0.95, source: "flight.csv"}
           source: "fgs-verify identify"
 
-A distribution of zero width (``sd: 0``, ``sd_relative: 0``, ``sd_factor: 1``, ``min == max``
+The paths and nominal values are checked against the model by
+:func:`fgs_verify.spec.uncertainty_check.check_uncertainty`
+(called by the model loader, located at each entry). A distribution of zero width (``sd: 0``, ``sd_relative: 0``, ``sd_factor: 1``, ``min == max``
 around the nominal value) always gives the nominal value, so a robust verification over it
 reproduces the nominal one bit for bit. Nothing here changes a nominal run: the section is
 not part of a nominal simulation's content (``campaign.fingerprint.MODEL_INFORMATIVE``).
@@ -33,7 +35,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any
 
-from pydantic import Field, field_validator, model_validator
+from pydantic import Field, model_validator
 
 from .base import FiniteFloat, StrictModel
 
@@ -126,26 +128,10 @@ class UncertainParameter(StrictModel):
     identified: IdentifiedDist | None = None
     source: str = Field(min_length=1, description="where the spread comes from")
 
-    @field_validator("path")
-    @classmethod
-    def _a_model_field(cls, text: str) -> str:
-        """The path must name a field of the model schema (as ``--set`` checks it)."""
-        from ..errors import SpecError
-        from .model import ModelSpec
-        from .overrides import check_path, parse_path
-
-        try:
-            check_path(ModelSpec, parse_path(text, "uncertainty"))
-        except SpecError as exc:
-            raise ValueError(exc.issues[0].message) from None
-        return text
-
     @property
     def key_path(self) -> tuple[str | int, ...]:
-        """The path as keys (str) and list indices (int)."""
-        from .overrides import parse_path
-
-        return parse_path(self.path, "uncertainty")
+        """The path as keys (str) and list indices (int), read as ``--set`` reads it."""
+        return tuple(int(p) if p.strip().isdigit() else p.strip() for p in self.path.split("."))
 
     @model_validator(mode="after")
     def _one_distribution(self) -> UncertainParameter:
