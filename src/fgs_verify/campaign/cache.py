@@ -27,6 +27,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..file_modes import follow_umask
 from .record import CorruptRecord, RunRecord, decode, encode
 
 #: Environment variable naming the cache folder.
@@ -104,6 +105,7 @@ class ResultCache:
         self._ensure_root()
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".json", dir=path.parent)
+        follow_umask(fd)
         try:
             with os.fdopen(fd, "wb") as fh:
                 fh.write(encode(key, record))
@@ -124,6 +126,7 @@ class ResultCache:
             target = self.root / name
             if not target.exists():
                 fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=self.root)
+                follow_umask(fd)
                 with os.fdopen(fd, "w", encoding="utf-8") as fh:
                     fh.write(text)
                 os.replace(tmp, target)

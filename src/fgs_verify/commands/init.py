@@ -19,8 +19,9 @@ def register(sub) -> None:
                     "of the same name; other files are kept).",
         epilog="Exit codes: 0 written, 2 the folder is not empty (without --force) or cannot "
                "be written.")
-    p.add_argument("dir", metavar="DIR", nargs="?", default=".",
-                   help="project folder to create (default: the current folder)")
+    p.add_argument("dir", metavar="DIR", nargs="?", default=None,
+                   help="project folder to create (default: --project, i.e. the current "
+                        "folder)")
     p.add_argument("--force", action="store_true",
                    help="write into a folder that is not empty")
     p.set_defaults(func=_init)
@@ -29,6 +30,8 @@ def register(sub) -> None:
 def _init(args: argparse.Namespace) -> int:
     from ..project_init import init_project
 
+    if args.dir is None:
+        args.dir = getattr(args, "project", ".")
     written = init_project(args.dir, force=args.force)
     print(f"fgs-verify: wrote {len(written)} file(s) into {args.dir}; next: "
           f"fgs-verify --project {args.dir} validate, then run", file=sys.stderr)

@@ -9,7 +9,7 @@ from .common import add_set_argument, overrides_of
 from .executor_args import (add_cache_arguments, add_executor_arguments, cache_from_args,
                             executor_from_args, progress_from_args)
 from .verify_args import (add_format_argument, add_project_argument, check_out_dir,
-                          prepare_out_dir)
+                          in_project, prepare_out_dir)
 
 
 def register(sub) -> None:
@@ -23,8 +23,9 @@ def register(sub) -> None:
         epilog="Exit codes: 0 every selected requirement verified, 1 any requirement failed "
                "or not fully verified (partial / not verified), 2 invalid input, "
                "3 internal error.")
-    p.add_argument("--out", metavar="DIR", default="reports",
-                   help="output folder (default: reports/, relative to the current directory)")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="output folder (default: <project>/reports/, i.e. reports/ of the "
+                        "--project folder)")
     p.add_argument("--only", metavar="ID", nargs="+",
                    help="run only these requirements (their cases) and/or cases, by id")
     add_executor_arguments(p, what="Monte Carlo simulations")
@@ -97,6 +98,8 @@ def _run(args: argparse.Namespace) -> int:
                                                      and args.max_runs < 1):
         raise SpecError(Issue("<command line>", *NO_PLACE, "--jobs and --max-runs must be >= 1"))
     executor = executor_from_args(args)
+    if args.out is None:
+        args.out = in_project(args, "reports")
     check_out_dir(args.out, args.formats)
     project = load_project(args.project, overrides=overrides_of(args))
     project.raise_for_errors()

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .verify_args import add_project_argument
+from .verify_args import add_project_argument, in_project
 
 
 def register(sub) -> None:
@@ -21,8 +21,9 @@ def register(sub) -> None:
                     "descriptions) are not changes.",
         epilog="Exit codes: 0 everything current, 1 anything stale, suspect or never run, "
                "2 unreadable results or invalid project.")
-    p.add_argument("results", nargs="?", default="reports/results.json", metavar="RESULTS.json",
-                   help="results document of 'fgs-verify run' (default: reports/results.json)")
+    p.add_argument("results", nargs="?", default=None, metavar="RESULTS.json",
+                   help="results document of 'fgs-verify run' (default: "
+                        "<project>/reports/results.json)")
     p.add_argument("--json", action="store_true", help="print the states as JSON")
     add_project_argument(p)
     p.set_defaults(func=_status)
@@ -45,6 +46,8 @@ def _status(args: argparse.Namespace) -> int:
     from .common import print_json
     from .report import load_results
 
+    if args.results is None:
+        args.results = in_project(args, "reports", "results.json")
     results = load_results(args.results)
     project = load_project(args.project, overrides=_overrides(results))
     project.raise_for_errors()

@@ -14,6 +14,15 @@ def add_project_argument(p) -> None:
                         "(default: the current directory; same as the global --project)")
 
 
+def in_project(args: argparse.Namespace, *parts: str) -> str:
+    """A default path inside the project folder (``--project``, default the current
+    directory): ``in_project(args, "reports")`` is ``<project>/reports``. Defaults follow
+    ``--project``; a path given on the command line stays relative to the current folder."""
+    from pathlib import Path
+
+    return str(Path(getattr(args, "project", ".")).joinpath(*parts))
+
+
 def add_format_argument(p) -> None:
     """``--format`` shared by run and report."""
     p.add_argument("--format", dest="formats", metavar="FMT", nargs="+", choices=FORMATS,

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..file_modes import follow_umask
+
 #: Bump when the meaning of a cached entry changes.
 CACHE_FORMAT = "lqr-v1"
 
@@ -53,6 +55,7 @@ def store(key: str, **arrays: np.ndarray) -> None:
     try:
         folder.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=folder, suffix=".npz.tmp")
+        follow_umask(fd)
         with os.fdopen(fd, "wb") as fh:
             np.savez(fh, **arrays)
         os.replace(tmp, folder / f"{key}.npz")

@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..file_modes import follow_umask
 from .windows import PointingError
 
 SIM_MAGIC = "fgs-verify simulation v1"
@@ -105,6 +106,7 @@ def save_simulation(result, path: str | Path) -> Path:
     try:
         p.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=p.parent, prefix=f".{p.name}.", suffix=".tmp")
+        follow_umask(fd)
     except OSError as exc:
         raise PointingError(f"{p}: cannot write the saved simulation: {exc}") from None
     try:

@@ -40,6 +40,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from ..file_modes import follow_umask
 from . import plots
 from .figure_source import figure_url
 
@@ -283,6 +284,7 @@ def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
     try:
         cache_dir.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{key[:12]}-", dir=cache_dir)
+        follow_umask(fd)
         try:
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)
