@@ -3,9 +3,11 @@
 :func:`diff_results` returns a JSON-able dict:
 
 * ``requirements``: ``changed`` (status base -> new, ``regressed`` when it was ``verified``
-  and is not now), ``added``, ``removed``;
+  and is not now), ``added``, ``removed`` (the NEW run's project no longer has it: not a
+  regression), ``not_run`` (the project still has it but NEW did not run it, e.g.
+  ``--only``: ``why`` "not run (--only)"; ``regressed`` when it was ``verified``);
 * ``cases``: ``changed`` (verdict, value, binding margin and its delta, in the case's unit;
-  margin % points), ``added``, ``removed``;
+  margin % points), ``added``, ``removed``, ``not_run``;
 * ``inputs``: the input files that differ, with the changed fields when both documents
   recorded contents (``inputs`` section), else by file digest (``provenance.files``);
   ``code``: a simulation code / environment change; ``options``: run options that differ;
@@ -29,6 +31,39 @@ def _num(x) -> float | None:
     return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else None
 
 
+def project_ids(doc: dict, kind: str) -> set[str] | None:
+    """Ids of the ``kind`` ("requirement" | "case") files the project held when ``doc`` was
+    made (its ``inputs``; else its ``provenance.files``, file name = id); None when the
+    document records neither."""
+    inputs = doc.get("inputs")
+    if isinstance(inputs, dict) and inputs:
+        return {e["content"]["id"] for e in inputs.values()
+                if isinstance(e, dict) and e.get("kind") == kind
+                and isinstance(e.get("content"), dict) and "id" in e["content"]}
+    folder = {"requirement": "requirements/", "case": "verification/"}[kind]
+    files = doc.get("provenance", {}).get("files") or {}
+    if not files:
+        return None
+    return {p[len(folder):-len(".yaml")] for p in files
+            if p.startswith(folder) and p.endswith(".yaml") and "/_" not in "/" + p[len(folder):]}
+
+
+def _missing(base_items: dict, new: dict, kind: str) -> tuple[list[str], list[str]]:
+    """Ids in BASE but not in NEW, split into (not run: the project still has them,
+    removed: it no longer does, or NEW does not say)."""
+    gone = sorted(set(base_items) - set(_by_id(new.get(kind + "s"))))
+    held = project_ids(new, kind)
+    if held is None:
+        return [], gone
+    return [i for i in gone if i in held], [i for i in gone if i not in held]
+
+
+def not_run_reason(new: dict) -> str:
+    """How the diff names what NEW did not run although its project has it."""
+    only = new.get("provenance", {}).get("options", {}).get("only")
+    return "not run (--only)" if only else "not run"
+
+
 def _requirements(base: dict, new: dict) -> dict:
     b, n = _by_id(base.get("requirements")), _by_id(new.get("requirements"))
     changed = []
@@ -37,9 +72,14 @@ def _requirements(base: dict, new: dict) -> dict:
             changed.append({"id": rid, "title": n[rid].get("title", ""),
                             "base": b[rid]["status"], "new": n[rid]["status"],
                             "regressed": b[rid]["status"] == "verified"})
+    not_run, removed = _missing(b, new, "requirement")
+    # a verified requirement the project still has but NEW did not run is not shown
+    # verified any more: a regression (a removed one is not)
     return {"changed": changed,
             "added": [{"id": i, "status": n[i]["status"]} for i in sorted(set(n) - set(b))],
-            "removed": [{"id": i, "status": b[i]["status"]} for i in sorted(set(b) - set(n))]}
+            "removed": [{"id": i, "status": b[i]["status"]} for i in removed],
+            "not_run": [{"id": i, "status": b[i]["status"], "why": not_run_reason(new),
+                         "regressed": b[i]["status"] == "verified"} for i in not_run]}
 
 
 def _cases(base: dict, new: dict) -> dict:
@@ -58,9 +98,12 @@ def _cases(base: dict, new: dict) -> dict:
                         "margin_delta": mn - mb if mb is not None and mn is not None else None,
                         "margin_pct_delta": pn - pb if pb is not None and pn is not None
                         else None})
+    not_run, removed = _missing(b, new, "case")
     return {"changed": changed,
             "added": [{"id": i, "verdict": n[i]["verdict"]} for i in sorted(set(n) - set(b))],
-            "removed": [{"id": i, "verdict": b[i]["verdict"]} for i in sorted(set(b) - set(n))]}
+            "removed": [{"id": i, "verdict": b[i]["verdict"]} for i in removed],
+            "not_run": [{"id": i, "verdict": b[i]["verdict"], "why": not_run_reason(new)}
+                        for i in not_run]}
 
 
 def _inputs(base: dict, new: dict) -> list[dict]:
@@ -83,7 +126,7 @@ def diff_results(base: dict, new: dict) -> dict:
     pb, pn = base.get("provenance", {}), new.get("provenance", {})
     cb, cn = pb.get("simulation_code"), pn.get("simulation_code")
     ob, on = pb.get("options", {}), pn.get("options", {})
-    regressions = [r["id"] for r in reqs["changed"] if r["regressed"]]
+    regressions = sorted(r["id"] for r in reqs["changed"] + reqs["not_run"] if r["regressed"])
     return {
         "base": {"generated_at": base.get("generated_at"), "commit": pb.get("git", {}).get(
             "commit")},
@@ -109,7 +152,8 @@ def _headline(d: dict) -> str:
     n = len(d["regressions"])
     if n:
         return f"{n} requirement(s) regressed: {', '.join(d['regressions'])}"
-    if any(d["requirements"][k] or d["cases"][k] for k in ("changed", "added", "removed")):
+    if any(d["requirements"].get(k) or d["cases"].get(k)
+           for k in ("changed", "added", "removed", "not_run")):
         return "no regression"
     return "no requirement or case changed"
 
@@ -122,9 +166,12 @@ def format_text(d: dict, base_name: str, new_name: str) -> str:
         tag = "REGRESSED" if ch["regressed"] else "changed"
         lines.append(f"  {tag:<10} {ch['id']:<14} {ch['base']} -> {ch['new']}")
     lines += [f"  {'added':<10} {a['id']:<14} {a['status']}" for a in r["added"]]
-    lines += [f"  {'removed':<10} {a['id']:<14} (was {a['status']})" for a in r["removed"]]
+    lines += [f"  {'removed':<10} {a['id']:<14} (was {a['status']}; no longer in the project)"
+              for a in r["removed"]]
+    lines += [f"  {'REGRESSED' if a['regressed'] else 'not run':<10} {a['id']:<14} "
+              f"{a['status']} -> {a['why']}" for a in r.get("not_run", [])]
     c = d["cases"]
-    if c["changed"] or c["added"] or c["removed"]:
+    if c["changed"] or c["added"] or c["removed"] or c.get("not_run"):
         lines.append("cases:")
     for ch in c["changed"]:
         unit = f" {ch['unit']}" if ch["unit"] else ""
@@ -134,6 +181,7 @@ def format_text(d: dict, base_name: str, new_name: str) -> str:
                      f"(delta {_signed(ch['margin_delta'])}{unit})")
     lines += [f"  {a['id']:<16} added ({a['verdict']})" for a in c["added"]]
     lines += [f"  {a['id']:<16} removed (was {a['verdict']})" for a in c["removed"]]
+    lines += [f"  {a['id']:<16} {a['why']} (was {a['verdict']})" for a in c.get("not_run", [])]
     if d["inputs"] or d["code"] or d["options"]:
         lines.append("inputs changed:")
     lines += [f"  {i['path']}: {', '.join(i['fields'])}" for i in d["inputs"]]
@@ -162,6 +210,8 @@ def format_markdown(d: dict, base_name: str, new_name: str) -> str:
             for ch in r["changed"]]
     rows += [[a["id"], "—", a["status"], "added"] for a in r["added"]]
     rows += [[a["id"], a["status"], "—", "removed"] for a in r["removed"]]
+    rows += [[a["id"], a["status"], a["why"], "**regressed**" if a["regressed"] else "not run"]
+             for a in r.get("not_run", [])]
     if rows:
         lines += _table(["Requirement", "Base", "New", "Change"], rows)
     c = d["cases"]
@@ -171,6 +221,7 @@ def format_markdown(d: dict, base_name: str, new_name: str) -> str:
              _signed(ch["margin_pct_delta"])] for ch in c["changed"]]
     rows += [[a["id"], "—", a["verdict"], "added", "—", "—"] for a in c["added"]]
     rows += [[a["id"], a["verdict"], "—", "removed", "—", "—"] for a in c["removed"]]
+    rows += [[a["id"], a["verdict"], a["why"], "—", "—", "—"] for a in c.get("not_run", [])]
     if rows:
         lines += _table(["Case", "Base verdict", "New verdict", "Value", "Margin Δ",
                          "Margin Δ (% points)"], rows)

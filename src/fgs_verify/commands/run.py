@@ -62,6 +62,22 @@ def print_summary(results: dict, file=None) -> None:
             print(f"  {'':13} {'':15} {c['reason']}", file=file)
     for r in results["requirements"]:
         print(f"{STATUS_TEXT[r['status']]:<13} {r['id']:<11} {r['title']}", file=file)
+    for rid, cids in not_selected(results).items():
+        print(f"{'not selected':<13} {rid:<11} only part of its evidence ran "
+              f"({', '.join(cids)}); 'fgs-verify run --only {rid}' gives its status",
+              file=file)
+
+
+def not_selected(results: dict) -> dict[str, list[str]]:
+    """Requirements some run case checks but the run did not select (``--only``: not all
+    of their cases ran), with those cases; not rolled up, not in the exit code."""
+    rolled = {r["id"] for r in results["requirements"]}
+    out: dict[str, list[str]] = {}
+    for c in results["cases"]:
+        for ch in c.get("checks", []):
+            if ch["requirement"] not in rolled and c["id"] not in out.get(ch["requirement"], []):
+                out.setdefault(ch["requirement"], []).append(c["id"])
+    return dict(sorted(out.items()))
 
 
 def project_trades(root, formats) -> list[dict]:

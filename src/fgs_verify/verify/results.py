@@ -178,9 +178,14 @@ def _matrix(requirements: list[dict], cases: dict[str, dict]) -> list[dict]:
 
 
 def exit_code_for(document: dict) -> int:
-    """0 when every requirement in the run is verified, else 1."""
+    """0 when every requirement in the run is verified, else 1. The run covers the
+    requirements it selected; a run of cases that complete no requirement (``--only`` a
+    case of a requirement that has others) is 0 when every deciding case passed."""
     reqs = document.get("requirements", [])
-    return 0 if reqs and all(r["status"] == "verified" for r in reqs) else 1
+    if not reqs:
+        deciding = [c for c in document.get("cases", []) if c.get("role") != "informative"]
+        return 0 if deciding and all(c["verdict"] == "pass" for c in deciding) else 1
+    return 0 if all(r["status"] == "verified" for r in reqs) else 1
 
 
 def build_results(project: Project, outcomes: Sequence[CaseOutcome],

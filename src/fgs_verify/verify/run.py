@@ -30,10 +30,23 @@ def select_ids(project: Project, only: Sequence[str] | None) -> tuple[list[str],
     from .runner import select_cases
 
     cases = [c.spec.id for c in select_cases(project, only)]
+    return sorted(complete_requirements(project, only, cases)), cases
+
+
+def complete_requirements(project: Project, only: Sequence[str], case_ids: Sequence[str]
+                          ) -> set[str]:
+    """The requirements ``--only`` selects: those named, and those every case of which is
+    among ``case_ids``. A requirement only some of whose cases run (GB-FGS-020 under
+    ``--only GB-FGS-010``: one case verifies both) is not selected: a roll-up of part of
+    its evidence would show it partial, which says nothing about the requirement."""
+    selected = set(case_ids)
     reqs = {i for i in only if i in project.requirements}
-    for cid in cases:
-        reqs.update(project.cases[cid].requirement_ids)
-    return sorted(reqs), cases
+    for cid in case_ids:
+        for rid in project.cases[cid].requirement_ids:
+            if rid in project.requirements and all(
+                    c.spec.id in selected for c in project.cases_for(rid)):
+                reqs.add(rid)
+    return reqs
 
 
 def run_verification(project: Project, registry: MetricRegistry | None = None, *,
