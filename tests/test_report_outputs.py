@@ -73,8 +73,11 @@ def test_csv_is_the_matrix(results):
     rows = list(csv.DictReader(io.StringIO(render_csv(res))))
     assert len(rows) == len(res["matrix"]) == 2
     row = next(r for r in rows if r["case"] == "VC-FGS-010-01")
-    assert row["verdict"] == "fail" and float(row["margin"]) == pytest.approx(-15.0)
+    assert row["verdict"] == "fail" and float(row["margin_in_unit"]) == pytest.approx(-15.0)
     assert row["requirement_status"] == "failed" and row["unit"] == "mas"
+    # one unit per row: the 0.03 arcsec threshold in the value's mas
+    assert float(row["threshold_in_unit"]) == 30.0 and float(row["value_in_unit"]) == 45.0
+    assert row["threshold_as_written"] == "0.03 arcsec"
 
 
 def test_json_round_trip_and_required_keys(results):

@@ -252,6 +252,22 @@ def convert(quantity, unit: str) -> float:
         raise ValueError(f"{quantity} does not convert to {target}: {exc}") from None
 
 
+def value_in_unit(text: str | None, unit: str | None) -> tuple[float | None, str]:
+    """A threshold as written (``"0.03 arcsec"``) as ``(number, unit)`` in ``unit`` (the
+    metric's, e.g. ``mas`` -> ``(30.0, "mas")``); with ``unit`` None (no case, so no metric
+    value) in its own unit. ``(None, unit)`` when it does not parse or convert."""
+    if text is None:
+        return None, unit or ""
+    try:
+        q = parse_quantity(text)
+        own = getattr(q.unit, "text", None)
+        number, unit = ((float(q.value), own if own is not None else str(q.unit)) if not unit
+                        else (convert(q, unit), unit))
+    except ValueError:
+        return None, unit or ""
+    return float(f"{number:.12g}"), unit   # 0.03 arcsec is 30 mas, not 29.999999999999996
+
+
 def rrw_deg_per_h_per_sqrt_h_to_arcsec_per_s_per_sqrt_s(rrw: float) -> float:
     """Gyro rate random walk: deg/h/sqrt(h) -> arcsec/s/sqrt(s) (1 deg/h = 1 "/s; /60)."""
     return deg_per_h_to_arcsec_per_s(rrw) / math.sqrt(S_PER_H)

@@ -15,7 +15,7 @@ def register(sub) -> None:
         "show", help="print the LOS Jacobian, FSM step figures and nonlinearity",
         description="Validate a model file and print its derived figures: the LOS sensitivity "
                     "matrix J from the ray trace (m/rad and sky arcsec/rad), the FSM step "
-                    "response (2 %% and 5 %% settling time in ms, overshoot in %%, rise time), "
+                    "response (2 % and 5 % settling time in ms, overshoot in %, rise time), "
                     "the -3 dB bandwidth in Hz, and the largest deviation of the nonlinear "
                     "centroid map from J over the FSM range (µm).")
     add_model_argument(show, positional=True)

@@ -56,7 +56,8 @@ def _new(args: argparse.Namespace) -> int:
         if verifies is None:   # a placeholder link only where it resolves; else link later
             verifies = (["GB-FGS-010"] if (root / "requirements" / "GB-FGS-010.yaml").is_file()
                         else [])
-        text = case_template(args.id, verifies, registry, model=_model_name(root))
+        text = case_template(args.id, verifies, registry, model=_model_name(root),
+                             linked=linked_criterion(root, verifies, registry))
     if path.exists():
         raise SpecError(Issue(str(path), *NO_PLACE, "file exists; not overwritten (choose another "
                                                "id or edit the file)"))
@@ -95,3 +96,41 @@ def _model_name(root: Path) -> str:
     """``gigabit`` when the project has it, else its first model, else ``gigabit``."""
     names = sorted(p.stem for p in (root / "models").glob("*.yaml"))
     return "gigabit" if "gigabit" in names or not names else names[0]
+
+
+def linked_criterion(root: Path, verifies: list[str], registry):
+    """The metric (and kind) of the first link of ``verifies`` that names a criterion of a
+    requirement file of the project (``REQ#criterion``, or ``REQ`` with one criterion);
+    None when none does (the template's default metric). Read leniently: a file that does
+    not parse yet is skipped (``validate`` reports it)."""
+    from ..errors import SpecError
+    from ..spec.yaml_source import load_yaml
+    from ..verify.scaffold import LinkedCriterion
+
+    for link in verifies:
+        rid, _, cid = link.partition("#")
+        path = root / "requirements" / f"{rid}.yaml"
+        try:
+            data = load_yaml(path).data if path.is_file() else None
+        except SpecError:
+            continue
+        crits = [c for c in (data or {}).get("criteria") or [] if isinstance(c, dict)]
+        if cid:
+            crits = [c for c in crits if c.get("id") == cid]
+        if len(crits) != 1 or not isinstance(crits[0].get("metric"), str):
+            continue
+        name = crits[0]["metric"]
+        metric = registry[name] if name in registry else None
+        given = crits[0].get("conditions") or {}
+        simulation, needs = True, ()
+        if metric is not None:
+            fields = metric.conditions.model_fields
+            needs = tuple(k for k, f in fields.items() if f.is_required() and k not in given)
+            try:   # conditions still to be written count as absent
+                simulation = bool(metric.needs_simulation(metric.conditions.model_construct(
+                    **{k: None for k in needs}, **given)))
+            except Exception:   # a condition the template leaves open decides: optics
+                simulation = False
+        return LinkedCriterion(name, statistical=crits[0].get("probability") is not None,
+                               simulation=simulation, needs=needs)
+    return None

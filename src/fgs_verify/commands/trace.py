@@ -14,7 +14,8 @@ def register(sub) -> None:
         description="Print the traceability matrix. Without --results: every requirement "
                     "criterion and the cases linked to it (from the YAML files). With "
                     "--results RESULTS.json: also each case's verdict, value, threshold and "
-                    "signed margin (metric unit and %%) from that run.")
+                    "signed margin from that run, in one unit per row (the metric's: value, "
+                    "threshold and margin; the margin also in %).")
     p.add_argument("--results", metavar="RESULTS.json",
                    help="results file of a run: add verdicts and margins")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
@@ -24,6 +25,7 @@ def register(sub) -> None:
 
 def _trace(args: argparse.Namespace) -> int:
     if args.results:
+        from ..report.tables import one_unit_row
         from ..report.view import fmt, fmt_signed
         from .report import load_results
 
@@ -31,17 +33,20 @@ def _trace(args: argparse.Namespace) -> int:
         if args.json:
             print_json(rows)
             return 0
+        print("value, threshold and margin in the row's unit; the margin also in % of the "
+              "threshold")
         print(f"{'requirement':<11} {'status':<12} {'criterion':<14} {'case':<15} "
-              f"{'role':<11} {'verdict':<12} {'value':>14} {'threshold':>16} {'margin':>10} "
-              f"{'%':>8}")
-        for m in rows:
-            value = (f"{fmt(m['value'])} {m['unit'] or ''}".strip() if m["value"] is not None
-                     else "—")
+              f"{'role':<11} {'verdict':<12} {'unit':<7} {'value':>10} {'threshold':>12} "
+              f"{'margin':>10} {'margin %':>9}")
+        for m in map(one_unit_row, rows):
+            threshold = (f"{m['operator']} {fmt(m['threshold_in_unit'])}"
+                         if m["threshold_in_unit"] is not None else
+                         f"{m['operator']} {m['threshold_as_written']}")
             print(f"{m['requirement']:<11} {m['requirement_status']:<12} {m['criterion']:<14} "
                   f"{m['case'] or '—':<15} {m.get('role') or '':<11} "
-                  f"{m['verdict'] or 'no case':<12} {value:>14} "
-                  f"{m['operator'] + ' ' + m['threshold']:>16} {fmt_signed(m['margin']):>10} "
-                  f"{fmt_signed(m['margin_pct']):>8}")
+                  f"{m['verdict'] or 'no case':<12} {m['unit'] or '1':<7} "
+                  f"{fmt(m['value_in_unit']):>10} {threshold:>12} "
+                  f"{fmt_signed(m['margin_in_unit']):>10} {fmt_signed(m['margin_pct']):>9}")
         return 0
     from ..verify import load_project, trace_rows
 

@@ -8,9 +8,22 @@ import json
 import math
 from typing import Any
 
-#: Columns of traceability.csv, in order.
-CSV_COLUMNS = ("requirement", "requirement_status", "criterion", "case", "verdict", "value",
-               "unit", "operator", "threshold", "margin", "margin_pct")
+#: Columns of traceability.csv, in order. One unit per row: value, threshold and margin are
+#: in that row's ``unit`` (the metric's; a criterion without a case: its threshold's own),
+#: the threshold also as the requirement wrote it.
+CSV_COLUMNS = ("requirement", "requirement_status", "criterion", "case", "verdict", "unit",
+               "value_in_unit", "operator", "threshold_in_unit", "margin_in_unit", "margin_pct",
+               "threshold_as_written")
+
+
+def one_unit_row(row: dict) -> dict:
+    """A trace-matrix row with value, threshold and margin in one unit (``unit``)."""
+    from ..units import value_in_unit
+
+    threshold, unit = value_in_unit(row.get("threshold"), row.get("unit"))
+    return {**row, "unit": unit, "value_in_unit": row.get("value"),
+            "threshold_in_unit": threshold, "margin_in_unit": row.get("margin"),
+            "threshold_as_written": row.get("threshold")}
 
 
 def _clean(value: Any) -> Any:
@@ -33,7 +46,7 @@ def render_csv(results: dict) -> str:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
-    for row in results["matrix"]:
+    for row in map(one_unit_row, results["matrix"]):
         writer.writerow(["" if row.get(k) is None else
                          (repr(row[k]) if isinstance(row[k], float) else row[k])
                          for k in CSV_COLUMNS])

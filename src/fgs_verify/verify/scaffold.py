@@ -8,6 +8,7 @@ passes ``fgs-verify validate`` and changes it step by step.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
 from .metrics import MetricRegistry
 from .schema import ID_PATTERN
@@ -71,11 +72,37 @@ criteria:
 """
 
 
+@dataclass(frozen=True)
+class LinkedCriterion:
+    """What a case template takes from the criterion it verifies."""
+
+    metric: str
+    statistical: bool = False      # probability/confidence: the Clopper-Pearson verdict
+    simulation: bool = True        # False: an optics metric, the scenario is just the model
+    needs: tuple[str, ...] = ()    # required metric conditions the criterion does not state
+
+
+def _needs_lines(linked: LinkedCriterion) -> str:
+    if not linked.needs:
+        return ""
+    return (f"# {linked.metric} also needs conditions the criterion does not state; set "
+            f"them here:\n# conditions: {{{', '.join(n + ': ...' for n in linked.needs)}}}\n")
+
+
 def case_template(ident: str, verifies: list[str], registry: MetricRegistry,
-                  model: str = "gigabit") -> str:
+                  model: str = "gigabit", linked: LinkedCriterion | None = None) -> str:
     """YAML text of a new verification case ``ident`` linked to ``verifies`` (may be empty:
-    a warning until it is linked), simulating ``model`` (a name in the project's models/)."""
+    a warning until it is linked), simulating ``model`` (a name in the project's models/).
+    ``linked``: the linked criterion's metric and kind (default: ``los_residual_std``), so
+    the case validates against it as written."""
+    linked = linked or LinkedCriterion("los_residual_std")
     links = ", ".join(verifies)
+    if not linked.simulation:
+        return schema_modeline("case") + _optics_case(ident, links, model, linked, registry)
+    runs = "auto" if linked.statistical else "10"
+    statistic = ("# statistic: none: the linked criterion states probability and confidence\n"
+                 "# (the verdict is the Clopper-Pearson bound over the runs)"
+                 if linked.statistical else "statistic: max")
     return schema_modeline("case") + f"""\
 # Verification case {ident}. The file name must equal the id. Check: fgs-verify validate
 id: {ident}
@@ -91,16 +118,39 @@ scenario:
   disturbance: synthetic      # synthetic, or a telemetry file (.csv/.npz) to replay
   duration_s: 320.0           # simulated time, s (window = duration_s - settle_s)
   # elevation_deg: [20.0, 40.0, 60.0]   # one value or a sweep, deg (default: the model's)
-  monte_carlo: {{runs: 10, seed: 1}}     # seeds seed .. seed+runs-1
+  monte_carlo: {{runs: {runs}, seed: 1}}     # seeds seed .. seed+runs-1 (auto: the zero-failure count)
 window: {{settle_s: 10.0}}      # transient excluded from the evaluation, s
 # The metric (must match the linked criteria) and the statistic over all runs:
 # value (one run) | mean | median | p95 (needs >= 20 runs) | max | min. Metrics:
 {_metric_lines(registry)}
-metric: los_residual_std
-statistic: max
+metric: {linked.metric}
+{_needs_lines(linked)}{statistic}
 # role: verdict (decides the requirement) | informative (reported, not rolled up)
 role: verdict
 # uncertainty: 2 mas         # |margin| within this -> inconclusive
+assumptions:
+  - State every assumption the verdict rests on.
+tags: []
+"""
+
+
+def _optics_case(ident: str, links: str, model: str, linked: LinkedCriterion,
+                 registry: MetricRegistry) -> str:
+    return f"""\
+# Verification case {ident}. The file name must equal the id. Check: fgs-verify validate
+id: {ident}
+title: What this case shows
+description: How the case verifies the linked criteria.
+# Links up: REQ-ID (a requirement with one criterion using this metric) or REQ-ID#criterion.
+verifies: [{links}]
+# {linked.metric} needs no simulation: the scenario is the model alone.
+scenario:
+  model: {model:<20} # a name in models/ or a path to a model file
+# The metric (must match the linked criteria). Metrics:
+{_metric_lines(registry)}
+metric: {linked.metric}
+{_needs_lines(linked)}# role: verdict (decides the requirement) | informative (reported, not rolled up)
+role: verdict
 assumptions:
   - State every assumption the verdict rests on.
 tags: []
