@@ -50,6 +50,19 @@ def test_outputs_are_written_as_a_set(small):
     assert set(doc["provenance"]["digests"]) == {"trade", "case", "model", "requirements"}
 
 
+def test_points_inconclusive_for_want_of_runs_are_undecided_not_unmet(small):
+    _proj, out, _ = small
+    doc = json.loads((out / "trade.json").read_text())
+    verdicts = [p["verdict"] for p in doc["points"]]
+    open_points = verdicts.count("inconclusive")
+    assert open_points >= 1 and doc["verdict_rule"]["runs_needed"] == 45
+    answer = doc["answer"]
+    assert "not met at any" not in answer
+    assert f"undecided at {open_points} of the 9 points: 4 runs < 45 needed" in answer
+    assert "--runs 45" in answer
+    assert f"{verdicts.count('fail')} of the 9 points fail" in answer
+
+
 def test_a_point_reproduces_simulate_with_set_bit_for_bit(small, capsys):
     proj, out, _ = small
     doc = json.loads((out / "trade.json").read_text())

@@ -63,6 +63,7 @@ def answer_sentence(plan: TradePlan, results: list[PointResult], bounds: list[di
     crit = (f"{link.requirement_id} ({link.operator} {link.threshold_text})")
     level = f"{100 * plan.probability:g} %/{100 * plan.confidence:g} %"
     passing = [r for r in results if r.verdict == "pass"]
+    undecided = undecided_clause(plan, results)
     if not passing:
         done = [r for r in results if r.value is not None]
         if not done:
@@ -70,9 +71,16 @@ def answer_sentence(plan: TradePlan, results: list[PointResult], bounds: list[di
         upper = link.operator in ("<", "<=")
         best = min(done, key=lambda r: r.value if upper else -r.value)
         where = ", ".join(f"{k} = {_g(v)}" for k, v in best.factors.items())
+        if undecided:
+            fails = sum(r.verdict == "fail" for r in results)
+            return (f"{crit} at {level} is {undecided}; {fails} of the {len(results)} points "
+                    f"fail and none passes yet; the best ({where}) reaches {_g(best.value)} "
+                    f"{best.unit} ({best.verdict}).")
         return (f"{crit} is not met at {level} at any of the {len(results)} points; the best "
                 f"({where}) reaches {_g(best.value)} {best.unit} ({best.verdict}).")
     text = f"{crit} is met at {level} at {len(passing)} of {len(results)} points"
+    if undecided:
+        text += f" ({undecided})"
     line = next((b for b in bounds if all(r["kind"] in ("upper", "lower", "none", "all")
                                            for r in b["rows"])), None)
     if line is not None:
@@ -96,6 +104,25 @@ def answer_sentence(plan: TradePlan, results: list[PointResult], bounds: list[di
         where = ", ".join(f"{k} = {_g(v)}" for k, v in best_cost["factors"].items())
         text += f". Cheapest feasible point: {where} (cost {_g(best_cost['cost'])})"
     return text + "."
+
+
+def undecided_clause(plan: TradePlan, results: list[PointResult]) -> str:
+    """Why the inconclusive points are undecided and how to decide them ("" when none is):
+    too few runs for the confidence rule (``--runs`` below its zero-failure count), or
+    failing runs that more runs may outweigh."""
+    open_points = [r for r in results if r.verdict == "inconclusive"]
+    if not open_points:
+        return ""
+    runs = max(r.runs for r in open_points)
+    head = f"undecided at {len(open_points)} of the {len(results)} points"
+    if runs < plan.runs_needed:
+        return (f"{head}: {runs} runs < {plan.runs_needed} needed (a pass needs "
+                f"{plan.runs_needed} runs with none failing); 'trade run {plan.spec.name} "
+                f"--runs {plan.runs_needed}', or without --runs, decides them")
+    more = max((r.runs_needed or 0) for r in open_points)
+    return (f"{head}: their failing runs leave the fraction's bounds on both sides of "
+            f"{100 * plan.probability:g} %; up to {more} more runs would decide them "
+            f"(--runs {runs + more})")
 
 
 def point_record(plan: TradePlan, r: PointResult) -> dict:
