@@ -30,3 +30,11 @@ def _report_in_one_process(monkeypatch):
     """The reports are rendered in the test's own process (tests monkeypatch the renderers);
     tests/test_render_worker.py checks that the second process gives the same outputs."""
     monkeypatch.setenv("FGS_VERIFY_RENDER_WORKER", "0")
+
+
+@pytest.fixture(autouse=True)
+def _every_note_shown(monkeypatch):
+    """Design remarks shown once per project (``fgs_verify.notes_once``) are shown every time
+    in the tests, whatever earlier tests recorded; tests/test_cli_small_defects.py checks the
+    once-per-project behaviour."""
+    monkeypatch.setenv("FGS_VERIFY_NOTES", "always")

@@ -108,3 +108,35 @@ def test_new_case_takes_the_metric_of_the_linked_criterion(project, capsys):
     assert stat["scenario"]["monte_carlo"]["runs"] == "auto"
     optics = _case(project, "VC-OTA-020-09")
     assert optics["metric"] == "field_of_view" and set(optics["scenario"]) == {"model"}
+
+
+def _simulate(capsys, *extra: str, project: str | None = None) -> str:
+    capsys.readouterr()
+    assert main((["--project", project] if project else []) + ["simulate", "--model", "superbit", "--controller", "lqr", "--sensors", "ideal",
+                 "--duration", "2", "--settle", "0.5", *extra]) == 0
+    return capsys.readouterr().out
+
+
+def test_the_lqr_sign_note_is_printed_once_per_project(tmp_path, monkeypatch, capsys,
+                                                       small_results):
+    monkeypatch.delenv("FGS_VERIFY_NOTES")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    for name in ("a", "b"):
+        (tmp_path / name / "models").mkdir(parents=True)
+    (tmp_path / "loose").mkdir()
+    monkeypatch.chdir(tmp_path / "a")
+    assert "sign typo" in _simulate(capsys)
+    assert (tmp_path / "a" / ".fgs-verify" / "notes-shown.json").is_file()
+    assert "sign typo" not in _simulate(capsys)
+    assert "sign typo" in _simulate(capsys, "--verbose")
+    assert "sign typo" in _simulate(capsys, "--json")            # JSON always carries it
+    assert "sign typo" in _simulate(capsys, project=str(tmp_path / "b"))   # another
+    assert "sign typo" not in _simulate(capsys, project=str(tmp_path / "b"))
+    monkeypatch.chdir(tmp_path / "loose")                 # not a project: the user's cache
+    assert "sign typo" in _simulate(capsys)
+    assert "sign typo" not in _simulate(capsys)
+    assert not (tmp_path / "loose" / ".fgs-verify").exists()
+    assert list((tmp_path / "xdg" / "fgs-verify" / "notes").glob("*.json"))
+    # the report keeps it among the model's warnings
+    doc = json.loads((small_results / "results.json").read_text())
+    assert any("sign typo" in w for m in doc["models"] for w in m["warnings"])

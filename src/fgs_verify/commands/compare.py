@@ -54,7 +54,10 @@ def _compare(args: argparse.Namespace) -> int:
         return 0
     print("\n".join(header_lines(results[0]) + overrides_lines(args)))
     print(format_table(results))
-    for w in sorted({w for r in results for w in r.warnings}):
+    from ..notes_once import to_print
+
+    for w in to_print(sorted({w for r in results for w in r.warnings}), args.project,
+                      args.verbose):
         print(f"warning: {w}")
     for p in written:
         print(f"wrote {p}")

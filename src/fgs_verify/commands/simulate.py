@@ -40,6 +40,9 @@ def add_scenario_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="DIR", default=None,
                    help="write figures (PNG and SVG) to DIR: residual centroid vs time, "
                         "amplitude spectra before/after, FSM commands")
+    p.add_argument("--verbose", action="store_true",
+                   help="print every design remark each time (the paper's LQR sign typo is "
+                        "otherwise printed once per project; the report lists it)")
 
 
 def register(sub) -> None:
@@ -190,7 +193,9 @@ def _simulate(args: argparse.Namespace) -> int:
         return 0
     print("\n".join(header_lines(r) + overrides_lines(args)))
     print(format_table([r]))
-    for w in r.warnings:
+    from ..notes_once import to_print
+
+    for w in to_print(r.warnings, args.project, args.verbose):
         print(f"warning: {w}")
     for p in [*written, *([save] if save else [])]:
         print(f"wrote {p}")
