@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 from pathlib import Path
 
 import jsonschema
@@ -23,7 +24,21 @@ from verify_builders import REPO
 
 
 def validator(kind: str):
+    """The shipped schema under the validator its ``$schema`` names (2020-12), checked
+    against that dialect's metaschema."""
     schema = json.loads(schemas.shipped_schema(kind))
+    cls = jsonschema.validators.validator_for(schema, default=None)
+    assert cls is jsonschema.Draft202012Validator, schema.get("$schema")
+    cls.check_schema(schema)
+    return cls(schema)
+
+
+def ls_validator(kind: str):
+    """The schema as yaml-language-server reads it: JSON Schema draft-07 and below ("Supports
+    JSON Schema 7 and below", its README), ``$ref`` resolved as a JSON pointer into the file
+    (so ``#/$defs/X`` resolves), ``$schema`` not used to pick a dialect."""
+    schema = json.loads(schemas.shipped_schema(kind))
+    schema.pop("$schema")
     jsonschema.Draft7Validator.check_schema(schema)
     return jsonschema.Draft7Validator(schema)
 
@@ -174,7 +189,89 @@ def test_new_templates_point_at_a_schema_that_exists(tmp_path, kind, ident):
     path = tmp_path / folder / f"{ident}.yaml"
     first = path.read_text().splitlines()[0]
     assert first == f"# yaml-language-server: $schema=../{PROJECT_SCHEMA_DIR}/{kind}.schema.json"
-    target = (path.parent / first.split("$schema=")[1]).resolve()
+    target = modeline_schema(path)          # as yaml-language-server finds it
+    assert target == (tmp_path / PROJECT_SCHEMA_DIR / f"{kind}.schema.json").resolve()
     schema = json.loads(target.read_text())
-    assert not list(jsonschema.Draft7Validator(schema).iter_errors(
-        yaml.safe_load(path.read_text())))
+    data = yaml.safe_load(path.read_text())
+    assert not list(jsonschema.Draft202012Validator(schema).iter_errors(data))
+    schema.pop("$schema")
+    assert not list(jsonschema.Draft7Validator(schema).iter_errors(data))
+
+
+#: JSON Schema draft-07 keywords (core, validation, annotations).
+DRAFT7_KEYWORDS = {
+    "$id", "$ref", "$comment", "title", "description", "default", "readOnly", "writeOnly",
+    "examples", "multipleOf", "maximum", "exclusiveMaximum", "minimum", "exclusiveMinimum",
+    "maxLength", "minLength", "pattern", "additionalItems", "items", "maxItems", "minItems",
+    "uniqueItems", "contains", "maxProperties", "minProperties", "required",
+    "additionalProperties", "definitions", "properties", "patternProperties",
+    "dependencies", "propertyNames", "const", "enum", "type", "format", "contentMediaType",
+    "contentEncoding", "if", "then", "else", "allOf", "anyOf", "oneOf", "not"}
+#: Keywords that only name annotations: draft-07 ignores ``$ref``'s siblings, so these are
+#: the only ones that may stand beside it without changing what an editor checks.
+ANNOTATIONS = {"title", "description", "default", "examples", "readOnly", "writeOnly",
+               "$comment"}
+
+
+def _schema_nodes(node, path="#"):
+    """(JSON pointer, subschema) of every subschema (not of property-name maps)."""
+    if not isinstance(node, dict):
+        return
+    yield path, node
+    for key in ("properties", "$defs", "definitions", "patternProperties"):
+        for name, sub in (node.get(key) or {}).items():
+            yield from _schema_nodes(sub, f"{path}/{key}/{name}")
+    for key in ("items", "additionalProperties", "not", "if", "then", "else", "contains"):
+        if isinstance(node.get(key), dict):
+            yield from _schema_nodes(node[key], f"{path}/{key}")
+    for key in ("anyOf", "allOf", "oneOf"):
+        for i, sub in enumerate(node.get(key) or []):
+            yield from _schema_nodes(sub, f"{path}/{key}/{i}")
+
+
+@pytest.mark.parametrize("kind", list(schemas.KINDS))
+def test_schemas_declare_2020_12_and_read_the_same_in_a_draft_07_editor(kind):
+    """2020-12 is what pydantic writes (``$defs``); yaml-language-server reads draft-07:
+    the schemas use no keyword that it would ignore (``$defs`` is only a place ``$ref``
+    pointers lead to) and put no check beside a ``$ref`` (draft-07 ignores its siblings)."""
+    if schemas.model_class(kind) is None:
+        pytest.skip(f"{kind} is not part of this build")
+    schema = json.loads(schemas.shipped_schema(kind))
+    assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    for pointer, node in _schema_nodes(schema):
+        extra = set(node) - DRAFT7_KEYWORDS - ({"$schema", "$defs"} if pointer == "#" else set())
+        assert not extra, f"{kind} {pointer}: {sorted(extra)} are not draft-07 keywords"
+        if "$ref" in node:
+            assert set(node) - {"$ref"} <= ANNOTATIONS, f"{kind} {pointer}: {sorted(node)}"
+            assert node["$ref"].startswith("#/$defs/")
+            target = schema["$defs"][node["$ref"].split("/")[-1]]
+            assert isinstance(target, dict)
+
+
+@pytest.mark.parametrize("kind, path", shipped_files(),
+                         ids=[f"{p.parent.name}/{p.name}" for _, p in shipped_files()])
+def test_the_draft_07_reading_gives_the_same_verdicts(kind, path):
+    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    bad = _misspell(data, kind) if kind != "trade" else {**data, "titel": 1}
+    for doc in (data, bad):
+        strict = sorted(e.message for e in validator(kind).iter_errors(doc))
+        editor = sorted(e.message for e in ls_validator(kind).iter_errors(doc))
+        assert strict == editor
+    assert not list(ls_validator(kind).iter_errors(data))
+
+
+#: yaml-language-server's modeline: a comment of the document's header of the form
+#: ``# yaml-language-server: $schema=<url or path>``, the path relative to the file.
+MODELINE = re.compile(r"^#\s+yaml-language-server\s*:.*\$schema=(\S+)")
+
+
+def modeline_schema(path: Path) -> Path | None:
+    """The schema file yaml-language-server would use for ``path`` (None: no modeline).
+    Only the comments before the first content line are the header it reads."""
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.strip() and not line.startswith("#"):
+            return None
+        m = MODELINE.match(line)
+        if m:
+            return (path.parent / m.group(1)).resolve()
+    return None

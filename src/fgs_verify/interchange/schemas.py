@@ -33,7 +33,8 @@ KINDS = {
 #: Project folder of each kind's files (``objectives``: ``requirements/_*.yaml``).
 FOLDERS = {"requirement": "requirements", "case": "verification", "objectives": "requirements",
            "model": "models", "trade": "trades"}
-DRAFT = "http://json-schema.org/draft-07/schema#"
+#: The dialect pydantic generates (``$defs``, ``prefixItems``): JSON Schema 2020-12.
+DRAFT = "https://json-schema.org/draft/2020-12/schema"
 
 _UNITS = {"s": "s", "ms": "ms", "hz": "Hz", "deg": "deg", "rad": "rad", "mrad": "mrad",
           "urad": "µrad", "arcsec": "arcsec", "arcsec2": "arcsec²", "mas": "mas", "m": "m",
@@ -107,7 +108,7 @@ def _annotate(node) -> None:
 
 
 def json_schema(kind: str) -> dict:
-    """The JSON Schema (draft-07 keywords) of ``kind``'s YAML files."""
+    """The JSON Schema (2020-12) of ``kind``'s YAML files."""
     if kind not in KINDS:
         raise SchemaUnavailable(f"unknown spec kind {kind!r} (known: {', '.join(KINDS)})")
     cls = model_class(kind)
