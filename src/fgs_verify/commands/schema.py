@@ -12,7 +12,7 @@ KINDS = ("requirement", "case", "objectives", "model", "trade")
 def register(sub) -> None:
     p = sub.add_parser(
         "schema", help="print or write the JSON Schema of requirement, case, model ... files",
-        description="Print the JSON Schema (draft-07) of one spec kind, generated from the "
+        description="Print the JSON Schema (2020-12) of one spec kind, generated from the "
                     "pydantic models (field descriptions, units from the field names: "
                     "'Unit: s' for duration_s), or write <kind>.schema.json files into a "
                     "folder. Editors with the YAML language server (VS Code's YAML "
