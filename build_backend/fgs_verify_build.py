@@ -18,6 +18,15 @@ without the cache and one line says why (``pip -v`` shows the backend's lines).
 ``FGS_VERIFY_PRECOMPILE=0`` skips the step (and its dependencies);
 ``FGS_VERIFY_PRECOMPILE_TIMEOUT`` (s, default 300) bounds it. Editable installs and sdists
 are setuptools' own.
+
+The compiled kernels are kept in a cache folder keyed by content (:func:`kernel_key`: the
+wheel's Python sources, the numba / llvmlite / numpy / scipy versions, the Python version,
+the machine, the host CPU's name and features and numba's CPU settings), so a second build
+of the same sources on the same machine (``pip install .`` then ``pip install ".[test]"``,
+or a reinstall) copies them instead of compiling again. The folder:
+``$FGS_VERIFY_KERNEL_CACHE``, else ``$XDG_CACHE_HOME/fgs-verify/kernels`` (default
+``~/.cache``); ``FGS_VERIFY_KERNEL_CACHE=0`` turns it off. The newest
+:data:`KEEP_ENTRIES` entries are kept; an entry that cannot be read is compiled again.
 """
 
 from __future__ import annotations
@@ -55,6 +64,13 @@ DEFAULT_TIMEOUT_S = 300.0
 COMPILE_DEPENDENCIES = ("numpy", "scipy", "numba", "pydantic", "pyyaml", "control")
 #: Environment variables that would send numba's cache elsewhere than the package's folders.
 _CACHE_REDIRECTS = ("NUMBA_CACHE_DIR", "NUMBA_CACHE_LOCATOR_CLASSES")
+ENV_KERNEL_CACHE = "FGS_VERIFY_KERNEL_CACHE"
+#: Kernel-cache entries kept (one per source version x environment; ~1.5 MB each).
+KEEP_ENTRIES = 4
+#: numba settings that change the machine code it writes.
+_NUMBA_SETTINGS = ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NUMBA_OPT", "NUMBA_LOOP_VECTORIZE",
+                   "NUMBA_SLP_VECTORIZE", "NUMBA_ENABLE_AVX", "NUMBA_BOUNDSCHECK",
+                   "NUMBA_FASTMATH", "NUMBA_DISABLE_JIT")
 
 _SCRIPT = r"""
 import json, os, sys
@@ -165,9 +181,108 @@ def _record_hash(data: bytes) -> str:
     return "sha256=" + digest.decode("ascii")
 
 
+def kernel_cache_dir() -> Path | None:
+    """Where compiled kernels are kept between builds (None: turned off)."""
+    raw = os.environ.get(ENV_KERNEL_CACHE, "").strip()
+    if raw.lower() in ("0", "false", "no", "off"):
+        return None
+    if raw:
+        return Path(raw)
+    base = os.environ.get("XDG_CACHE_HOME", "").strip() or str(Path.home() / ".cache")
+    return Path(base) / "fgs-verify" / "kernels"
+
+
+def _environment() -> dict:
+    """What besides the sources decides numba's machine code (see the module docstring)."""
+    import importlib.metadata as md
+    import platform
+
+    env: dict = {"python": sys.version, "machine": platform.machine(),
+                 "settings": {k: os.environ.get(k) for k in _NUMBA_SETTINGS}}
+    for dist in ("numba", "llvmlite", "numpy", "scipy"):
+        try:
+            env[dist] = md.version(dist)
+        except md.PackageNotFoundError:
+            env[dist] = None
+    try:
+        from llvmlite import binding
+
+        env["cpu"] = binding.get_host_cpu_name()
+        env["cpu_features"] = binding.get_host_cpu_features().flatten()
+    except Exception as exc:   # no llvmlite: the compile cannot run either
+        env["cpu"] = f"unknown ({type(exc).__name__})"
+    return env
+
+
+def kernel_key(wheel: Path, environment: dict | None = None) -> str:
+    """sha256 of the wheel's ``fgs_verify/**.py`` (name and bytes), the compile script and
+    ``environment`` (default :func:`_environment`)."""
+    h = hashlib.sha256()
+    with zipfile.ZipFile(wheel) as zf:
+        for name in sorted(n for n in zf.namelist()
+                           if n.startswith("fgs_verify/") and n.endswith(".py")):
+            data = zf.read(name)
+            h.update(f"{name}\0{len(data)}\0".encode())
+            h.update(data)
+    h.update(_SCRIPT.encode())
+    h.update(json.dumps(environment if environment is not None else _environment(),
+                        sort_keys=True).encode())
+    return h.hexdigest()
+
+
+def _cached_kernels(folder: Path) -> tuple[dict[str, bytes], dict] | None:
+    try:
+        summary = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+        files = folder / "files"
+        added = {p.relative_to(files).as_posix(): p.read_bytes()
+                 for p in sorted(files.rglob("*")) if p.is_file()}
+    except (OSError, ValueError):
+        return None
+    if not added or set(added) != set(summary.get("files", [])):
+        return None
+    os.utime(folder)   # most recently used
+    return added, summary
+
+
+def _keep_kernels(root: Path, key: str, added: dict[str, bytes], summary: dict) -> None:
+    """Store ``added`` under ``root/key`` (a temporary folder renamed into place), then keep
+    the newest :data:`KEEP_ENTRIES` entries. Failures only cost the next build a compile."""
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=root))
+        for name, data in added.items():
+            target = tmp / "files" / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_bytes(data)
+        (tmp / "summary.json").write_text(json.dumps({**summary, "files": sorted(added)}),
+                                          encoding="utf-8")
+        try:
+            os.replace(tmp, root / key)
+        except OSError:          # another build stored it meanwhile
+            shutil.rmtree(tmp, ignore_errors=True)
+        entries = sorted((p for p in root.iterdir() if p.is_dir() and len(p.name) == 64),
+                         key=lambda p: p.stat().st_mtime, reverse=True)
+        for old in entries[KEEP_ENTRIES:]:
+            shutil.rmtree(old, ignore_errors=True)
+    except OSError as exc:
+        _say(f"compiled kernels not kept in {root} ({exc})")
+
+
 def add_compiled_kernels(wheel: Path) -> list[str]:
-    """Compile the kernels against ``wheel``'s files and add numba's cache files to it."""
+    """Compile the kernels against ``wheel``'s files (or take them from the kernel cache,
+    :func:`kernel_key`) and add numba's cache files to it."""
     t0 = time.monotonic()
+    root = kernel_cache_dir()
+    key = kernel_key(wheel) if root is not None else ""
+    hit = _cached_kernels(root / key) if root is not None else None
+    if hit is not None:
+        added, summary = hit
+        _rewrite_wheel(wheel, added)
+        _say(f"added the numba kernels compiled for this CPU ({summary['cpu']}, numba "
+             f"{summary['numba']}) by an earlier build of the same sources, from {root} "
+             f"({ENV_KERNEL_CACHE}=0 compiles them again): {len(added)} files, in "
+             f"{time.monotonic() - t0:.1f} s")
+        return sorted(added)
     tmp = Path(tempfile.mkdtemp(prefix="fgs-verify-precompile-"))
     try:
         with zipfile.ZipFile(wheel) as zf:
@@ -182,6 +297,8 @@ def add_compiled_kernels(wheel: Path) -> list[str]:
         _rewrite_wheel(wheel, added)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    if root is not None:
+        _keep_kernels(root, key, added, summary)
     size = sum(len(b) for b in added.values())
     _say(f"added the numba kernels compiled for this CPU ({summary['cpu']}, numba "
          f"{summary['numba']}; {', '.join(summary['done'])}): {len(added)} files, "

@@ -104,3 +104,69 @@ def test_precompile_needs_only_the_build_dependencies():
                           capture_output=True, text=True, timeout=600, check=False)
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert "gigabit/lqr/fsc+gyro" in proc.stdout
+
+
+def _fake_wheel(path: Path, kernel_source: str = "x = 1\n") -> Path:
+    import zipfile
+
+    with zipfile.ZipFile(path, "w") as zf:
+        zf.writestr("fgs_verify/__init__.py", "")
+        zf.writestr("fgs_verify/sim/kernel.py", kernel_source)
+        zf.writestr("fgs_verify-0.1.0.dist-info/WHEEL", "Wheel-Version: 1.0\n")
+        zf.writestr("fgs_verify-0.1.0.dist-info/RECORD", "")
+    return path
+
+
+def _kernels(wheel: Path) -> dict[str, bytes]:
+    import zipfile
+
+    with zipfile.ZipFile(wheel) as zf:
+        return {n: zf.read(n) for n in zf.namelist() if n.endswith((".nbi", ".nbc"))}
+
+
+def test_a_second_build_of_the_same_sources_reuses_the_compiled_kernels(tmp_path, monkeypatch):
+    """pip install . then pip install ".[test]": the second build copies the kernels the
+    first compiled (keyed by the sources and the environment) instead of compiling again."""
+    import os
+    import shutil
+
+    compiles = []
+
+    def fake_compile(root: Path) -> dict:          # what numba's cache writes, per call
+        folder = root / "fgs_verify" / "sim" / "__pycache__"
+        folder.mkdir(parents=True)
+        blob = os.urandom(64)
+        (folder / "kernel.run-1.py311.nbi").write_bytes(blob[:16])
+        (folder / "kernel.run-1.py311.1.nbc").write_bytes(blob)
+        compiles.append(root)
+        return {"cpu": "test-cpu", "numba": "0.0", "done": ["lqr/fsc+gyro"]}
+
+    monkeypatch.setattr(fgs_verify_build, "_compile", fake_compile)
+    monkeypatch.setenv(fgs_verify_build.ENV_KERNEL_CACHE, str(tmp_path / "kernels"))
+    source = _fake_wheel(tmp_path / "src.whl")
+
+    def build(name: str, src: Path = source) -> dict[str, bytes]:
+        wheel = shutil.copy(src, tmp_path / name)
+        fgs_verify_build.add_compiled_kernels(Path(wheel))
+        return _kernels(Path(wheel))
+
+    first = build("a.whl")
+    assert len(compiles) == 1 and len(first) == 2
+    second = build("b.whl")
+    assert len(compiles) == 1 and second == first            # copied, not compiled
+    changed = build("c.whl", _fake_wheel(tmp_path / "src2.whl", "x = 2\n"))
+    assert len(compiles) == 2 and changed != first           # other sources: compiled
+    # another numba or CPU is another key
+    env = fgs_verify_build._environment()
+    assert fgs_verify_build.kernel_key(source, env) == fgs_verify_build.kernel_key(source, env)
+    for field, value in (("numba", "9.9"), ("cpu", "other"), ("python", "3.99")):
+        assert fgs_verify_build.kernel_key(source, {**env, field: value}) != \
+            fgs_verify_build.kernel_key(source, env)
+    # a damaged entry is compiled again, and the switch turns the cache off
+    entry = tmp_path / "kernels" / fgs_verify_build.kernel_key(source)
+    next((entry / "files").rglob("*.nbc")).unlink()
+    build("d.whl")
+    assert len(compiles) == 3
+    monkeypatch.setenv(fgs_verify_build.ENV_KERNEL_CACHE, "0")
+    build("e.whl")
+    assert len(compiles) == 4

@@ -24,6 +24,8 @@ from typing import NamedTuple
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+#: The build (numba's compile included) and fresh installs take a minute or more.
+pytestmark = pytest.mark.slow
 
 
 def _sh(cmd: list[str], cwd: Path, env: dict, timeout: float = 600) -> subprocess.CompletedProcess:
@@ -35,6 +37,7 @@ class Installed(NamedTuple):
     target: Path      # the fresh virtual environment
     wheel: Path
     build_log: str    # pip's verbose output of the build (the backend's own lines in it)
+    base: Path        # the fixture's folder (kernels/: the build's kernel cache)
 
 
 #: What would point numba's cache away from the installed package or change its CPU key.
@@ -51,7 +54,8 @@ def _clean_env() -> dict:
 def installed(tmp_path_factory):
     base = tmp_path_factory.mktemp("wheel")
     dist = base / "dist"
-    env = {**_clean_env(), "FGS_VERIFY_PRECOMPILE": "1"}
+    env = {**_clean_env(), "FGS_VERIFY_PRECOMPILE": "1",
+           "FGS_VERIFY_KERNEL_CACHE": str(base / "kernels")}   # not the user's cache
     built = _sh([sys.executable, "-m", "pip", "wheel", "--no-deps",
                  "-v", "-w", str(dist), str(REPO)], base, env)
     assert built.returncode == 0, built.stderr[-5000:]
@@ -69,7 +73,7 @@ def installed(tmp_path_factory):
     assert inst.returncode == 0, inst.stderr
     where = _sh([str(py), "-c", "import fgs_verify; print(fgs_verify.__file__)"], base, env)
     assert where.stdout.strip().startswith(str(target)), where.stdout   # the wheel's copy
-    return Installed(target, wheel, built.stdout + built.stderr)
+    return Installed(target, wheel, built.stdout + built.stderr, base)
 
 
 def test_wheel_carries_the_example_project(installed):
@@ -111,8 +115,10 @@ def test_installed_tool_works_from_an_empty_folder(installed, tmp_path):
     again = _sh([fgs, "init", "proj"], empty, env)
     assert again.returncode == 2 and "not empty" in again.stderr
 
+    # the shipped kernels (this CPU): the mismatch path is the simulate above; compiling
+    # every variant of the run for "generic" too would only cost a minute
     ran = _sh([fgs, "--project", "proj", "run", "--quick", "--no-progress", "--out", "out",
-               "--format", "json", "junit"], empty, env)
+               "--format", "json", "junit"], empty, _clean_env())
     assert ran.returncode in (0, 1), ran.stderr
     res = json.loads((empty / "out" / "results.json").read_text())
     shipped = sorted(p.stem for p in (REPO / "requirements").glob("GB-*.yaml"))
@@ -135,7 +141,7 @@ def test_wheel_ships_the_kernels_and_a_first_run_compiles_nothing(installed, tmp
     import io
     import zipfile
 
-    target, wheel, log = installed
+    target, wheel, log, _ = installed
     assert "fgs-verify build: added the numba kernels compiled for this CPU" in log, log[-3000:]
     zf = zipfile.ZipFile(wheel)
     kernels = [n for n in zf.namelist() if n.endswith((".nbi", ".nbc"))]
@@ -168,3 +174,24 @@ def test_wheel_ships_the_kernels_and_a_first_run_compiles_nothing(installed, tmp
     assert ran.returncode in (0, 1), ran.stderr
     assert _cache_log(ran.stdout, "loaded"), ran.stdout[-3000:]
     assert not _cache_log(ran.stdout, "saved"), _cache_log(ran.stdout, "saved")
+
+
+def test_a_second_build_reuses_the_kernels_the_first_compiled(installed, tmp_path):
+    """The README's two set-up commands build the wheel twice: the second takes the kernels
+    from the kernel cache (same sources, numba, Python and CPU) instead of compiling."""
+    import zipfile
+
+    env = {**_clean_env(), "FGS_VERIFY_PRECOMPILE": "1",
+           "FGS_VERIFY_KERNEL_CACHE": str(installed.base / "kernels")}
+    built = _sh([sys.executable, "-m", "pip", "wheel", "--no-deps", "-v", "-w",
+                 str(tmp_path), str(REPO)], tmp_path, env)
+    assert built.returncode == 0, built.stderr[-5000:]
+    log = built.stdout + built.stderr
+    assert "by an earlier build of the same sources" in log, log[-3000:]
+    (again,) = tmp_path.glob("fgs_verify-*.whl")
+
+    def kernels(wheel):
+        with zipfile.ZipFile(wheel) as zf:
+            return {n: zf.read(n) for n in zf.namelist() if n.endswith((".nbi", ".nbc"))}
+
+    assert kernels(again) and kernels(again) == kernels(installed.wheel)
