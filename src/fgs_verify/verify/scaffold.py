@@ -103,13 +103,7 @@ def case_template(ident: str, verifies: list[str], registry: MetricRegistry,
     statistic = ("# statistic: none: the linked criterion states probability and confidence\n"
                  "# (the verdict is the Clopper-Pearson bound over the runs)"
                  if linked.statistical else "statistic: max")
-    return schema_modeline("case") + f"""\
-# Verification case {ident}. The file name must equal the id. Check: fgs-verify validate
-id: {ident}
-title: What this case shows
-description: How the case verifies the linked criteria.
-# Links up: REQ-ID (a requirement with one criterion using this metric) or REQ-ID#criterion.
-verifies: [{links}]
+    return schema_modeline("case") + _case_head(ident, links) + f"""\
 # The scenario to simulate. Optics-only metrics need just `model`.
 scenario:
   model: {model:<20} # a name in models/ or a path to a model file
@@ -134,8 +128,7 @@ tags: []
 """
 
 
-def _optics_case(ident: str, links: str, model: str, linked: LinkedCriterion,
-                 registry: MetricRegistry) -> str:
+def _case_head(ident: str, links: str) -> str:
     return f"""\
 # Verification case {ident}. The file name must equal the id. Check: fgs-verify validate
 id: {ident}
@@ -143,6 +136,12 @@ title: What this case shows
 description: How the case verifies the linked criteria.
 # Links up: REQ-ID (a requirement with one criterion using this metric) or REQ-ID#criterion.
 verifies: [{links}]
+"""
+
+
+def _optics_case(ident: str, links: str, model: str, linked: LinkedCriterion,
+                 registry: MetricRegistry) -> str:
+    return _case_head(ident, links) + f"""\
 # {linked.metric} needs no simulation: the scenario is the model alone.
 scenario:
   model: {model:<20} # a name in models/ or a path to a model file
