@@ -1,4 +1,14 @@
-"""Shared test fixtures: paths of the repository and its shipped model files."""
+"""Shared test fixtures (paths of the repository and its shipped model files) and the
+``slow`` marker of the tests listed in :data:`SLOW`.
+
+``pytest -m "not slow"`` is the fast subset a contributor runs before each commit;
+``pytest`` (what .ci/run runs) is the whole suite. A test is slow when it takes more than
+a few seconds: the wheel build and installs, whole report renders (PDF), worker processes
+and Dask clusters, long simulations, numba compiles of variants the wheel does not ship,
+long property tests. The list is here rather than on each test so that parallel work on
+the test files does not collide; a listed name that no longer matches a test stops a
+whole-suite run (rename it here too).
+"""
 
 from __future__ import annotations
 
@@ -7,6 +17,59 @@ from pathlib import Path
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
+
+#: Slow tests: a file (every test in it) or ``file::function`` (every parametrisation).
+SLOW = (
+    "test_wheel.py",                       # pip wheel + numba compile, fresh installs
+    "test_render_worker.py",               # a second process renders PDFs
+    "test_executors_dask.py",              # Dask clusters
+    "test_trade_run.py",                   # trades of many short simulations
+    "test_readme_commands.py::test_the_readme_runnable_blocks_run",
+    "test_control_properties.py::test_command_never_exceeds_the_fsm_range",
+    "test_estimation_kalman.py::test_exact_weighting_is_consistent",
+    "test_estimation_kalman.py::test_kernel_filter_equals_filterpy_augmented_filter",
+    "test_campaign_cache.py::test_concurrent_runs_sharing_a_cache_do_not_corrupt_it",
+    "test_interchange_precommit_ci.py::test_pre_commit_try_repo_refuses_a_broken_spec",
+    "test_sim_scenarios.py::test_replayed_telemetry_drives_the_loop",
+    "test_cli_run.py::test_run_optics_requirements_writes_all_outputs",
+    "test_cli_optics.py::test_plots_are_written",
+    "test_output_set.py::test_a_rerun_with_identical_results_reuses_the_report",
+    "test_output_set.py::test_pdf_is_written_and_the_note_reported",
+    "test_output_set.py::test_a_reused_pdf_alone_draws_no_figure",
+    "test_precompile.py::test_precompile_needs_only_the_build_dependencies",
+    "test_cli_simulate.py::test_plot_writes_png_and_svg",
+    "test_disturbance_compiled.py::test_moments_are_numpys_pairwise_sums_of_arbitrary_arrays",
+    "test_bad_inputs.py::test_step_figures_at_the_damping_extremes_match_python_control",
+    "test_report_outputs.py::test_report_command_rerenders_and_flags_stale_inputs",
+    "test_spec_fuzz.py::test_loader_raises_only_spec_errors",
+    "test_interchange_roundtrip.py::test_random_requirement_sets_round_trip",
+    "test_pointing_simrun.py::test_other_windows_need_the_signals",
+    "test_flight_cli.py::test_analyze_text_and_plots",
+    "test_init.py::test_an_initialised_project_gives_the_repository_verdicts",
+    "test_trade_analysis.py::test_results_document_and_figure_kind",
+    "test_report_figures.py::test_a_figure_shown_twice_is_drawn_and_embedded_once",
+    "test_report_figures.py::test_pdf_holds_one_opaque_image_per_distinct_figure",
+)
+
+
+def _slow_keys(item) -> tuple[str, str]:
+    path = Path(str(item.fspath)).name
+    return path, f"{path}::{getattr(item, 'originalname', None) or item.name}"
+
+
+def pytest_collection_modifyitems(config, items):
+    used = set()
+    for item in items:
+        for key in _slow_keys(item):
+            if key in SLOW:
+                item.add_marker(pytest.mark.slow)
+                used.add(key)
+    whole = (all(Path(str(a)).resolve() in (REPO_ROOT, REPO_ROOT / "tests")
+                 for a in config.args)
+             and not config.getoption("keyword") and not config.getoption("markexpr"))
+    stale = sorted(set(SLOW) - used)
+    if whole and stale:
+        raise pytest.UsageError(f"tests/conftest.py SLOW names no test: {', '.join(stale)}")
 
 
 @pytest.fixture(scope="session")

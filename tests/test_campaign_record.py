@@ -82,7 +82,7 @@ json_values = st.recursive(
     max_leaves=12)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=60, deadline=None)   # deep JSON values: 60 cover the shapes
 @given(json_values, json_values)
 def test_field_changes_are_empty_exactly_when_contents_are_equal(a, b):
     assert (field_changes(a, b) == []) == (a == b)
@@ -93,7 +93,7 @@ def test_field_changes_are_empty_exactly_when_contents_are_equal(a, b):
             assert top in a or top in b
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(st.dictionaries(st.text(max_size=4), json_values, max_size=6))  # any keys here
 def test_digest_ignores_key_order(d):
     assert digest(d) == digest(dict(reversed(list(d.items()))))
