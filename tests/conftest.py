@@ -49,6 +49,13 @@ SLOW = (
     "test_trade_analysis.py::test_results_document_and_figure_kind",
     "test_report_figures.py::test_a_figure_shown_twice_is_drawn_and_embedded_once",
     "test_report_figures.py::test_pdf_holds_one_opaque_image_per_distinct_figure",
+    # figures drawn with matplotlib (a few seconds each)
+    "test_report_figures.py::test_html_of_a_shipped_like_project_is_small_and_self_contained",
+    "test_report_figures.py::test_figure_cache_returns_identical_bytes_without_drawing",
+    "test_report_outputs.py::test_failed_render_leaves_the_old_report_untouched",
+    "test_flight_analysis.py::test_figures_png_and_svg",
+    "test_pointing_cli.py::test_text_table_and_figures",
+    "test_plant_fsm.py::test_step_figures_match_python_control",
 )
 
 
