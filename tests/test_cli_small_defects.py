@@ -112,8 +112,9 @@ def test_new_case_takes_the_metric_of_the_linked_criterion(project, capsys):
 
 def _simulate(capsys, *extra: str, project: str | None = None) -> str:
     capsys.readouterr()
-    assert main((["--project", project] if project else []) + ["simulate", "--model", "superbit", "--controller", "lqr", "--sensors", "ideal",
-                 "--duration", "2", "--settle", "0.5", *extra]) == 0
+    assert main((["--project", project] if project else []) + [
+        "simulate", "--model", "superbit", "--controller", "lqr", "--sensors", "ideal",
+        "--duration", "2", "--settle", "0.5", *extra]) == 0
     return capsys.readouterr().out
 
 

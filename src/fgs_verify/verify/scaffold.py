@@ -112,7 +112,7 @@ scenario:
   disturbance: synthetic      # synthetic, or a telemetry file (.csv/.npz) to replay
   duration_s: 320.0           # simulated time, s (window = duration_s - settle_s)
   # elevation_deg: [20.0, 40.0, 60.0]   # one value or a sweep, deg (default: the model's)
-  monte_carlo: {{runs: {runs}, seed: 1}}     # seeds seed .. seed+runs-1 (auto: the zero-failure count)
+  monte_carlo: {{runs: {runs}, seed: 1}}     # seeds seed .. seed+runs-1 (auto: zero-failure)
 window: {{settle_s: 10.0}}      # transient excluded from the evaluation, s
 # The metric (must match the linked criteria) and the statistic over all runs:
 # value (one run) | mean | median | p95 (needs >= 20 runs) | max | min. Metrics:
@@ -148,7 +148,7 @@ scenario:
 # The metric (must match the linked criteria). Metrics:
 {_metric_lines(registry)}
 metric: {linked.metric}
-{_needs_lines(linked)}# role: verdict (decides the requirement) | informative (reported, not rolled up)
+{_needs_lines(linked)}# role: verdict (decides the requirement) | informative (not rolled up)
 role: verdict
 assumptions:
   - State every assumption the verdict rests on.
