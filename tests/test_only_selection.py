@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from fgs_verify.cli import main
+from fgs_verify.verify.results import exit_code_for
 
 from campaign_builders import small_project
 from verify_builders import requirement, write
@@ -55,10 +56,16 @@ def test_only_covers_the_selected_requirements(project, capsys):
     line = next(ln for ln in out.splitlines() if "GB-FGS-020" in ln and "VC-" in ln)
     assert line.startswith("not selected") and "VC-FGS-010-01" in line
     assert "partial" not in out.lower()
-    # a case that completes no requirement: the exit code follows its verdict
+    # a case that completes its requirement selects it
     code, case_only = run(project, "case", "VC-FGS-010-01")
     assert _statuses(case_only) == {"GB-FGS-010": "verified"}
     assert code == 0
+    # a case that completes no requirement (GB-FGS-020 has another): its verdict decides
+    code, part = run(project, "part", "VC-FGS-020-01")
+    assert _statuses(part) == {} and code == 0
+    doc = json.loads(part.read_text())
+    doc["cases"][0]["verdict"] = "fail"
+    assert exit_code_for(doc) == 1
 
 
 def test_diff_of_a_full_and_an_only_run(project, capsys):
