@@ -33,6 +33,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..file_modes import follow_umask
 from .fingerprint import canonical_json, identity_mismatch
 from .record import CorruptRecord, RunRecord, decode, encode
 
@@ -150,6 +151,7 @@ class ResultCache:
     def _write(path: Path, data: bytes) -> None:
         """``data`` into ``path`` atomically (temp file in its folder + ``os.replace``)."""
         fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=path.suffix, dir=path.parent)
+        follow_umask(fd)
         try:
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)
@@ -170,6 +172,7 @@ class ResultCache:
             target = self.root / name
             if not target.exists():
                 fd, tmp = tempfile.mkstemp(prefix=".tmp-", dir=self.root)
+                follow_umask(fd)
                 with os.fdopen(fd, "w", encoding="utf-8") as fh:
                     fh.write(text)
                 os.replace(tmp, target)

@@ -10,7 +10,7 @@ from .common import add_set_argument, overrides_of
 from .executor_args import (add_cache_arguments, add_executor_arguments, cache_from_args,
                             executor_from_args, progress_from_args)
 from .verify_args import (add_format_argument, add_project_argument, check_out_dir,
-                          prepare_out_dir)
+                          in_project, prepare_out_dir)
 
 
 def register(sub) -> None:
@@ -24,8 +24,9 @@ def register(sub) -> None:
         epilog="Exit codes: 0 every selected requirement verified, 1 any requirement failed "
                "or not fully verified (partial / not verified), 2 invalid input, "
                "3 internal error.")
-    p.add_argument("--out", metavar="DIR", default="reports",
-                   help="output folder (default: reports/, relative to the current directory)")
+    p.add_argument("--out", metavar="DIR", default=None,
+                   help="output folder (default: <project>/reports/, i.e. reports/ of the "
+                        "--project folder)")
     p.add_argument("--only", metavar="ID", nargs="+",
                    help="run only these requirements (their cases) and/or cases, by id")
     add_executor_arguments(p, what="Monte Carlo simulations")
@@ -62,6 +63,22 @@ def print_summary(results: dict, file=None) -> None:
             print(f"  {'':13} {'':15} {c['reason']}", file=file)
     for r in results["requirements"]:
         print(f"{STATUS_TEXT[r['status']]:<13} {r['id']:<11} {r['title']}", file=file)
+    for rid, cids in not_selected(results).items():
+        print(f"{'not selected':<13} {rid:<11} only part of its evidence ran "
+              f"({', '.join(cids)}); 'fgs-verify run --only {rid}' gives its status",
+              file=file)
+
+
+def not_selected(results: dict) -> dict[str, list[str]]:
+    """Requirements some run case checks but the run did not select (``--only``: not all
+    of their cases ran), with those cases; not rolled up, not in the exit code."""
+    rolled = {r["id"] for r in results["requirements"]}
+    out: dict[str, list[str]] = {}
+    for c in results["cases"]:
+        for ch in c.get("checks", []):
+            if ch["requirement"] not in rolled and c["id"] not in out.get(ch["requirement"], []):
+                out.setdefault(ch["requirement"], []).append(c["id"])
+    return dict(sorted(out.items()))
 
 
 def report_rendering(rendered, written) -> int:
@@ -87,6 +104,8 @@ def _run(args: argparse.Namespace) -> int:
                                                      and args.max_runs < 1):
         raise SpecError(Issue("<command line>", *NO_PLACE, "--jobs and --max-runs must be >= 1"))
     executor = executor_from_args(args)
+    if args.out is None:
+        args.out = in_project(args, "reports")
     check_out_dir(args.out, args.formats)
     results, written, rendered = verify_and_report(
         args.project, args.out, args.formats, only=args.only,
