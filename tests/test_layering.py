@@ -17,7 +17,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "fgs_verify"
 #: Top to bottom, as docs/architecture.md draws them. A room is a subpackage or a top-level
 #: module of ``fgs_verify`` (without ``.py``).
 LAYERS: tuple[frozenset[str], ...] = tuple(frozenset(x) for x in (
-    {"commands", "cli", "__main__"},
+    {"commands", "cli", "__main__", "notes_once"},
     {"api", "project_init"},
     {"report", "trade", "interchange", "robust"},
     {"verify"},
@@ -26,6 +26,7 @@ LAYERS: tuple[frozenset[str], ...] = tuple(frozenset(x) for x in (
     {"sim", "model_summary", "model_assumptions"},
     {"disturbance", "sensors", "optics", "pointing", "control", "plant", "estimation"},
     {"spec", "units", "errors", "arrays", "decimate", "seeds", "normals", "plotting", "_lazy",
+     "file_modes",
      "builtin_project", "__init__"},
 ))
 LEVEL = {room: i for i, layer in enumerate(LAYERS) for room in layer}
