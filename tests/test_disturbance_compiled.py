@@ -221,8 +221,13 @@ def test_window_std_is_np_std_of_the_evaluated_series(n_base, m, seed, elevation
     pre = np.diag(rng.uniform(0.5, 2.0, 3)) if with_pre else None
     values = sp.evaluate_mapped(n, mat, pre, by_channel=True)
     assert sp.window_std(n, mat, pre, start=start) == tuple(np.std(values[:, start:], axis=1))
-    for r in range(3):
-        assert sp.window_std(n, mat[r:r + 1], pre, start=start) == (np.std(values[r, start:]),)
+    for r in range(3):   # a one-row matrix against its own evaluation: the mapped values of
+        # one row may differ from that row of the three-row evaluation in the last bit (the
+        # matrix product's summation order depends on its shape), which window_std need not hide
+        one = sp.evaluate_mapped(n, mat[r:r + 1], pre, by_channel=True)
+        assert sp.window_std(n, mat[r:r + 1], pre, start=start) == (np.std(one[0, start:]),)
+        np.testing.assert_allclose(one[0], values[r], rtol=1e-14, atol=1e-15 * np.abs(
+            values[r]).max())
 
 
 @pytest.mark.parametrize("model", ["superbit", "gigabit"])
