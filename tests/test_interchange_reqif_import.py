@@ -46,7 +46,8 @@ def test_doors_classic_ids_headings_lists_tables_enums_and_links():
     assert srs2["method"] == "analysis" and srs2["status"] == "draft" and "criteria" not in srs2
     assert srs2["attributes"] == {"ReqIF.ForeignID (source)": "2", "Absolute Number": 2,
                                   "Created On": "2024-02-01T10:00:00+01:00",
-                                  "Created By": "j.doe", "Priority": "High"}
+                                  "Created By": "j.doe", "Priority": "High",
+                                  "section": "Pointing"}         # under the heading object
     assert reqs["SRS-3"]["parents"] == ["SRS-2"]           # from the hierarchy
     assert reqs["SRS-3"]["method"] == "test"
     assert reqs["SRS-4"]["parents"] == ["SRS-2"]           # from the Satisfies link
@@ -90,7 +91,8 @@ def test_reqif_studio_deep_hierarchy_and_sanitised_lower_case_ids():
     assert reqs["REQ-1-1"]["parents"] == ["REQ-1"]
     assert reqs["REQ-1-1-1"]["parents"] == ["REQ-1-1"]
     assert reqs["REQ-1-1-1"]["attributes"] == {"Safety relevant": False,
-                                               "original id": "req_1.1.1"}
+                                               "original id": "req_1.1.1",
+                                               "section": "Fast steering mirror control"}
     assert reqs["REQ-1-1"]["statement"] == ("The controller shall offer the modes\n\n"
                                             "- P (accumulating),\n- PID with\n"
                                             "  - a filtered derivative,\n  - anti-windup;\n"
@@ -137,36 +139,66 @@ def test_malformed_xml_is_located(tmp_path):
     assert msg.startswith(f"IN:{cut.count(chr(10)) + 1}:") and "malformed XML" in msg
 
 
-def test_missing_id_attribute_and_identifier_are_located(tmp_path):
+def _import(tmp_path, text: str, *args: str, strict: bool = False):
+    path = tmp_path / "in.reqif"
+    path.write_text(text, encoding="utf-8")
+    return import_documents(read_reqif(path), load_mapping(*args), strict=strict), path
+
+
+def _warnings(result, path) -> list[str]:
+    return [w.format().replace(str(path), "IN") for w in result.warnings]
+
+
+def test_missing_id_attribute_takes_the_identifier_and_a_missing_identifier_skips(tmp_path):
     text = (FIX / "polarion.reqif").read_text()
     start = text.index('<ATTRIBUTE-VALUE-STRING THE-VALUE="GBT-101">')
     end = text.index("</ATTRIBUTE-VALUE-STRING>", start) + len("</ATTRIBUTE-VALUE-STRING>")
     no_id = text[:start] + text[end:]
     line = _line_of(no_id, '<SPEC-OBJECT IDENTIFIER="_pol_GBT-101"')
-    assert _error(tmp_path, no_id, "polarion") == (
-        f"IN:{line}:9: error: SPEC-OBJECT _pol_GBT-101 has no id: none of the attributes "
-        "['ReqIF.ForeignID', 'id', 'ID'] is set (name the id attribute under fields.id in a "
-        "--mapping file)")
+    result, path = _import(tmp_path, no_id, "polarion")
+    reqs = {r.id: r.data for r in result.requirements}
+    assert sorted(reqs) == ["GBT-100", "REQ-POL-GBT-101"]
+    assert reqs["REQ-POL-GBT-101"]["attributes"]["original id"] == "_pol_GBT-101"
+    assert reqs["REQ-POL-GBT-101"]["parents"] == ["GBT-100"]        # links still resolve
+    assert _warnings(result, path) == [
+        f"IN:{line}:9: warning: SPEC-OBJECT _pol_GBT-101 has no id attribute (none of "
+        "['ReqIF.ForeignID', 'id', 'ID']): its id is REQ-POL-GBT-101, from its IDENTIFIER "
+        "'_pol_GBT-101'"]
+    with pytest.raises(SpecError) as exc:                           # --strict: an error
+        _import(tmp_path, no_id, "polarion", strict=True)
+    assert exc.value.issues[0].format().replace(str(path), "IN").startswith(
+        f"IN:{line}:9: error: SPEC-OBJECT _pol_GBT-101 has no id attribute")
     no_ident = text.replace('<SPEC-OBJECT IDENTIFIER="_pol_GBT-101"', "<SPEC-OBJECT")
     line = _line_of(text, '<SPEC-OBJECT IDENTIFIER="_pol_GBT-101"')
-    assert _error(tmp_path, no_ident) == (
-        f"IN:{line}:9: error: <SPEC-OBJECT> has no IDENTIFIER attribute")
+    result, path = _import(tmp_path, no_ident, "polarion")
+    assert [r.id for r in result.requirements] == ["GBT-100"]
+    assert f"IN:{line}:9: warning: <SPEC-OBJECT> has no IDENTIFIER attribute: skipped" \
+        in _warnings(result, path)
+    assert result.skipped["objects without IDENTIFIER"] == 1 and result.objects_read == 3
 
 
-def test_duplicate_ids_name_both_places(tmp_path):
+def test_duplicate_ids_get_a_stable_suffix_and_a_warning_naming_both_places(tmp_path):
     text = (FIX / "polarion.reqif").read_text()
     dup = text.replace('THE-VALUE="GBT-101"', 'THE-VALUE="GBT-100"')
     first = _line_of(dup, '<SPEC-OBJECT IDENTIFIER="_pol_GBT-100"')
     second = _line_of(dup, '<SPEC-OBJECT IDENTIFIER="_pol_GBT-101"')
-    assert _error(tmp_path, dup, "polarion") == (
-        f"IN:{second}:9: error: duplicate id 'GBT-100': also at IN:{first}:9")
+    result, path = _import(tmp_path, dup, "polarion")
+    import hashlib
+    suffix = hashlib.sha256(b"_pol_GBT-101").hexdigest().upper()[:4]   # its IDENTIFIER
+    assert [r.id for r in result.requirements] == ["GBT-100", f"GBT-100-{suffix}"]
+    assert _warnings(result, path) == [
+        f"IN:{second}:9: warning: id 'GBT-100' is also the id of the object at IN:{first}:9: "
+        f"this one is imported as 'GBT-100-{suffix}'"]
+    again, _ = _import(tmp_path, dup, "polarion")                   # stable
+    assert [r.id for r in again.requirements] == [r.id for r in result.requirements]
 
 
 def test_zero_requirements_is_an_error_that_says_why(tmp_path):
     text = (FIX / "polarion.reqif").read_text()
     only_tests = text.replace('LONG-NAME="Requirement"', 'LONG-NAME="Test Case"')
     msg = _error(tmp_path, only_tests, "polarion")
-    assert msg.startswith("IN: error: no requirement imported: found 3 of type 'Test Case'")
+    assert msg.startswith("IN: error: no requirement imported: 3 object(s) read (3 of type "
+                          "'Test Case')")
     assert "3 objects of type 'Test Case' (not imported by the mapping)" in msg
     assert "choose another --profile or a --mapping file" in msg
 
@@ -262,7 +294,7 @@ def test_profiles_cover_what_the_exporter_writes():
     from fgs_verify.interchange import mapping
     from fgs_verify.interchange.reqif_values import REQUIREMENT_NAMES, RESULT_NAMES
 
-    assert import_.PROFILES == mapping.PROFILES
+    assert import_.PROFILES is mapping.PROFILES         # one source (profiles.py)
     ig = load_mapping("reqif-ig")
     mapped = {n for names in ig.fields.values() for n in names} | set(ig.drop)
     assert set(REQUIREMENT_NAMES) <= mapped

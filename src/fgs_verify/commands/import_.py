@@ -1,4 +1,6 @@
-"""``fgs-verify import reqif FILE``: SPEC-OBJECTs of a ReqIF file -> requirement YAML files.
+"""``fgs-verify import reqif FILE``: SPEC-OBJECTs of a ReqIF file -> requirement YAML files;
+``fgs-verify import sysml FILE|DIR``: SysML v2 requirements and verifications -> requirement
+and case YAML files.
 
 (The module is ``import_`` because ``import`` is a Python keyword; the subcommand is
 ``import``.)
@@ -10,16 +12,15 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..interchange.profiles import PROFILES
 from .verify_args import add_project_argument
-
-PROFILES = ("reqif-ig", "doors", "polarion")   # = fgs_verify.interchange.mapping.PROFILES
 
 
 def register(sub) -> None:
     p = sub.add_parser(
-        "import", help="turn a ReqIF file (DOORS, Polarion, ReqIF Studio ...) into "
-                       "requirement YAML files",
-        description="Read a .reqif file or .reqifz archive and write one "
+        "import", help="turn a ReqIF file (DOORS, Polarion, ReqIF Studio ...) or a SysML v2 "
+                       "model into requirement (and case) YAML files",
+        description="reqif: read a .reqif file or .reqifz archive and write one "
                     "requirements/<ID>.yaml per requirement SPEC-OBJECT: the id, title and "
                     "statement (XHTML rendered as plain text: lists and tables readable) "
                     "from the mapped attributes, the parents from the mapped relations and "
@@ -28,22 +29,37 @@ def register(sub) -> None:
                     "them) go to requirements/_science_objectives.yaml. A requirement "
                     "without machine-readable criteria is imported as a draft: 'fgs-verify "
                     "validate' warns that it has none and 'run' reports it not_verified. "
-                    "Ids that are not valid fgs-verify ids are sanitised (upper case, other "
-                    "characters to '-', prefix REQ- when needed; the original is kept as "
-                    "attributes['original id']) unless the mapping sets sanitize_ids: "
-                    "false. Existing files are never overwritten without --update.",
-        epilog="Exit codes: 0 imported, 2 invalid input (malformed XML, a missing id "
-               "attribute, duplicate ids, a bad mapping file: file:line:col), no "
-               "requirement found, or existing files that differ without --update (nothing "
-               "is written then), 3 internal error.")
-    p.add_argument("format", choices=("reqif",), help="interchange format (reqif)")
-    p.add_argument("file", metavar="FILE.reqif|FILE.reqifz", help="the ReqIF file to read")
-    p.add_argument("--profile", choices=PROFILES, default="reqif-ig",
-                   help="attribute mapping of the exporting tool: reqif-ig (ReqIF "
-                        "Implementation Guide names and fgs-verify's own, default), doors "
-                        "(DOORS 9.x / DOORS Next: Object Identifier, Object Heading, Object "
-                        "Text, Satisfies links), polarion (id, title, description, parent "
-                        "links)")
+                    "The profile follows the exporting tool named in the header "
+                    "(SOURCE-TOOL-ID, REQ-IF-TOOL-ID) or its attribute names; --profile "
+                    "overrides. An object without the id attribute takes its IDENTIFIER "
+                    "(prefix REQ-); ids that are not valid fgs-verify ids are sanitised "
+                    "(upper case, other characters to '-'; the original is kept as "
+                    "attributes['original id']); a taken id gets a stable suffix. What "
+                    "cannot be read (a malformed value, an unresolvable reference, an unknown "
+                    "datatype) is a located warning and is skipped; --strict makes each an "
+                    "error. sysml: read a .sysml file or every .sysml file under DIR "
+                    "(parsed with longeron): requirement definitions and usages become "
+                    "requirements (short name = id, doc = statement, comparisons of "
+                    "attributes with units = criteria), verifications with 'verify' become "
+                    "case stubs; what cannot be mapped is listed (file:line:col) and skipped. "
+                    "Existing files are never overwritten without --update.",
+        epilog="Exit codes: 0 imported, 2 invalid input (malformed XML or SysML v2, no "
+               "requirement left after skipping what cannot be read, a warning under "
+               "--strict, a bad mapping file: file:line:col) or existing files that differ "
+               "without --update (nothing is written then), 3 internal error.")
+    p.add_argument("format", choices=("reqif", "sysml"), help="interchange format")
+    p.add_argument("file", metavar="FILE", help="the .reqif / .reqifz file, or the .sysml "
+                                                "file or folder, to read")
+    p.add_argument("--profile", choices=PROFILES, default=None,
+                   help="(reqif) attribute mapping of the exporting tool (default: detected "
+                        "from the file; printed): reqif-ig (ReqIF Implementation Guide names "
+                        "and fgs-verify's own), doors (DOORS 9.x / DOORS Next: Object "
+                        "Identifier, Object Heading, Object Text, Satisfies links), polarion "
+                        "(id, title, description, parent links), enterprise-architect (Alias, "
+                        "Derive connectors)")
+    p.add_argument("--strict", action="store_true",
+                   help="(reqif) every warning (a value, reference or object skipped, an id "
+                        "renamed) is an error: nothing is written")
     p.add_argument("--mapping", metavar="MAP.yaml", default=None,
                    help="a mapping file refining the profile (same keys as the shipped "
                         "profiles in fgs_verify/interchange/mappings/: types, fields, values, "
@@ -53,8 +69,8 @@ def register(sub) -> None:
                    help="project folder to write into (default: --project, i.e. the current "
                         "directory)")
     p.add_argument("--dry-run", action="store_true",
-                   help="write nothing; print the files that would be written and the "
-                        "field-level changes to existing ones")
+                   help="write nothing; print the import summary, the files that would be "
+                        "written and the field-level changes to existing ones")
     p.add_argument("--update", action="store_true",
                    help="overwrite existing requirement files that differ, printing each "
                         "changed field (criteria, status and a hand-set method are kept when "
@@ -76,32 +92,49 @@ def _print_changes(changes, root: Path, dry_run: bool) -> None:
 
 
 def _import(args: argparse.Namespace) -> int:
+    if args.format == "sysml":
+        from .import_sysml import import_sysml
+
+        return import_sysml(args)
+    return _import_reqif(args)
+
+
+def _import_reqif(args: argparse.Namespace) -> int:
     from ..interchange import import_write
     from ..interchange.mapping import load_mapping
+    from ..interchange.profiles import detect_profile
     from ..interchange.reqif_import import import_documents
-    from ..interchange.reqif_read import read_reqif
+    from ..interchange.reqif_read import attribute_names, read_reqif
     from ..interchange.schemas import ensure_project_schemas
 
-    mapping = load_mapping(args.profile, args.mapping)
-    result = import_documents(read_reqif(args.file), mapping)
+    docs = read_reqif(args.file)
+    if args.profile:
+        profile, why = args.profile, "--profile"
+    else:
+        profile, why = detect_profile(docs[0].header, attribute_names(docs))
+    mapping = load_mapping(profile, args.mapping)
+    shown = profile + (f" refined by {args.mapping}" if args.mapping else "")
+    print(f"fgs-verify: profile {shown} (from {why})", file=sys.stderr)
+    result = import_documents(docs, mapping, strict=args.strict)
     for w in result.warnings:
         print(w.format(), file=sys.stderr)
+    for line in result.summary():
+        print(f"fgs-verify: {line}", file=sys.stderr)
     root = Path(args.into or args.project)
     changes = import_write.plan(result, root, args.file)
+    return finish(args, root, changes, f"{len(result.requirements)} requirement(s)"
+                  + (f" and {len(result.objectives)} objective(s)" if result.objectives
+                     else "") + f" read from {args.file}", ensure_project_schemas)
+
+
+def finish(args, root: Path, changes, what: str, ensure_schemas) -> int:
+    """Print the planned changes, then write them (or say why not); the exit code."""
+    from ..interchange import import_write
+
     _print_changes(changes, root, args.dry_run)
     n = {s: sum(c.status == s for c in changes) for s in ("new", "changed", "unchanged")}
-    what = (f"{len(result.requirements)} requirement(s)"
-            + (f" and {len(result.objectives)} objective(s)" if result.objectives else ""))
-    print(f"fgs-verify: {what} read from {args.file} (profile {mapping.name}): "
-          f"{n['new']} new file(s), {n['changed']} changed, {n['unchanged']} unchanged",
-          file=sys.stderr)
-    for why, count in sorted(result.skipped.items()):
-        print(f"fgs-verify: skipped {count} {why}", file=sys.stderr)
-    if result.sanitized:
-        shown = ", ".join(f"{a!r} -> {b}" for a, b in result.sanitized[:5])
-        more = f" (+{len(result.sanitized) - 5} more)" if len(result.sanitized) > 5 else ""
-        print(f"fgs-verify: {len(result.sanitized)} id(s) sanitised: {shown}{more}",
-              file=sys.stderr)
+    print(f"fgs-verify: {what}: {n['new']} new file(s), {n['changed']} changed, "
+          f"{n['unchanged']} unchanged", file=sys.stderr)
     if args.dry_run:
         print("fgs-verify: --dry-run: nothing written", file=sys.stderr)
         return 0
@@ -112,7 +145,21 @@ def _import(args: argparse.Namespace) -> int:
         return 2
     written = import_write.apply(changes, update=args.update)
     if written:
-        ensure_project_schemas(root)
-    print(f"fgs-verify: wrote {len(written)} file(s) into {root / 'requirements'}; next: "
-          "fgs-verify validate", file=sys.stderr)
+        ensure_schemas(root)
+    print(f"fgs-verify: wrote {len(written)} file(s) into {root}", file=sys.stderr)
+    print(next_step(root), file=sys.stderr)
     return 0
+
+
+def next_step(root: Path) -> str:
+    """What the project still lacks after an import, and how to get it."""
+    cases = sorted((root / "verification").glob("*.yaml")) \
+        if (root / "verification").is_dir() else []
+    if cases:
+        return (f"fgs-verify: next: fgs-verify --project {root} validate (the project has "
+                f"{len(cases)} verification case file(s))")
+    return (f"fgs-verify: the imported project has no verification cases ({root}/verification/ "
+            "holds none), so there is nothing to run yet: import into the project that has "
+            "its cases (--into PROJECT keeps them), or write one per requirement with "
+            "'fgs-verify new case VC-ID-01 --verifies ID', add criteria to the requirements, "
+            "then 'fgs-verify validate'")

@@ -2,7 +2,8 @@
 field, which relations are parent links.
 
 Shipped profiles live in ``mappings/<name>.yaml`` (package data): ``reqif-ig``, ``doors``,
-``polarion``. A user mapping file has the same keys; with ``extends: NAME`` (or the
+``polarion``, ``enterprise-architect`` (:mod:`.profiles` names them and picks one from a
+file's header). A user mapping file has the same keys; with ``extends: NAME`` (or the
 ``--profile`` it is combined with) it starts from that profile: each key it gives replaces
 the profile's, except ``fields`` and ``values``, which are merged field by field. A mapping
 file is validated like any spec (located errors, unknown keys refused).
@@ -22,9 +23,9 @@ from ..spec.base import StrictModel
 from ..spec.validation import validate_document
 from ..spec.yaml_source import load_yaml, parse_yaml_text
 from ..verify.schema import Method, RequirementStatus
+from .profiles import DEFAULT_PROFILE, PROFILES
 
-PROFILES = ("reqif-ig", "doors", "polarion")
-DEFAULT_PROFILE = "reqif-ig"
+__all__ = ["DEFAULT_PROFILE", "PROFILES", "MappingProfile", "load_mapping"]
 
 FieldName = Literal["id", "title", "statement", "heading", "kind", "rationale", "source",
                     "notes", "method", "status", "tags", "criteria"]
@@ -56,7 +57,7 @@ class MappingProfile(StrictModel):
 
     name: str = "custom"
     description: str = ""
-    extends: Literal["reqif-ig", "doors", "polarion"] | None = Field(
+    extends: Literal["reqif-ig", "doors", "polarion", "enterprise-architect"] | None = Field(
         None, description="Shipped profile this mapping starts from")
     types: list[Name] = Field(default_factory=lambda: ["*"], description="SPEC-OBJECT-TYPE "
                               "LONG-NAMEs (case-insensitive globs) whose objects are imported")
@@ -77,6 +78,14 @@ class MappingProfile(StrictModel):
                              "attributes:")
     id_prefix: Annotated[str, Field(pattern=r"^[A-Z][A-Z0-9]*-$")] = Field(
         "REQ-", description="Prefix that makes a sanitised id valid (42 -> REQ-42)")
+    id_fallback: list[Literal["identifier", "long-name"]] = Field(
+        default_factory=lambda: ["identifier", "long-name"],
+        description="Where an object without the id attribute takes its id, in order: its "
+                    "IDENTIFIER (unique in the file) or its LONG-NAME; sanitised and always "
+                    "given id_prefix; empty: such an object is skipped")
+    statement_fallback: bool = Field(True, description="An object without a mapped statement "
+                                     "takes the text of its only unmapped XHTML attribute "
+                                     "(a located warning names it)")
     sanitize_ids: bool = Field(True, description="Map ids that are not valid fgs-verify ids "
                                "(upper-case, non-alphanumerics to '-', id_prefix when needed); "
                                "false: reject them")

@@ -1,18 +1,25 @@
 """SPEC-OBJECTs of ReqIF documents -> requirement (and science-objective) records.
 
-For each SPEC-OBJECT of a type the mapping imports: a heading (a heading type, or a
-heading attribute and no statement) only shapes the hierarchy; anything else needs the id
-attribute (else a located error) and a statement (else it is skipped with a warning).
+Lenient by default: what cannot be used is a located warning and is skipped; a file is
+refused only when no requirement is left (saying how many objects were skipped for which
+reason); ``strict`` turns every warning into an error. For each SPEC-OBJECT of a type the
+mapping imports:
 
-* id: the mapped attribute; an id that is not a valid fgs-verify id is sanitised when the
-  mapping allows it (upper case, every run of other characters -> ``-``, the mapping's
-  ``id_prefix`` when it still does not start with a letter or has no ``-``: ``42`` ->
-  ``REQ-42``, ``req_7`` -> ``REQ-7``), its original kept as ``attributes["original id"]``;
-  else it is rejected. Duplicates (after sanitising) are errors naming both places.
-* title: the mapped attribute, else the heading attribute (a DOORS object with both a
-  heading and a text), else the statement's first sentence (<= 80 characters).
+* an object with a statement is a requirement, even when it also has a heading (DOORS
+  objects with both an ``Object Heading`` and an ``Object Text``); an object with only a
+  heading (or of a heading type without a statement) is a section: it shapes the
+  hierarchy, and the requirements under it keep its text as ``attributes["section"]``.
+* statement: the mapped attribute, else (``statement_fallback``) the only XHTML attribute
+  no field maps (a warning names it); none: skipped.
+* id: the mapped attribute, else the IDENTIFIER / LONG-NAME (:mod:`.reqif_ids`, always with
+  the mapping's prefix); one that is not a valid fgs-verify id is sanitised, its original
+  kept as ``attributes["original id"]``. A second object with a taken id gets a stable
+  suffix and a warning naming both places.
+* title: the mapped attribute, else the heading attribute, else the statement's first
+  sentence (<= 80 characters).
 * parents: the mapped parent relations (in document order), then the nearest requirement
-  above the object in each SPECIFICATION tree.
+  above the object in each SPECIFICATION tree; a link that would close a cycle is dropped
+  (warning).
 * criteria: the mapped attribute holding criteria as JSON (what ``export reqif`` writes);
   without criteria a requirement is a ``draft``.
 * every other attribute (not in ``drop``) under ``attributes``, by LONG-NAME (one that
@@ -24,15 +31,16 @@ from __future__ import annotations
 
 import json
 import re
-from collections import Counter
-from dataclasses import dataclass, field
 
 from pydantic import ValidationError
 
 from ..errors import Issue, SpecError
-from ..verify.schema import ID_PATTERN, Criterion, ObjectivesFile, RequirementSpec
+from ..verify.schema import Criterion, ObjectivesFile, RequirementSpec
 from .mapping import MappingProfile
+from .reqif_ids import fallback_id, sanitize_id, unique_id
 from .reqif_read import ReqIFDocument
+from .reqif_links import break_cycles, link_parents
+from .reqif_result import ImportResult, Record
 from .reqif_values import REQUIREMENT_NAMES
 from .reqif_values_in import Value, is_empty, object_values
 from .xhtml import normalize_line, normalize_text
@@ -40,41 +48,7 @@ from .xhtml import normalize_line, normalize_text
 _METHODS = ("analysis", "test", "inspection", "demonstration")
 _STATUSES = ("draft", "proposed", "approved", "deprecated")
 
-
-@dataclass
-class Record:
-    """One imported requirement or objective (``data`` in YAML key order)."""
-
-    kind: str                          # "requirement" | "objective"
-    id: str
-    data: dict
-    where: Issue                       # location of the SPEC-OBJECT (message unused)
-    defaulted: set[str] = field(default_factory=set)   # keys not given by the source
-    parents: list[str] = field(default_factory=list)
-
-
-@dataclass
-class ImportResult:
-    """What an import found: records, warnings, counts of what it skipped and why."""
-
-    requirements: list[Record] = field(default_factory=list)
-    objectives: list[Record] = field(default_factory=list)
-    warnings: list[Issue] = field(default_factory=list)
-    skipped: Counter = field(default_factory=Counter)
-    type_counts: Counter = field(default_factory=Counter)
-    sanitized: list[tuple[str, str]] = field(default_factory=list)
-
-
-def sanitize_id(raw: str, mapping: MappingProfile) -> str | None:
-    """A valid id for ``raw`` under the mapping's rule, or None when there is none."""
-    if re.fullmatch(ID_PATTERN, raw):
-        return raw
-    if not mapping.sanitize_ids:
-        return None
-    s = re.sub(r"[^A-Z0-9]+", "-", raw.upper()).strip("-")
-    if not re.fullmatch(ID_PATTERN, s):
-        s = mapping.id_prefix + s
-    return s if re.fullmatch(ID_PATTERN, s) else None
+__all__ = ["ImportResult", "Record", "derived_title", "import_documents", "sanitize_id"]
 
 
 def derived_title(statement: str, limit: int = 80) -> str:
@@ -137,7 +111,7 @@ def _choice(o: _Object, fld: str, allowed, doc, result: ImportResult) -> str | N
     return mapped
 
 
-def _criteria(o: _Object, doc, issues: list[Issue]) -> list[dict]:
+def _criteria(o: _Object, doc, result: ImportResult) -> list[dict]:
     v = o.take("criteria")
     if v is None:
         return []
@@ -148,8 +122,8 @@ def _criteria(o: _Object, doc, issues: list[Issue]) -> list[dict]:
         for item in items:
             Criterion.model_validate(item)
     except (ValueError, ValidationError) as exc:
-        issues.append(doc.issue(v.element, f"{v.name}: not a list of criteria: "
-                                           f"{str(exc).splitlines()[0]}"))
+        result.warn(doc.issue(v.element, ""), f"{v.name}: not a list of criteria: "
+                                              f"{str(exc).splitlines()[0]}: criteria skipped")
         return []
     return items
 
@@ -162,38 +136,77 @@ def _tags(o: _Object) -> list[str]:
     return [t for t in (normalize_line(str(x)) for x in items) if t]
 
 
-def _record(doc: ReqIFDocument, obj, o: _Object, result: ImportResult,
-            issues: list[Issue]) -> Record | None:
+def _statement(doc, obj, o: _Object, result: ImportResult, heading: str) -> str:
+    """The mapped statement, else the only XHTML attribute no field maps, else (an object
+    without a heading) its DESC, title or LONG-NAME; a fallback is warned."""
+    text = _text(o.take("statement"))
+    if text or not o.mapping.statement_fallback:
+        return text
+    mapped = {n.casefold() for names in o.mapping.fields.values() for n in names}
+    free = [v for v in o.values if v.kind == "XHTML" and v.name.casefold() not in mapped
+            and v.name not in o.used and _text(v)]
+    if len(free) == 1:
+        o.used.add(free[0].name)
+        what, text = repr(free[0].name), _text(free[0])
+    else:      # the IG test cases name objects only (ReqIF.Name): the name is the text
+        title = o.by_name.get(next((n.casefold() for n in o.mapping.names("title")
+                                    if n.casefold() in o.by_name), ""))
+        what, text = next(((w, t) for w, t in (
+            ("its DESC", normalize_text(obj.description or "")),
+            (f"its title {title.name!r}" if title else "", _text(title)),
+            ("its LONG-NAME", normalize_text(obj.long_name or ""))) if t), ("", ""))
+        if not text or len(free) > 1 or heading:
+            return ""
+    result.warn(doc.issue(obj.xml_node, ""),
+                f"SPEC-OBJECT {obj.identifier}: no statement attribute "
+                f"({', '.join(o.mapping.names('statement'))}); the text of {what} is taken "
+                "as the statement (map the right attribute under fields.statement)")
+    return text
+
+
+def _object_id(doc, obj, o: _Object, result: ImportResult) -> tuple[str, str] | None:
+    """``(id, raw)`` of an object, or None (warned, counted) when it has none."""
+    m, where = o.mapping, doc.issue(obj.xml_node, "")
+    id_v = o.take("id")
+    if id_v is not None:
+        raw = _text(id_v, one_line=True)
+        rid = sanitize_id(raw, m)
+        if rid is None:
+            result.warn(doc.issue(id_v.element, ""),
+                        f"SPEC-OBJECT {obj.identifier}: {id_v.name} {raw!r} is not a valid id "
+                        "(upper-case words joined by '-', e.g. GB-FGS-010) and sanitize_ids "
+                        "is off: skipped", "objects with an invalid id")
+            return None
+        return rid, raw
+    found = fallback_id(obj.identifier, obj.long_name, m)
+    if found is None:
+        result.warn(where, f"SPEC-OBJECT {obj.identifier} has no id: none of the attributes "
+                           f"{m.names('id')} is set and id_fallback {m.id_fallback} gives none "
+                           "(name the id attribute under fields.id in a --mapping file): "
+                           "skipped", "objects without an id")
+        return None
+    rid, source, raw = found
+    result.fallback_ids[source] += 1
+    result.warn(where, f"SPEC-OBJECT {obj.identifier} has no id attribute (none of "
+                       f"{m.names('id')}): its id is {rid}, from its {source} {raw!r}")
+    return rid, raw
+
+
+def _record(doc: ReqIFDocument, obj, o: _Object, statement: str, result: ImportResult
+            ) -> Record | None:
     m = o.mapping
     where = doc.issue(obj.xml_node, "")
-    id_v = o.take("id")
-    if id_v is None:
-        issues.append(doc.issue(obj.xml_node, f"SPEC-OBJECT {obj.identifier} has no id: none "
-                                              f"of the attributes {m.names('id')} is set "
-                                              "(name the id attribute under fields.id in a "
-                                              "--mapping file)"))
+    ident = _object_id(doc, obj, o, result)
+    if ident is None:
         return None
-    raw = _text(id_v, one_line=True)
-    rid = sanitize_id(raw, m)
-    if rid is None:
-        issues.append(doc.issue(id_v.element, f"{id_v.name} {raw!r} is not a valid id "
-                                              "(upper-case words joined by '-', e.g. "
-                                              "GB-FGS-010) and sanitize_ids is off"))
-        return None
+    rid, raw = ident
     kind_v = _choice(o, "kind", ("objective", "requirement"), doc, result) or "requirement"
-    statement = _text(o.take("statement"))
     title = _text(o.take("title") or o.take("heading"), one_line=True)
     if kind_v == "objective":
         data = {"id": rid, "title": title or rid}
         if statement:
             data["statement"] = statement
         return Record("objective", rid, data, where)
-    if not statement:
-        result.warnings.append(doc.issue(obj.xml_node, f"SPEC-OBJECT {obj.identifier} "
-                                                       f"({rid}) has no statement: skipped",
-                                         "warning"))
-        result.skipped["objects without a statement"] += 1
-        return None
     data: dict = {"id": rid, "title": title or derived_title(statement),
                   "statement": statement}
     defaulted = set() if title else {"title"}
@@ -203,7 +216,7 @@ def _record(doc: ReqIFDocument, obj, o: _Object, result: ImportResult,
             data[fld] = text
     method = _choice(o, "method", _METHODS, doc, result)
     status = _choice(o, "status", _STATUSES, doc, result)
-    tags, criteria, notes = _tags(o), _criteria(o, doc, issues), _text(o.take("notes"))
+    tags, criteria, notes = _tags(o), _criteria(o, doc, result), _text(o.take("notes"))
     data["method"] = method or m.defaults.method
     if method is None:
         defaulted.add("method")
@@ -224,127 +237,105 @@ def _record(doc: ReqIFDocument, obj, o: _Object, result: ImportResult,
 
 
 def _collect(doc: ReqIFDocument, mapping: MappingProfile, result: ImportResult,
-             issues: list[Issue], records: dict) -> None:
+             records: dict, headings: dict) -> None:
     content = doc.bundle.core_content.req_if_content if doc.bundle.core_content else None
     if content is None:
         return
     types = {t.identifier: t for t in content.spec_types or []}
     datatypes = {d.identifier: d for d in content.data_types or []}
+    taken = {r.id: r for r in records.values()}
     for obj in content.spec_objects or []:
+        result.objects_read += 1
         spec_type = types.get(obj.spec_object_type)
         type_name = (spec_type.long_name or spec_type.identifier) if spec_type else "?"
         result.type_counts[type_name] += 1
-        if spec_type is None:
-            issues.append(doc.issue(obj.xml_node, f"SPEC-OBJECT {obj.identifier} has the "
-                                                  f"unknown type {obj.spec_object_type!r}"))
+        if spec_type is None:     # the repair pass removes these; kept for other readers
+            result.warn(doc.issue(obj.xml_node, ""), f"SPEC-OBJECT {obj.identifier} has the "
+                        f"unknown type {obj.spec_object_type!r}: skipped",
+                        "objects of an unknown type")
             continue
         if not mapping.imports_type(type_name):
             result.skipped[f"objects of type {type_name!r} (not imported by the mapping)"] += 1
             continue
-        o = _Object(object_values(doc, obj, spec_type, datatypes, issues), mapping)
-        if mapping.is_heading_type(type_name) or (o.take("heading") and not o.take("statement")):
-            result.skipped["headings"] += 1
+        values = object_values(doc, obj, spec_type, datatypes, result.warnings)
+        o = _Object(values, mapping)
+        heading = _text(o.take("heading"), one_line=True)
+        statement = _statement(doc, obj, o, result, heading) if not (
+            mapping.is_heading_type(type_name) and not o.take("statement")) else ""
+        kind_raw = _text(o.take("kind"), one_line=True)
+        objective = (mapping.map_value("kind", kind_raw) or kind_raw.lower()) == "objective"
+        if not statement and not objective:
+            if heading or mapping.is_heading_type(type_name):
+                headings[(doc.label, obj.identifier)] = heading or obj.long_name or ""
+                result.skipped["headings (kept as sections)"] += 1
+            else:
+                result.warn(doc.issue(obj.xml_node, ""), f"SPEC-OBJECT {obj.identifier} has no "
+                            f"statement (none of {mapping.names('statement')}, and no single "
+                            "unmapped XHTML attribute): skipped", "objects without a statement")
             continue
-        rec = _record(doc, obj, o, result, issues)
+        rec = _record(doc, obj, o, statement, result)
         if rec is None:
             continue
-        first = next((r for r in records.values() if r.id == rec.id), None)
+        first = taken.get(rec.id)
         if first is not None:
-            issues.append(Issue(rec.where.path, rec.where.line, rec.where.col,
-                                f"duplicate id {rec.id!r}: also at {first.where.path}:"
-                                f"{first.where.line}:{first.where.col}"))
-            continue
+            new = unique_id(rec.id, obj.identifier, set(taken))
+            result.warn(rec.where, f"id {rec.id!r} is also the id of the object at "
+                                   f"{first.where.path}:{first.where.line}:{first.where.col}: "
+                                   f"this one is imported as {new!r}")
+            result.renamed.append((rec.id, new))
+            rec.data.setdefault("attributes", {}).setdefault("original id", rec.id)
+            rec.id = rec.data["id"] = new
+        taken[rec.id] = rec
         records[(doc.label, obj.identifier)] = rec
 
 
-def _link(records: dict, child_key, parent_key) -> None:
-    child, parent = records.get(child_key), records.get(parent_key)
-    if child is not None and parent is not None and parent is not child \
-            and parent.id not in child.parents:
-        child.parents.append(parent.id)
-
-
-def _parents(doc: ReqIFDocument, mapping: MappingProfile, records: dict,
-             result: ImportResult) -> None:
-    content = doc.bundle.core_content.req_if_content if doc.bundle.core_content else None
-    if content is None:
-        return
-    rel_types = {t.identifier: (t.long_name or t.identifier) for t in content.spec_types or []}
-    for rel in content.spec_relations or []:
-        name = rel_types.get(rel.relation_type_ref, rel.relation_type_ref)
-        rule = mapping.relation_rule(name)
-        if rule is None:
-            result.skipped[f"relations of type {name!r} (not parent links in the mapping)"] += 1
-            continue
-        src, dst = (doc.label, rel.source), (doc.label, rel.target)
-        _link(records, *((src, dst) if rule.source_is == "child" else (dst, src)))
-    if not mapping.hierarchy_parents:
-        return
-
-    def walk(nodes, above) -> None:
-        for node in nodes or []:
-            key = (doc.label, node.spec_object)
-            if key in records and above is not None:
-                _link(records, key, above)
-            walk(node.children, key if key in records else above)
-
-    for spec in content.specifications or []:
-        walk(spec.children, None)
-
-
-def _check_cycles(records: list[Record], issues: list[Issue]) -> None:
-    graph = {r.id: r for r in records}
-    state: dict[str, int] = {}
-
-    def visit(rid: str, stack: list[str]) -> None:
-        state[rid] = 1
-        for p in graph[rid].parents:
-            if state.get(p) == 1:
-                w = graph[rid].where
-                cycle = " -> ".join(stack[stack.index(p):] + [rid, p])
-                issues.append(Issue(w.path, w.line, w.col, f"parent cycle: {cycle}"))
-            elif state.get(p) is None and p in graph:
-                visit(p, stack + [rid])
-        state[rid] = 2
-
-    for rid in graph:
-        if rid not in state:
-            visit(rid, [])
-
-
-def _validate(rec: Record, issues: list[Issue]) -> None:
-    model = RequirementSpec if rec.kind == "requirement" else None
+def _invalid(rec: Record) -> list[str]:
     try:
-        if model is not None:
-            model.model_validate(rec.data)
+        if rec.kind == "requirement":
+            RequirementSpec.model_validate(rec.data)
         else:
             ObjectivesFile.model_validate({"objectives": [rec.data]})
     except ValidationError as exc:
-        for err in exc.errors(include_url=False):
-            loc = ".".join(str(p) for p in err["loc"])
-            issues.append(Issue(rec.where.path, rec.where.line, rec.where.col,
-                                f"{rec.id}: field {loc}: {err['msg']}"))
+        return [f"field {'.'.join(str(p) for p in e['loc'])}: {e['msg']}"
+                for e in exc.errors(include_url=False)]
+    return []
 
 
-def import_documents(docs: list[ReqIFDocument], mapping: MappingProfile) -> ImportResult:
-    """Map the documents' SPEC-OBJECTs to records; raise :class:`SpecError` on errors
-    (every problem at once) or when no requirement was found (saying why)."""
-    result, issues, records = ImportResult(), [], {}
+def import_documents(docs: list[ReqIFDocument], mapping: MappingProfile, *,
+                     strict: bool = False) -> ImportResult:
+    """Map the documents' SPEC-OBJECTs to records. Raise :class:`SpecError` when no
+    requirement is left (saying why, with the counts), or with ``strict`` when there is any
+    warning (each then an error)."""
+    result, records, headings = ImportResult(), {}, {}
     for doc in docs:
-        _collect(doc, mapping, result, issues, records)
+        result.warnings += doc.repairs.warnings
+        result.skipped.update(doc.repairs.skipped)
+        result.objects_read += doc.repairs.skipped["objects without IDENTIFIER"] \
+            + doc.repairs.skipped["objects of an unknown type"]
+        _collect(doc, mapping, result, records, headings)
     for doc in docs:
-        _parents(doc, mapping, records, result)
+        link_parents(doc, mapping, records, headings, result)
     recs = list(records.values())
+    break_cycles(recs, result)
+    kept = []
     for rec in recs:
         if rec.parents:
             rec.data = _with_parents(rec.data, rec.parents)
-    _check_cycles(recs, issues)
-    for rec in recs:
-        _validate(rec, issues)
-    if issues:
-        raise SpecError(issues + result.warnings)
-    result.requirements = [r for r in recs if r.kind == "requirement"]
-    result.objectives = [r for r in recs if r.kind == "objective"]
+        problems = _invalid(rec)
+        for problem in problems:
+            result.warn(rec.where, f"{rec.id}: {problem}")
+        if problems:
+            result.skipped[f"{rec.kind}s with invalid fields"] += 1
+        else:
+            kept.append(rec)
+    result.warnings.sort(key=lambda i: (i.path, i.line, i.col))
+    if strict and result.warnings:
+        raise SpecError([Issue(w.path, w.line, w.col, w.message, "error")
+                         for w in result.warnings]
+                        + [Issue(docs[0].label if docs else "?", 0, 0,
+                                 f"--strict: {len(result.warnings)} warning(s) are errors")])
+    result.requirements = [r for r in kept if r.kind == "requirement"]
+    result.objectives = [r for r in kept if r.kind == "objective"]
     if not result.requirements:
         raise SpecError(result.warnings + [_why_empty(docs, result, mapping)])
     return result
@@ -354,6 +345,8 @@ def _with_parents(data: dict, parents: list[str]) -> dict:
     """``data`` with ``parents`` placed after the statement / source fields."""
     out, placed = {}, False
     for key, value in data.items():
+        if key == "parents":
+            continue
         if not placed and key in ("method", "status", "tags", "criteria", "notes",
                                   "attributes"):
             out["parents"], placed = list(parents), True
@@ -365,12 +358,13 @@ def _with_parents(data: dict, parents: list[str]) -> dict:
 
 def _why_empty(docs, result: ImportResult, mapping: MappingProfile) -> Issue:
     label = docs[0].label if docs else "?"
-    if not result.type_counts:
+    if not result.objects_read:
         why = "it holds no SPEC-OBJECT"
     else:
         found = ", ".join(f"{n} of type {t!r}" for t, n in sorted(result.type_counts.items()))
         skipped = "; ".join(f"{n} {what}" for what, n in sorted(result.skipped.items()))
-        why = (f"found {found}; skipped: {skipped or 'none'} (profile {mapping.name}: "
-               f"types {mapping.types}, excluded {mapping.exclude_types}, headings "
-               f"{mapping.heading_types}; choose another --profile or a --mapping file)")
+        why = (f"{result.objects_read} object(s) read ({found or 'none readable'}); skipped: "
+               f"{skipped or 'none'} (profile {mapping.name}: types {mapping.types}, excluded "
+               f"{mapping.exclude_types}, headings {mapping.heading_types}; choose another "
+               "--profile or a --mapping file)")
     return Issue(label, 0, 0, f"no requirement imported: {why}")

@@ -1,30 +1,25 @@
 """Read a ``.reqif`` or ``.reqifz`` file into ``reqif`` library bundles, with located errors.
 
-The XML is parsed once with lxml (no network, no external entities), checked for what the
-library needs (IDENTIFIERs, TYPE and DEFINITION references, THE-VALUE), then handed to the
-library. Every problem becomes a :class:`SpecError` naming the file (``ARCHIVE!MEMBER`` for a
-member of a ``.reqifz``), the line and the column.
+The XML is parsed once with lxml (no network, no external entities), repaired into what the
+library reads (:mod:`.reqif_repair`: legal forms it does not know normalised, broken parts
+skipped with a located warning each, kept in ``ReqIFDocument.repairs``), then handed to the
+library. What stops the read (malformed XML, another root element, an archive without a
+document) is a :class:`SpecError` naming the file (``ARCHIVE!MEMBER`` for a member of a
+``.reqifz``), the line and the column.
 """
 
 from __future__ import annotations
 
 import re
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
 
 from lxml import etree
 
 from ..errors import NO_PLACE, Issue, SpecError
-
-#: Elements that need an IDENTIFIER (ReqIF Identifiable) and the library relies on.
-_IDENTIFIED = {"SPEC-OBJECT", "SPEC-RELATION", "SPEC-HIERARCHY", "SPECIFICATION",
-               "SPEC-OBJECT-TYPE", "SPEC-RELATION-TYPE", "SPECIFICATION-TYPE",
-               "RELATION-GROUP", "RELATION-GROUP-TYPE", "ENUM-VALUE", "REQ-IF-HEADER"}
-_VALUE_ATTR = {"ATTRIBUTE-VALUE-STRING", "ATTRIBUTE-VALUE-INTEGER", "ATTRIBUTE-VALUE-REAL",
-               "ATTRIBUTE-VALUE-BOOLEAN", "ATTRIBUTE-VALUE-DATE"}
-
+from .reqif_repair import Repairs, local, repair
 
 @dataclass
 class ReqIFDocument:
@@ -33,6 +28,8 @@ class ReqIFDocument:
     label: str           # file path, or ARCHIVE!MEMBER
     text_lines: list[str]
     bundle: object       # reqif.reqif_bundle.ReqIFBundle
+    repairs: Repairs = field(default_factory=Repairs)   # what was skipped to read it
+    header: dict[str, str] = field(default_factory=dict)   # REQ-IF-HEADER child texts
 
     def locate(self, element) -> tuple[int, int]:
         """``(line, column)`` of an element (column of its ``<TAG`` on that line)."""
@@ -48,56 +45,10 @@ class ReqIFDocument:
         return Issue(self.label, *self.locate(element), message, severity)
 
 
-def _local(el) -> str:
-    return etree.QName(el).localname if isinstance(el.tag, str) else ""
-
-
-def child(el, name: str):
-    return next((c for c in el if _local(c) == name), None)
-
-
-def _structure_issues(root, doc: ReqIFDocument) -> list[Issue]:
-    issues = []
-    if _local(root) != "REQ-IF":
-        return [doc.issue(root, f"not a ReqIF document: the root element is "
-                                f"<{_local(root)}>, expected <REQ-IF>")]
-    for el in root.iter():
-        tag = _local(el)
-        if not tag or tag == "THE-VALUE":
-            continue
-        if tag in _IDENTIFIED and not el.get("IDENTIFIER"):
-            issues.append(doc.issue(el, f"<{tag}> has no IDENTIFIER attribute"))
-        if tag == "SPEC-OBJECT":
-            t = child(el, "TYPE")
-            if t is None or child(t, "SPEC-OBJECT-TYPE-REF") is None:
-                issues.append(doc.issue(el, "<SPEC-OBJECT> has no <TYPE><SPEC-OBJECT-TYPE-REF>"))
-        elif tag == "SPEC-RELATION-TYPE" and not el.get("LONG-NAME"):
-            issues.append(doc.issue(el, "<SPEC-RELATION-TYPE> has no LONG-NAME (needed to "
-                                        "map relations)"))
-        elif tag.startswith("ATTRIBUTE-VALUE-"):
-            d = child(el, "DEFINITION")
-            if d is None or len([c for c in d if _local(c)]) == 0:
-                issues.append(doc.issue(el, f"<{tag}> has no <DEFINITION> reference"))
-            if tag in _VALUE_ATTR and el.get("THE-VALUE") is None:
-                issues.append(doc.issue(el, f"<{tag}> has no THE-VALUE attribute"))
-            if tag == "ATTRIBUTE-VALUE-XHTML" and child(el, "THE-VALUE") is None:
-                issues.append(doc.issue(el, "<ATTRIBUTE-VALUE-XHTML> has no <THE-VALUE>"))
-    return issues
-
-
-def _drop_xhtml_comments(root) -> None:
-    """Remove XML comments inside ``THE-VALUE`` (they carry no content, and the library
-    cannot stringify them: reqif issue #205), keeping the text around them."""
-    for comment in list(root.iter(etree.Comment)):
-        if not any(_local(a) == "THE-VALUE" for a in comment.iterancestors()):
-            continue
-        parent, tail = comment.getparent(), comment.tail or ""
-        prev = comment.getprevious()
-        if prev is not None:
-            prev.tail = (prev.tail or "") + tail
-        else:
-            parent.text = (parent.text or "") + tail
-        parent.remove(comment)
+def _header(root) -> dict[str, str]:
+    header = next((el for el in root.iter() if local(el) == "REQ-IF-HEADER"), None)
+    return {local(c): (c.text or "").strip() for c in header if local(c)} \
+        if header is not None else {}
 
 
 def _element_in_traceback(exc: BaseException):
@@ -125,16 +76,18 @@ def parse_reqif_bytes(data: bytes, label: str) -> ReqIFDocument:
         raise SpecError(Issue(label, line, col, f"malformed XML: {msg}")) from None
     text = data.decode(tree.docinfo.encoding or "utf-8", errors="replace")
     doc = ReqIFDocument(label=label, text_lines=text.splitlines(), bundle=None)
-    issues = _structure_issues(tree.getroot(), doc)
-    if issues:
-        raise SpecError(issues)
-    _drop_xhtml_comments(tree.getroot())
+    root = tree.getroot()
+    if local(root) != "REQ-IF":
+        raise SpecError(doc.issue(root, f"not a ReqIF document: the root element is "
+                                        f"<{local(root)}>, expected <REQ-IF>"))
+    doc.header = _header(root)
+    doc.repairs = repair(root, doc.issue)
     try:
         doc.bundle = ReqIFParser._parse_reqif(tree)   # the tree parsed safely above
     except Exception as exc:   # the library is a tolerant first-stage parser; say where
         el = _element_in_traceback(exc)
         where = doc.locate(el) if el is not None else NO_PLACE
-        what = f" in <{_local(el)}>" if el is not None else ""
+        what = f" in <{local(el)}>" if el is not None else ""
         raise SpecError(Issue(label, *where, f"the reqif library cannot read this "
                                              f"document{what}: {type(exc).__name__}"
                                              f"{': ' + str(exc) if str(exc) else ''}")) from None
@@ -165,3 +118,15 @@ def read_reqif(path: str | Path) -> list[ReqIFDocument]:
             return [parse_reqif_bytes(zf.read(m), f"{p}!{m}") for m in members]
     except zipfile.BadZipFile as exc:
         raise SpecError(Issue(str(p), *NO_PLACE, f"broken .reqifz archive: {exc}")) from None
+
+
+def attribute_names(docs: list[ReqIFDocument]) -> set[str]:
+    """The LONG-NAMEs of every attribute definition of the documents' SPEC-OBJECT-TYPEs."""
+    names: set[str] = set()
+    for doc in docs:
+        content = doc.bundle.core_content.req_if_content if doc.bundle.core_content else None
+        for spec_type in (content.spec_types or []) if content is not None else []:
+            for d in getattr(spec_type, "attribute_definitions", None) or []:
+                if d.long_name:
+                    names.add(d.long_name)
+    return names

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 
 from reqif.models.reqif_types import SpecObjectAttributeType as T
 
-from .reqif_read import ReqIFDocument, child
+from .reqif_read import ReqIFDocument
+from .reqif_repair import child
 from .xhtml import normalize_text, xhtml_to_text
 
 
@@ -23,6 +24,7 @@ class Value:
     name: str
     value: object
     element: object
+    kind: str = ""       # the ReqIF value kind: "XHTML", "STRING", "ENUMERATION" ...
 
 
 def _enum_names(attr, definition, datatypes) -> list[str]:
@@ -70,15 +72,17 @@ def object_values(doc: ReqIFDocument, obj, spec_type, datatypes, issues: list) -
     for attr in obj.attributes:
         definition = table.get(attr.definition_ref)
         if definition is None:
-            issues.append(doc.issue(attr.xml_node, f"attribute value refers to "
-                                                   f"{attr.definition_ref!r}, which is not an "
-                                                   f"attribute of the object's type"))
+            issues.append(doc.issue(attr.xml_node, f"SPEC-OBJECT {obj.identifier}: attribute "
+                                                   f"value refers to {attr.definition_ref!r}, "
+                                                   "which is not an attribute of the object's "
+                                                   "type: value skipped", "warning"))
             continue
         name = definition.long_name or definition.identifier
         if name in seen:   # two definitions with one LONG-NAME: keep both
             name = f"{name} ({definition.identifier})"
         seen.add(name)
-        out.append(Value(name, convert(attr, definition, datatypes), attr.xml_node))
+        out.append(Value(name, convert(attr, definition, datatypes), attr.xml_node,
+                         attr.attribute_type.name))
     return out
 
 
