@@ -19,7 +19,7 @@ from pydantic import ValidationError
 
 from ..spec.yaml_source import load_yaml
 from ..verify.scaffold import schema_modeline
-from ..verify.schema import Objective, RequirementSpec
+from ..verify.schema import CaseSpec, Objective, RequirementSpec
 from .files import write_atomic
 from .reqif_import import ImportResult, Record
 
@@ -101,12 +101,12 @@ def _normal(data, model):
         return data
 
 
-def _header(source: str, rec: Record) -> str:
+def _header(source: str, rec: Record, command: str) -> str:
     note = ("# No machine-readable criteria yet: add `criteria:` (see `fgs-verify new "
             "requirement`)\n# and cases, then change the status.\n"
             if "criteria" not in rec.data else "")
     return (schema_modeline("requirement")
-            + f"# Imported by `fgs-verify import reqif` from {Path(source).name}.\n" + note)
+            + f"# Imported by `fgs-verify {command}` from {Path(source).name}.\n" + note)
 
 
 def _merge(old: dict, new: Record) -> dict:
@@ -128,11 +128,11 @@ def _existing(path: Path) -> dict | None:
     return data if isinstance(data, dict) else {}
 
 
-def _requirement_change(root: Path, rec: Record, source: str) -> FileChange:
+def _requirement_change(root: Path, rec: Record, source: str, command: str) -> FileChange:
     path = root / "requirements" / f"{rec.id}.yaml"
     old = _existing(path)
     if old is None:
-        return FileChange(path, "new", _header(source, rec) + dump_yaml(rec.data))
+        return FileChange(path, "new", _header(source, rec, command) + dump_yaml(rec.data))
     merged = _merge(old, rec)
     diff = field_diff(_normal(old, RequirementSpec), _normal(merged, RequirementSpec))
     status = "changed" if diff else "unchanged"
@@ -140,7 +140,8 @@ def _requirement_change(root: Path, rec: Record, source: str) -> FileChange:
                       diff)
 
 
-def _objectives_change(root: Path, recs: list[Record], source: str) -> FileChange | None:
+def _objectives_change(root: Path, recs: list[Record], source: str, command: str
+                       ) -> FileChange | None:
     if not recs:
         return None
     path = root / "requirements" / OBJECTIVES_FILE
@@ -149,7 +150,7 @@ def _objectives_change(root: Path, recs: list[Record], source: str) -> FileChang
     by_id = {r.id: {**r.data, **({"parents": r.parents} if r.parents else {})} for r in recs}
     merged = [by_id.pop(o.get("id"), o) for o in old_list] + list(by_id.values())
     header = (schema_modeline("objectives")
-              + f"# Science objectives (imported by `fgs-verify import reqif` from "
+              + f"# Science objectives (imported by `fgs-verify {command}` from "
                 f"{Path(source).name}).\n")
     text = header + dump_yaml({"objectives": merged})
     if old is None:
@@ -160,11 +161,22 @@ def _objectives_change(root: Path, recs: list[Record], source: str) -> FileChang
                       [d[:2] + "objectives." + d[2:] for d in diff])
 
 
-def plan(result: ImportResult, root: Path, source: str) -> list[FileChange]:
+def plan(result: ImportResult, root: Path, source: str, command: str = "import reqif"
+         ) -> list[FileChange]:
     """Every write an import would make into project folder ``root``."""
-    changes = [_requirement_change(root, r, source) for r in result.requirements]
-    obj = _objectives_change(root, result.objectives, source)
+    changes = [_requirement_change(root, r, source, command) for r in result.requirements]
+    obj = _objectives_change(root, result.objectives, source, command)
     return changes + ([obj] if obj else [])
+
+
+def case_change(root: Path, ident: str, text: str, data: dict) -> FileChange:
+    """The write of ``verification/<ident>.yaml`` (``text``; ``data`` what it holds)."""
+    path = root / "verification" / f"{ident}.yaml"
+    old = _existing(path)
+    if old is None:
+        return FileChange(path, "new", text)
+    diff = field_diff(_normal(old, CaseSpec), _normal(data, CaseSpec))
+    return FileChange(path, "changed" if diff else "unchanged", text, diff)
 
 
 def apply(changes: list[FileChange], *, update: bool) -> list[FileChange]:
