@@ -169,12 +169,8 @@ def _expected(req: dict) -> dict:
     return out
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                 HealthCheck.function_scoped_fixture])
-@given(requirement_sets())
-def test_random_requirement_sets_round_trip(tmp_path_factory, sets):
-    objectives, reqs = sets
-    root = tmp_path_factory.mktemp("rt")
+def random_project(root: Path, objectives: list[str], reqs: list[dict]):
+    """``(root, project)``: a project folder holding ``objectives`` and ``reqs``."""
     (root / "requirements").mkdir()
     (root / "verification").mkdir()
     (root / "requirements" / "_science_objectives.yaml").write_text(yaml.safe_dump(
@@ -184,6 +180,15 @@ def test_random_requirement_sets_round_trip(tmp_path_factory, sets):
             yaml.safe_dump(req, allow_unicode=True, sort_keys=False), encoding="utf-8")
     project = load_project(root)
     assert project.errors == []
+    return root, project
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                 HealthCheck.function_scoped_fixture])
+@given(requirement_sets())
+def test_random_requirement_sets_round_trip(tmp_path_factory, sets):
+    objectives, reqs = sets
+    root, project = random_project(tmp_path_factory.mktemp("rt"), objectives, reqs)
     back = reimport(project)
     assert sorted(back["requirements"]) == sorted(r["id"] for r in reqs)
     for req in reqs:

@@ -23,7 +23,7 @@ from fgs_verify.interchange.sysml_text import UNITS, typed_threshold
 from fgs_verify.verify import load_project
 from fgs_verify.verify.schema import Criterion
 
-from test_interchange_roundtrip import _expected, requirement_sets
+from test_interchange_roundtrip import _expected, random_project, requirement_sets
 from verify_builders import REPO
 
 longeron = pytest.importorskip("longeron")
@@ -111,16 +111,7 @@ def test_thresholds_are_typed_by_isq_with_si_units():
 @given(requirement_sets())
 def test_random_requirement_sets_round_trip(shipped, tmp_path_factory, sets):
     objectives, reqs = sets
-    root = tmp_path_factory.mktemp("rt")
-    (root / "requirements").mkdir()
-    (root / "verification").mkdir()
-    (root / "requirements" / "_science_objectives.yaml").write_text(yaml.safe_dump(
-        {"objectives": [{"id": o, "title": f"Objective {o}"} for o in objectives]}))
-    for req in reqs:
-        (root / "requirements" / f"{req['id']}.yaml").write_text(
-            yaml.safe_dump(req, allow_unicode=True, sort_keys=False), encoding="utf-8")
-    project = load_project(root)
-    assert project.errors == []
+    root, project = random_project(tmp_path_factory.mktemp("rt"), objectives, reqs)
     text = export_sysml(project, "random")
     back = import_models([builder.loads(text, "random.sysml")], "random.sysml")
     got_all = {r.id: dict(r.data) for r in back.requirements}
