@@ -37,6 +37,7 @@ them back exactly. Deterministic: the same inputs give the same bytes.
 from __future__ import annotations
 
 import json
+import math
 import re
 
 from ..verify.schema import split_link
@@ -116,8 +117,8 @@ def _metadata(kind: str, fields: dict, indent: str) -> list[str]:
 
 
 def _num(value) -> str:
-    text = repr(float(value))
-    return text if "e" not in text else f"{float(value):.17g}".replace("e", "E")
+    """A SysML v2 real literal (``repr`` round-trips; ``1e-05`` is a legal exponent form)."""
+    return repr(float(value))
 
 
 def _subject(rid: str) -> tuple[str, str]:
@@ -193,8 +194,8 @@ def _case_block(c, result: dict | None, digest: str | None, known: set[str]) -> 
                                 if result.get("threshold_text") else None),
                   "margin": result.get("margin"), "margin_percent": result.get("margin_pct"),
                   "reason": result.get("reason"), "results_digest": digest}
-        fields = {k: v for k, v in fields.items()
-                  if v is not None and not (isinstance(v, float) and v != v)}
+        fields = {k: v for k, v in fields.items() if v is not None and not (
+            isinstance(v, float) and not math.isfinite(v))}
         meta = _metadata("FgsResult", fields, i)
         return out + [""] + ([run[0] + " {"] + meta + ["    }"] if meta else [run[0] + ";"])
     return out + [""] + [run[0] + ";"]
