@@ -156,7 +156,7 @@ BAD_UNCERTAINTY = [
     ("control.default_controller", "normal: {sd: 0.1}", "not a number"),
     ("fsm.damping_ratio.x", "normal: {sd: 0.1}\n      uniform: {min: 0, max: 1}",
      "exactly one distribution"),
-    ("fsm.damping_ratio.x", "normal: {sd: -0.1}", "greater than or equal to 0"),
+    ("fsm.damping_ratio.x", "normal: {sd: -0.1}", "must be within [0, 1e12]"),
     ("fsm.damping_ratio.x", "uniform: {min: 2, max: 1}", "empty range"),
     ("sensors.fsc.cameras.5.centroid_noise_arcsec", "normal: {sd: 0.1}", "has no value"),
 ]

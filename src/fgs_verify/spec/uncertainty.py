@@ -37,19 +37,22 @@ from typing import Annotated, Any
 
 from pydantic import Field, model_validator
 
-from .base import FiniteFloat, StrictModel
+from .base import StrictModel, ranged
 
-NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
+#: A value in the unit of the field the entry names (any finite number a model could hold).
+InFieldUnit = ranged(-1e12, 1e12, "(the field's unit)", "a value of the field")
+SpreadInFieldUnit = ranged(0.0, 1e12, "(the field's unit)", "a standard deviation")
+Fraction = ranged(0.0, 10.0, "", "a fraction of the nominal value (dimensionless)")
 
 
 class NormalDist(StrictModel):
     """Normal about the nominal value: ``sd`` (the field's unit) or ``sd_relative`` (a fraction
     of |nominal|), optionally truncated to [``min``, ``max``] (e.g. a damping ratio > 0)."""
 
-    sd: NonNegative | None = None
-    sd_relative: NonNegative | None = None
-    min: FiniteFloat | None = None
-    max: FiniteFloat | None = None
+    sd: SpreadInFieldUnit | None = None
+    sd_relative: Fraction | None = None
+    min: InFieldUnit | None = None
+    max: InFieldUnit | None = None
 
     @model_validator(mode="after")
     def _check(self) -> NormalDist:
@@ -68,9 +71,9 @@ class NormalDist(StrictModel):
 class UniformDist(StrictModel):
     """Uniform on [``min``, ``max``] (the field's unit), or on nominal x (1 -+ ``relative``)."""
 
-    min: FiniteFloat | None = None
-    max: FiniteFloat | None = None
-    relative: NonNegative | None = None
+    min: InFieldUnit | None = None
+    max: InFieldUnit | None = None
+    relative: Fraction | None = None
 
     @model_validator(mode="after")
     def _check(self) -> UniformDist:
@@ -95,15 +98,16 @@ class LogNormalDist(StrictModel):
     """Log-normal with median = the nominal value and geometric standard deviation
     ``sd_factor`` (>= 1; 1.5 means a 1-sigma range of nominal / 1.5 .. nominal x 1.5)."""
 
-    sd_factor: Annotated[float, Field(ge=1.0, le=1e6, allow_inf_nan=False)]
+    sd_factor: ranged(1.0, 1e6, "", "geometric standard deviation (dimensionless)")
 
 
 class IdentifiedDist(StrictModel):
     """The interval an identification stated (``fgs-verify identify``): a normal centred on
     the interval's middle whose central ``level`` interval is ``interval``."""
 
-    interval: Annotated[list[FiniteFloat], Field(min_length=2, max_length=2)]
-    level: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.95
+    interval: Annotated[list[InFieldUnit], Field(min_length=2, max_length=2)]
+    level: ranged(0.0, 1.0, "", "confidence level of the interval (dimensionless)",
+                  lo_open=True, hi_open=True) = 0.95
     source: str = Field("", description="the record the interval came from (file name)")
     sha256: str | None = Field(None, description="that record's sha256")
 
