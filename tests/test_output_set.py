@@ -42,18 +42,17 @@ def test_own_warnings_still_raise_under_the_test_filter():
 
 
 @pytest.fixture
-def harfbuzz_missing(monkeypatch):
-    """WeasyPrint's import warns as it does on a machine without libharfbuzz-subset0."""
-    real = pdf_module._import_html_class
+def drawing_warns(monkeypatch):
+    """The figures' library warns while drawing (as matplotlib may about a font)."""
+    from fgs_verify.report import figures
 
-    def warning_import():
-        _warn_from("/usr/lib/python3/site-packages/weasyprint/text/ffi.py", HARFBUZZ)
-        return real()
+    real = figures.draw
 
-    pdf_module._backend.cache_clear()
-    monkeypatch.setattr(pdf_module, "_import_html_class", warning_import)
-    yield
-    pdf_module._backend.cache_clear()
+    def warning_draw(req):
+        _warn_from("/usr/lib/python3/site-packages/matplotlib/font_manager.py", HARFBUZZ)
+        return real(req)
+
+    monkeypatch.setattr(figures, "draw", warning_draw)
 
 
 def _results(tmp_path: Path) -> dict:
@@ -67,7 +66,7 @@ def _results(tmp_path: Path) -> dict:
     return run_verification(load_project(root), simulator=FakeSimulator())
 
 
-def test_pdf_is_written_and_the_note_reported(harfbuzz_missing, tmp_path):
+def test_pdf_is_written_and_the_note_reported(drawing_warns, tmp_path):
     res = _results(tmp_path)
     paths, rendered = writer.publish_reports(res, tmp_path / "out")
     notes = rendered.notes
@@ -78,7 +77,6 @@ def test_pdf_is_written_and_the_note_reported(harfbuzz_missing, tmp_path):
     assert any("HarfBuzz-Subset" in n for n in notes)
     doc = json.loads((tmp_path / "out" / "results.json").read_text())
     assert any("HarfBuzz-Subset" in n for n in doc["provenance"]["render_notes"])
-    assert "HarfBuzz-Subset" in (tmp_path / "out" / "report.html").read_text()
 
 
 def test_a_folder_in_place_of_a_report_moves_nothing(tmp_path):
@@ -164,22 +162,17 @@ def test_out_checks_happen_before_any_case_runs(optics_project, tmp_path, capsys
     assert "is not writable: Read-only file system" in capsys.readouterr().err
 
 
-def test_without_pango_the_other_reports_are_written_and_the_run_says_why(
+def test_without_typst_the_other_reports_are_written_and_the_run_says_why(
         optics_project, tmp_path, monkeypatch, capsys):
-    def no_pango():
-        raise pdf_module.PdfUnavailable("WeasyPrint cannot start (OSError: cannot load library "
-                                        "'libpango-1.0-0'); the PDF needs ...")
+    import sys
 
-    pdf_module._backend.cache_clear()
-    monkeypatch.setattr(pdf_module, "_import_html_class", no_pango)
+    monkeypatch.setitem(sys.modules, "typst", None)   # "import typst" raises ImportError
     out = tmp_path / "out"
-    try:
-        rc = _run(optics_project, "--only", "GB-OTA-020", "--out", str(out))
-    finally:
-        pdf_module._backend.cache_clear()
+    rc = _run(optics_project, "--only", "GB-OTA-020", "--out", str(out))
     assert rc == 3
     err = capsys.readouterr().err
-    assert "report.pdf not written: WeasyPrint cannot start" in err and "Traceback" not in err
+    assert "report.pdf not written: the PDF needs the 'typst' package" in err
+    assert "pip install typst" in err and "Traceback" not in err
     assert sorted(p.name for p in out.iterdir()) == sorted(
         n for n in writer.OUTPUTS.values() if n != "report.pdf")
 
@@ -193,7 +186,7 @@ def test_a_rerun_with_identical_results_reuses_the_report(tmp_path, monkeypatch)
     calls = []
     real = pdf_module.render_pdf
     monkeypatch.setattr(pdf_module, "render_pdf",
-                        lambda html, figures=None: calls.append(1) or real(html, figures))
+                        lambda view, svgs: calls.append(1) or real(view, svgs))
     later = {**res, "generated_at": "2099-01-01T00:00:00Z"}
     again = writer.render_reports(later, ["html", "pdf", "json"], figure_cache_dir=cache)
     assert calls == []
@@ -216,6 +209,6 @@ def test_a_reused_pdf_alone_draws_no_figure(tmp_path, monkeypatch):
     first = writer.render_reports(res, ["pdf"], figure_cache_dir=cache)
     monkeypatch.setattr(figures, "draw", lambda req: pytest.fail("a figure was drawn"))
     monkeypatch.setattr(pdf_module, "render_pdf",
-                        lambda html, figures=None: pytest.fail("the PDF was rendered"))
+                        lambda view, svgs: pytest.fail("the PDF was rendered"))
     again = writer.render_reports(res, ["pdf"], figure_cache_dir=cache)
     assert again.files["report.pdf"] == first.files["report.pdf"]

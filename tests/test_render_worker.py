@@ -1,12 +1,11 @@
-"""The report's second process: same outputs as rendering in one process, its warnings
-raised here, and a worker that dies only costs speed."""
+"""The report's second process (it draws half of the figures): same outputs as rendering in
+one process, byte for byte (the PDF included), its warnings raised here, and a worker that
+dies only costs speed."""
 
 from __future__ import annotations
 
 import os
-import re
 import warnings
-import zlib
 
 import pytest
 
@@ -37,45 +36,12 @@ def worker(monkeypatch):
     w.close()
 
 
-def _pdf_content(pdf: bytes) -> list[bytes]:
-    """The PDF's decompressed streams, apart from what differs between two renders of one
-    document: the embedded font programs (fontTools stamps each subset with the time and
-    WeasyPrint tags it randomly) and the cross-reference stream (their offsets). Each stream
-    is cut by its ``/Length`` (compressed bytes may hold anything, ``endstream`` included)."""
-    out, pos = [], 0
-    header = re.compile(rb"obj\s*(<<.*?>>)\s*stream\r?\n", re.S)
-    while (m := header.search(pdf, pos)) is not None:
-        head = m.group(1)
-        length = int(re.search(rb"/Length\s+(\d+)", head).group(1))
-        data = pdf[m.end():m.end() + length]
-        pos = m.end() + length
-        if b"/XRef" in head:
-            continue
-        if b"/FlateDecode" in head:
-            data = zlib.decompress(data)
-        if data[:4] in (b"\x00\x01\x00\x00", b"OTTO", b"true"):
-            data = b"<font program>"
-        out.append(re.sub(rb"\b[A-Z]{6}\+", b"TAG+", data))
-    return out
-
-
-def test_reports_made_with_the_worker_equal_those_made_in_one_process(shipped_results, worker,
-                                                                     monkeypatch):
-    from fgs_verify.report import pdf as pdf_module
-
-    # a module warns when first imported only: this process may have imported WeasyPrint
-    # in an earlier test, so it takes the fresh worker's import notes
-    notes, why = worker.backend()
-    assert why is None
-    monkeypatch.setattr(pdf_module, "pdf_backend_notes", lambda: list(notes))
+def test_reports_made_with_the_worker_equal_those_made_in_one_process(shipped_results, worker):
     alone = writer.render_reports(shipped_results)
     shared = writer.render_reports(shipped_results, worker=worker)
     assert alone.notes == shared.notes and alone.missing == shared.missing
     for name, data in alone.files.items():
-        if name == "report.pdf":
-            assert _pdf_content(shared.files[name]) == _pdf_content(data)
-        else:
-            assert shared.files[name] == data, name
+        assert shared.files[name] == data, name
 
 
 def test_figures_are_shared_and_drawn_identically(shipped_results, worker):
@@ -127,12 +93,8 @@ def test_no_worker_on_request_or_without_html_and_pdf(monkeypatch):
         assert started is not None and slot.worker is started   # once
 
 
-def test_a_drawing_error_here_stops_the_workers_pdf_at_once(shipped_results, worker,
-                                                           monkeypatch):
-    """The worker lays the PDF out while this process draws; a figure that fails to draw
-    raises here, and the worker, which waits for that figure, is told to stop."""
-    import time
-
+def test_a_drawing_error_here_is_raised_and_the_worker_stays_usable(shipped_results, worker,
+                                                                   monkeypatch):
     real, drawn = figures.draw, []
 
     def draw_two(req):
@@ -142,8 +104,6 @@ def test_a_drawing_error_here_stops_the_workers_pdf_at_once(shipped_results, wor
         return real(req)
 
     monkeypatch.setattr(figures, "draw", draw_two)
-    t0 = time.monotonic()
     with pytest.raises(RuntimeError, match="drawing failed"):
         writer.render_reports(shipped_results, ["html", "pdf"], worker=worker)
     assert worker.call(os.getpid) not in (None, os.getpid())   # free again, not waiting
-    assert time.monotonic() - t0 < 60

@@ -1,6 +1,7 @@
-"""Report figures: each distinct figure drawn and embedded once, rasters sized for their use,
-a content-addressed figure cache, a small self-contained HTML and a PDF with one image per
-figure."""
+"""Report figures: each distinct figure drawn and embedded once, a case shared by two
+requirements shown once and referenced, the PDF's figures vector (SVG) and the HTML's
+rasters sized for the screen, a content-addressed figure cache, a small self-contained
+HTML."""
 
 from __future__ import annotations
 
@@ -15,7 +16,6 @@ import pytest
 from PIL import Image
 
 from fgs_verify.report import figures, plots, render_all
-from fgs_verify.report.html import render_documents, render_html
 from fgs_verify.report.view import build_view
 from fgs_verify.verify import load_project, run_verification
 
@@ -43,7 +43,8 @@ def results(tmp_path_factory):
 
 
 def _expected(res: dict) -> tuple[int, int]:
-    """(distinct figures, places showing a figure), counted from the results document."""
+    """(distinct figures, places showing a figure), counted from the results document: a
+    case shows its figures once, under the first requirement it verifies."""
     cases = {c["id"]: c for c in res["cases"]}
     scen = {s["id"]: s for s in res["scenarios"]}
 
@@ -61,14 +62,13 @@ def _expected(res: dict) -> tuple[int, int]:
 
     margins = [("margins", "")] if any(c["margin_pct"] is not None for c in cases.values()) \
         else []
-    places = margins + [f for r in res["requirements"] for cid in r["cases"]
-                        for f in shown(cases[cid])]
+    first = list(dict.fromkeys(cid for r in res["requirements"] for cid in r["cases"]))
+    places = margins + [f for cid in first for f in shown(cases[cid])]
     return len(set(places)), len(places)
 
 
-def test_a_figure_shown_twice_is_drawn_and_embedded_once(results, monkeypatch):
+def test_a_case_of_two_requirements_is_shown_once_and_referenced(results, monkeypatch):
     distinct, places = _expected(results)
-    assert places > distinct      # the fixture does repeat figures
     drawn = []
     real_draw = figures.draw
     monkeypatch.setattr(figures, "draw", lambda req: drawn.append(req.key) or real_draw(req))
@@ -79,42 +79,35 @@ def test_a_figure_shown_twice_is_drawn_and_embedded_once(results, monkeypatch):
     assert html.count("data:image/png;base64,") == distinct
     uses = USE.findall(html)
     assert len(uses) == places - distinct and set(uses) <= set(embedded)
-    for ref in uses:   # a later place draws an element embedded at an earlier place
-        assert html.index(f'<image id="{ref}"') < html.index(f'<use href="#{ref}"')
-    # The case verifying both requirements shows the same figures under each of them.
-    blocks = re.findall(r'<div class="case c-\w+" id="GB-FGS-0[12]0--VC-FGS-010-01">(.*?)</div>',
-                        html, flags=re.S)
-    assert len(blocks) == 2
-    first, second = (re.findall(r'(?:<image id="|<use href="#)([^"]+)"', b) for b in blocks)
-    assert first == second != [] and EMBEDDED.findall(blocks[0]) == first
-    assert USE.findall(blocks[1]) == first
+    blocks = dict(re.findall(r'<div class="case c-\w+" id="(GB-FGS-0[12]0)--VC-FGS-010-01">'
+                             r'(.*?)</div>', html, flags=re.S))
+    full, ref = blocks["GB-FGS-010"], blocks["GB-FGS-020"]
+    assert EMBEDDED.findall(full) and "Assumptions the verdict rests on" in full
+    # the second place: no figure, no scenario; its own check and a link to the full block
+    assert not re.search(r'<image |<use ', ref) and "Assumptions" not in ref
+    assert 'href="#GB-FGS-010--VC-FGS-010-01"' in ref
+    assert "GB-FGS-020#" in ref and "GB-FGS-010#" not in ref
+    assert "<b>Measured:</b>" in ref
 
 
-def test_print_document_boxes_every_place_at_the_design_size_without_drawing(results,
-                                                                              monkeypatch):
-    distinct, places = _expected(results)
-    monkeypatch.setattr(figures, "draw", lambda req: pytest.fail("the print HTML drew"))
+def test_pdf_figures_are_vector_and_shown_at_their_design_size(results):
+    import pypdf
+
     view = build_view(results)
-    doc = render_html(view, "print")
-    boxes = re.findall(r'<svg class="fig" width="([\d.]+)in" height="([\d.]+)in" '
-                       r'viewBox="0 0 (\d+) (\d+)"[^>]*><image href="fgsfig:([0-9a-f]{64})" '
-                       r'width="(\d+)" height="(\d+)"/></svg>', doc)
-    assert len(boxes) == places and len({b[4] for b in boxes}) == distinct
-    assert "data:image" not in doc and "<use" not in doc
-    sizes = {req.key: req.size_in for req in view.figures}
-    for w_in, h_in, vw, vh, key, iw, ih in boxes:
-        assert (float(w_in), float(h_in)) == pytest.approx(sizes[key], abs=1e-3)
-        assert (int(vw), int(vh)) == (int(iw), int(ih)) == (
-            round(sizes[key][0] * figures.DPI), round(sizes[key][1] * figures.DPI))
-
-
-def test_pdf_holds_one_opaque_image_per_distinct_figure(results):
-    distinct, _ = _expected(results)
     pdf = render_all(results, ["pdf"])["report.pdf"]
     assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF")
-    # Image XObjects are streams, never inside compressed object streams: countable.
-    assert len(re.findall(rb"/Subtype\s*/Image", pdf)) == distinct
-    assert b"/SMask" not in pdf       # RGB rasters: no alpha channel to split off
+    reader = pypdf.PdfReader(io.BytesIO(pdf))
+    images = sum(len(page.images) for page in reader.pages)
+    assert images == 0                     # every plot is drawn as vectors, no raster
+    text = "".join(page.extract_text() for page in reader.pages)
+    numbers = [int(n) for n in re.findall(r"Figure\s(\d+):", text)]   # captions
+    assert numbers == list(range(1, _expected(results)[1] + 1))
+    rendered = figures.render_figures(view.figures, ["print"])
+    for req in view.figures:               # the SVG's size is the design size, in points
+        svg = rendered[req.key].print_svg.decode()
+        w_pt, h_pt = (float(x) for x in re.search(
+            r'<svg[^>]* width="([\d.]+)pt" height="([\d.]+)pt"', svg).groups())
+        assert (w_pt / 72, h_pt / 72) == pytest.approx(req.size_in, abs=0.01)
 
 
 def _decode(data: bytes) -> Image.Image:
@@ -123,40 +116,25 @@ def _decode(data: bytes) -> Image.Image:
     return im
 
 
-def test_rasters_are_sized_for_their_use(results):
+def test_screen_rasters_are_the_painted_area_on_a_palette(results):
     import matplotlib
 
     view = build_view(results)
-    rendered = figures.render_figures(view.figures)
+    rendered = figures.render_figures(view.figures, ["screen"])
     for req in view.figures:
         r = rendered[req.key]
-        prn, scr = _decode(r.print_png), _decode(r.screen_png)
-        # Print: the whole canvas, whose size the PDF's box was given before drawing.
+        scr = _decode(r.screen_png)
         with matplotlib.rc_context(plots.STYLE):
-            drawn_in = tuple(figures.draw(req).get_size_inches())
-        assert drawn_in == pytest.approx(req.size_in)
-        assert prn.mode == "RGB" and prn.size == req.print_box[2:4]
-        # Screen: the painted part of the same pixels, on a palette.
-        assert scr.size == (r.width_px, r.height_px)
-        assert scr.width < prn.width and scr.height <= prn.height
+            fig = figures.draw(req)
+            assert tuple(fig.get_size_inches()) == pytest.approx(req.size_in)
+            full = figures.rasterise(fig)
+        assert scr.size == (r.width_px, r.height_px) == (full.shape[1], full.shape[0])
+        assert scr.width < req.size_in[0] * figures.DPI
         assert scr.mode == "P" and len(scr.getcolors(256)) <= figures.SCREEN_COLOURS
-        assert len(r.screen_png) < len(r.print_png)
         assert r.css_width == pytest.approx(r.width_px * 96 / figures.DPI, abs=0.05)
         # The palette keeps the picture: small error against the full-colour raster.
-        a = np.asarray(prn, dtype=float)
-        b = np.asarray(scr.convert("RGB"), dtype=float)
-        sub = _find(a, b)
-        err = np.abs(sub - b)
+        err = np.abs(np.asarray(full, dtype=float) - np.asarray(scr.convert("RGB"), float))
         assert err.mean() < 2.0 and np.quantile(err, 0.999) < 40
-
-
-def _find(canvas, crop):
-    """The part of ``canvas`` that ``crop`` was cut from (its painted bounding box)."""
-    painted = (canvas != 255).any(axis=2)
-    rows, cols = np.flatnonzero(painted.any(axis=1)), np.flatnonzero(painted.any(axis=0))
-    pad = round(figures.PAD_IN * figures.DPI)
-    top, left = max(0, rows[0] - pad), max(0, cols[0] - pad)
-    return canvas[top:top + crop.shape[0], left:left + crop.shape[1]]
 
 
 def test_crop_leaves_a_white_margin_and_cuts_nothing(results):
@@ -166,10 +144,8 @@ def test_crop_leaves_a_white_margin_and_cuts_nothing(results):
     with matplotlib.rc_context(plots.STYLE):
         for req in view.figures:
             fig = figures.draw(req)
-            raster = figures.rasterise(fig)
-            rgb = raster.screen
+            rgb = figures.rasterise(fig)
             w_in, h_in = fig.get_size_inches()
-            assert raster.print.shape == (round(h_in * figures.DPI), round(w_in * figures.DPI), 3)
             assert rgb.shape[1] < w_in * figures.DPI and rgb.shape[0] <= h_in * figures.DPI
             ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
             assert (ring == 255).all()
@@ -187,12 +163,18 @@ def test_a_figure_wider_than_its_canvas_is_laid_out_tight():
         ax = fig.subplots()
         ax.plot([0, 1], [0, 1])
         ax.set_title("a title far longer than the two inches of this figure's canvas")
-        raster = figures.rasterise(fig)
-    rgb = raster.screen
-    assert raster.print is rgb                       # both uses: the whole, tight picture
+        rgb = figures.rasterise(fig)
     assert rgb.shape[1] > 2.0 * figures.DPI          # grew to show the whole title
     ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
     assert (ring == 255).all()
+
+
+def test_the_same_figure_gives_the_same_svg_bytes(results):
+    view = build_view(results)
+    a = figures.draw_batch(view.figures, ["print"])
+    b = figures.draw_batch(view.figures, ["print"])
+    assert all(a[k].print_svg == b[k].print_svg for k in a)
+    assert all(b"<dc:date>" not in f.print_svg for f in a.values())
 
 
 # --- the figure cache ----------------------------------------------------------------------
@@ -208,16 +190,16 @@ def test_figure_cache_returns_identical_bytes_without_drawing(results, tmp_path,
     book = _book(results)
     first = figures.render_figures(book.requests, cache_dir=tmp_path / "cache")
     names = sorted(p.name for p in (tmp_path / "cache").iterdir())
-    assert names == sorted(f"{k}.{m}.png" for k in first for m in ("print", "screen"))
-    fresh = render_documents(build_view(results))
-    assert render_documents(build_view(results), figure_cache_dir=tmp_path / "whole") == fresh
+    assert names == sorted(f"{k}.{m}" for k in first for m in ("print.svg", "screen.png"))
+    fresh = render_all(results, ["html", "pdf"])
+    assert render_all(results, ["html", "pdf"], figure_cache_dir=tmp_path / "whole") == fresh
 
     def no_drawing(req):
         raise AssertionError("a cached figure was drawn again")
 
     monkeypatch.setattr(figures, "draw", no_drawing)
     assert figures.render_figures(book.requests, cache_dir=tmp_path / "cache") == first
-    assert render_documents(build_view(results), figure_cache_dir=tmp_path / "whole") == fresh
+    assert render_all(results, ["html", "pdf"], figure_cache_dir=tmp_path / "whole") == fresh
 
 
 def test_figure_key_follows_the_content(results, monkeypatch):
@@ -239,17 +221,17 @@ def test_a_damaged_cache_file_is_drawn_again(results, tmp_path):
     cache = tmp_path / "cache"
     good = figures.render_figures(book.requests, ["print"], cache)
     key = book.requests[0].key
-    path = cache / f"{key}.print.png"
+    path = cache / f"{key}.print.svg"
     path.write_bytes(path.read_bytes()[:100])          # a write cut short
     again = figures.render_figures(book.requests, ["print"], cache)
-    assert again[key].print_png == good[key].print_png == path.read_bytes()
+    assert again[key].print_svg == good[key].print_svg == path.read_bytes()
 
 
 def test_a_cache_folder_that_cannot_be_written_costs_speed_only(results, tmp_path):
     blocked = tmp_path / "not-a-folder"
     blocked.write_text("a file where the cache folder should be")
     out = figures.render_figures(_book(results).requests, cache_dir=blocked)
-    assert out and all(r.print_png and r.screen_png for r in out.values())
+    assert out and all(r.print_svg and r.screen_png for r in out.values())
 
 
 def test_unknown_figure_kind_is_named():
@@ -337,6 +319,13 @@ def test_every_requirement_still_shows_verdict_value_threshold_margin_assumption
             c = cases[cid]
             block = section.split(f'id="{r["id"]}--{cid}">')[1].split("</div>")[0]
             assert f"badge v-{c['verdict']}" in block and "<b>Measured:</b>" in block
+            first = next(q["id"] for q in res["requirements"] if cid in q["cases"])
+            if first != r["id"]:   # shown in full once: here its own checks and a link
+                assert f'href="#{first}--{cid}"' in block
+                for ch in c["checks"]:
+                    assert (f"{ch['requirement']}#{ch['criterion']}" in block) == (
+                        ch["requirement"] == r["id"])
+                continue
             assert "Assumptions the verdict rests on" in block
             for a in c["assumptions"]:
                 assert a.replace("'", "&#39;").replace('"', "&#34;") in block

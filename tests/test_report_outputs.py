@@ -94,7 +94,7 @@ def test_failed_render_leaves_the_old_report_untouched(results, tmp_path, monkey
     out.mkdir()
     (out / "report.html").write_text("old report")
 
-    def boom(html, figures=None):
+    def boom(view, svgs):
         raise RuntimeError("renderer crashed")
 
     monkeypatch.setattr("fgs_verify.report.pdf.render_pdf", boom)

@@ -7,6 +7,7 @@ import json
 import sys
 from pathlib import Path
 
+from .executor_args import add_cache_arguments, cache_from_args
 from .verify_args import (add_format_argument, add_project_argument, check_out_dir,
                           prepare_out_dir)
 
@@ -23,6 +24,7 @@ def register(sub) -> None:
                    help="output folder (default: the folder holding RESULTS.json)")
     add_format_argument(p)
     add_project_argument(p)
+    add_cache_arguments(p)   # the figures (and an unchanged PDF) come from the run's cache
     p.set_defaults(func=_report)
 
 
@@ -50,12 +52,14 @@ def load_results(path: str | Path) -> dict:
 
 
 def _report(args: argparse.Namespace) -> int:
+    from ..report.document import load_document_settings
     from ..report.render_worker import render_worker_for
     from ..report.writer import publish_reports
     from ..verify.provenance import stale_files
     from .run import project_trades, report_rendering
 
     results = load_results(args.results)
+    document = load_document_settings(args.project)
     out = args.out if args.out is not None else str(Path(args.results).parent)
     check_out_dir(out, args.formats)
     for line in prepare_out_dir(out):
@@ -70,8 +74,12 @@ def _report(args: argparse.Namespace) -> int:
         stale = []
     for s in stale:
         print(f"fgs-verify: warning: stale result, input {s} since the run", file=sys.stderr)
-    with render_worker_for(args.formats) as slot:
-        written, rendered = publish_reports(results, out, args.formats, stale,
-                                            trades=project_trades(args.project, args.formats),
-                                            worker=slot.worker)
+    cache = cache_from_args(args, args.project)
+    # a worker only pays when figures are to be drawn: with a cache, started only if one is
+    with render_worker_for(args.formats, now=cache is None) as slot:
+        written, rendered = publish_reports(
+            results, out, args.formats, stale,
+            figure_cache_dir=cache.figures_dir if cache else None,
+            trades=project_trades(args.project, args.formats),
+            worker=slot.worker, document=document)
     return report_rendering(rendered, written)

@@ -69,7 +69,7 @@ def project_trades(root, formats) -> list[dict]:
         return []
     from ..trade.report import load_trade_results
 
-    return load_trade_results(root)
+    return load_trade_results(root, include_never_run=True)
 
 
 def report_rendering(rendered, written) -> int:
@@ -100,6 +100,8 @@ def _run(args: argparse.Namespace) -> int:
     check_out_dir(args.out, args.formats)
     project = load_project(args.project, overrides=overrides_of(args))
     project.raise_for_errors()
+    from ..report.document import load_document_settings
+    document = load_document_settings(project.root)   # the cover's settings: checked first
     for issue in project.warnings:
         print(issue.format(), file=sys.stderr)
     select_ids(project, args.only)   # an unknown --only id is an input error: nothing written
@@ -107,7 +109,7 @@ def _run(args: argparse.Namespace) -> int:
         print(f"fgs-verify: {args.out}: {line}", file=sys.stderr)
     max_runs = 2 if args.quick else args.max_runs
     cache = cache_from_args(args, args.project)
-    # the report's second process imports matplotlib and WeasyPrint while the cases run:
+    # the report's second process imports matplotlib while the cases run:
     # from the start without a cache, else once something is to be simulated
     with render_worker_for(args.formats, now=cache is None) as slot:
         progress = Progress(progress_from_args(args), on_start=slot.start)
@@ -117,6 +119,7 @@ def _run(args: argparse.Namespace) -> int:
         written, rendered = publish_reports(
             results, args.out, args.formats,
             figure_cache_dir=cache.figures_dir if cache else None,
-            trades=project_trades(project.root, args.formats), worker=slot.worker)
+            trades=project_trades(project.root, args.formats), worker=slot.worker,
+            document=document)
     print_summary(results)
     return report_rendering(rendered, written) or exit_code_for(results)

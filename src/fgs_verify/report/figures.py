@@ -5,23 +5,20 @@ returns the figure's key (None when there is nothing to draw). Equal ``(kind, pa
 give one key, so a figure shown under three requirements is drawn once and embedded once.
 :func:`render_figures` then draws (or loads from a cache folder) every figure of the book.
 
-One Agg rendering per figure, at :data:`DPI` and the figure's design size, serves both uses:
+One drawing per figure (a matplotlib ``Figure`` at its design size) serves both uses:
 
-* ``print``: the whole canvas as an RGB PNG (no alpha channel: WeasyPrint would split one
-  off and encode both), printed at the design size, i.e. at 150 dpi. Its size is known
-  before the figure is drawn (:attr:`FigureRequest.size_in`), so the PDF is laid out while
-  the figures are drawn and takes each one when it paints it (:mod:`.figure_source`); a
-  figure whose painting reaches the canvas's edge is laid out tight by matplotlib and
-  printed fitted into its design box;
-* ``screen``: the painted area plus :data:`PAD_IN` (what ``bbox_inches="tight"`` gives,
-  without drawing the figure twice) on a palette of :data:`SCREEN_COLOURS` colours, 3-4x
-  smaller, shown at the design size in CSS pixels (96 per inch), i.e. 1.56 image pixels
-  per CSS pixel, so the figure stays sharp on high-density screens.
+* ``print``: the figure as SVG (vector, text as paths, so the PDF looks the same on every
+  machine), shown in the PDF at its design size (:attr:`FigureRequest.size_in`, known before
+  it is drawn); ids and metadata are fixed, so the same payload gives the same bytes;
+* ``screen``: rasterised by Agg at :data:`DPI`, the painted area plus :data:`PAD_IN` (what
+  ``bbox_inches="tight"`` gives, without drawing the figure twice) on a palette of
+  :data:`SCREEN_COLOURS` colours, shown at the design size in CSS pixels (96 per inch),
+  i.e. 1.56 image pixels per CSS pixel, so the figure stays sharp on high-density screens.
 
 Cache: the key is the sha256 of the kind, the payload (canonical JSON), the style version of
 :mod:`.plots`, the matplotlib and Pillow versions and the raster settings (:data:`RASTER`);
-one file per key and use, ``<key>.print.png`` / ``<key>.screen.png``, written atomically. A
-file that is not a complete PNG is ignored (the figure is drawn again and the file
+one file per key and use, ``<key>.print.svg`` / ``<key>.screen.png``, written atomically. A
+file that is not a complete SVG / PNG is ignored (the figure is drawn again and the file
 replaced); a cache folder that cannot be written only costs speed, never the report.
 """
 
@@ -38,12 +35,11 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 from . import plots
-from .figure_source import figure_url
 
-#: Raster resolution, dots per inch of the design size (the print resolution).
+#: Screen raster resolution, dots per inch of the design size.
 DPI = 150
 #: White margin kept around the painted area, inches.
 PAD_IN = 0.06
@@ -54,11 +50,14 @@ SCREEN_ZLIB_LEVEL = 6
 #: CSS pixels per inch (the CSS reference pixel).
 CSS_PX_PER_IN = 96
 MEDIA = ("screen", "print")
-#: How the print raster is framed (part of the cache key): the whole design canvas.
-RASTER = f"print: canvas; screen: painted area, zlib {SCREEN_ZLIB_LEVEL}"
+#: How each use is made (part of the cache key).
+RASTER = f"print: svg, whole canvas; screen: painted area, zlib {SCREEN_ZLIB_LEVEL}"
+#: File suffix of each use in the cache folder.
+SUFFIX = {"print": "svg", "screen": "png"}
 
 _PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 _PNG_END = b"\x00\x00\x00\x00IEND\xaeB`\x82"
+_SVG_END = b"</svg>\n"
 
 
 @dataclass(frozen=True)
@@ -71,37 +70,20 @@ class FigureRequest:
 
     @property
     def size_in(self) -> tuple[float, float]:
-        """Design size (width, height), inches: the print raster's size at :data:`DPI`."""
+        """Design size (width, height), inches: the size the PDF shows the figure at."""
         return plots.design_size_in(self.kind, self.payload)
-
-    @property
-    def print_box(self) -> PrintBox:
-        """Where the PDF shows the figure (known before it is drawn)."""
-        w_in, h_in = self.size_in
-        return PrintBox(round(w_in, 3), round(h_in, 3), round(w_in * DPI), round(h_in * DPI),
-                        figure_url(self.key))
-
-
-class PrintBox(NamedTuple):
-    """A figure's box in the print HTML: its design size (inches; pixels at :data:`DPI`)
-    and the URL of its print raster (a matplotlib tight layout is fitted into the box)."""
-
-    width_in: float
-    height_in: float
-    width_px: int
-    height_px: int
-    url: str
 
 
 @dataclass(frozen=True)
 class RenderedFigure:
-    """The rasters of one figure (``None`` for a use that was not asked for);
-    ``width_px``/``height_px``: the screen raster's size."""
+    """One figure's renderings (``None`` for a use that was not asked for): ``print_svg``
+    the SVG of the PDF, ``screen_png`` the HTML's raster; ``width_px``/``height_px``: the
+    screen raster's size (0 without one)."""
 
     key: str
     width_px: int
     height_px: int
-    print_png: bytes | None = None
+    print_svg: bytes | None = None
     screen_png: bytes | None = None
 
     @property
@@ -117,12 +99,11 @@ class RenderedFigure:
     def css_height(self) -> float:
         return round(self.height_px * CSS_PX_PER_IN / DPI, 1)
 
-    def uri(self, medium: str) -> str:
-        """``data:`` URI of the raster for ``medium`` ("screen" or "print")."""
-        data = self.screen_png if medium == "screen" else self.print_png
-        if data is None:
+    def uri(self, medium: str = "screen") -> str:
+        """``data:`` URI of the screen raster (the HTML's only medium)."""
+        if medium != "screen" or self.screen_png is None:
             raise ValueError(f"figure {self.key[:12]} was not rendered for {medium}")
-        return "data:image/png;base64," + base64.b64encode(data).decode("ascii")
+        return "data:image/png;base64," + base64.b64encode(self.screen_png).decode("ascii")
 
 
 class FigureBook:
@@ -175,24 +156,18 @@ def png_size(data: bytes) -> tuple[int, int]:
     return struct.unpack(">II", data[16:24])
 
 
-def _complete_png(data: bytes) -> bool:
+def _complete(data: bytes, medium: str) -> bool:
+    if medium == "print":
+        return data.startswith(b"<?xml") and data.endswith(_SVG_END)
     return data.startswith(_PNG_SIGNATURE) and data.endswith(_PNG_END) and len(data) > 57
 
 
 # --- drawing and rasterising --------------------------------------------------------------
 
-@dataclass(frozen=True)
-class Raster:
-    """One figure's RGB pixels, ``(H, W, 3)`` uint8: ``print`` the whole canvas at
-    :data:`DPI`, ``screen`` what is painted plus :data:`PAD_IN`; both matplotlib's tight
-    layout when something reaches the canvas's edge."""
-
-    print: Any
-    screen: Any
-
-
-def rasterise(fig) -> Raster:
-    """The :class:`Raster` of ``fig`` (figures have a white background)."""
+def rasterise(fig):
+    """The screen raster of ``fig``, ``(H, W, 3)`` uint8 RGB: what is painted plus
+    :data:`PAD_IN` at :data:`DPI` (matplotlib's tight layout when something reaches the
+    canvas's edge; figures have a white background)."""
     import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -206,13 +181,11 @@ def rasterise(fig) -> Raster:
     cols = np.flatnonzero(painted.any(axis=0))
     h, w = painted.shape
     if rows.size == 0:
-        return Raster(whole, whole)
+        return whole
     if rows[0] == 0 or cols[0] == 0 or rows[-1] == h - 1 or cols[-1] == w - 1:
-        tight = _tight_raster(fig)   # something reaches the edge: let matplotlib lay out
-        return Raster(tight, tight)
+        return _tight_raster(fig)   # something reaches the edge: let matplotlib lay out
     pad = round(PAD_IN * DPI)
-    return Raster(whole, whole[max(0, rows[0] - pad):rows[-1] + 1 + pad,
-                               max(0, cols[0] - pad):cols[-1] + 1 + pad])
+    return whole[max(0, rows[0] - pad):rows[-1] + 1 + pad, max(0, cols[0] - pad):cols[-1] + 1 + pad]
 
 
 def _tight_raster(fig):
@@ -225,19 +198,25 @@ def _tight_raster(fig):
     return np.asarray(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
 
 
-def encode(raster: Raster, medium: str) -> bytes:
-    """PNG bytes of ``raster`` for ``medium``."""
+def encode_screen(raster) -> bytes:
+    """Palette PNG bytes of a screen raster."""
     import numpy as np
     from PIL import Image
 
-    image = Image.fromarray(np.ascontiguousarray(getattr(raster, medium)), "RGB")
+    image = Image.fromarray(np.ascontiguousarray(raster), "RGB")
     buf = io.BytesIO()
-    if medium == "print":
-        image.save(buf, format="PNG", compress_level=1)   # WeasyPrint re-encodes it
-    else:
-        image.quantize(SCREEN_COLOURS, method=Image.Quantize.FASTOCTREE,
-                       dither=Image.Dither.NONE).save(buf, format="PNG",
-                                                      compress_level=SCREEN_ZLIB_LEVEL)
+    image.quantize(SCREEN_COLOURS, method=Image.Quantize.FASTOCTREE,
+                   dither=Image.Dither.NONE).save(buf, format="PNG",
+                                                  compress_level=SCREEN_ZLIB_LEVEL)
+    return buf.getvalue()
+
+
+def to_svg(fig) -> bytes:
+    """The SVG of ``fig`` at its design size: text as paths, no date, element ids from a
+    fixed salt (call inside ``matplotlib.rc_context(plots.STYLE)``): the same figure gives
+    the same bytes."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "fgs-verify"})
     return buf.getvalue()
 
 
@@ -264,7 +243,7 @@ def draw(request: FigureRequest):
 # --- the cache -----------------------------------------------------------------------------
 
 def _cache_path(cache_dir: Path, key: str, medium: str) -> Path:
-    return cache_dir / f"{key}.{medium}.png"
+    return cache_dir / f"{key}.{medium}.{SUFFIX[medium]}"
 
 
 def _load(cache_dir: Path | None, key: str, medium: str) -> bytes | None:
@@ -274,7 +253,7 @@ def _load(cache_dir: Path | None, key: str, medium: str) -> bytes | None:
         data = _cache_path(cache_dir, key, medium).read_bytes()
     except OSError:
         return None
-    return data if _complete_png(data) else None
+    return data if _complete(data, medium) else None
 
 
 def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
@@ -294,21 +273,14 @@ def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
         pass   # a cache that cannot be written costs speed only
 
 
-#: ``on_print(key, png)``: called with each print raster as soon as it exists.
-OnPrint = Callable[[str, bytes], None]
-
-
 def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MEDIA,
-                   cache_dir: str | Path | None = None, worker=None,
-                   on_print: OnPrint | None = None) -> dict[str, RenderedFigure]:
-    """``{key: RenderedFigure}`` with the rasters for ``media`` of every request.
+                   cache_dir: str | Path | None = None,
+                   worker=None) -> dict[str, RenderedFigure]:
+    """``{key: RenderedFigure}`` with the renderings for ``media`` of every request.
 
     ``cache_dir``: a folder of rendered figures (None: no cache); figures found there are not
     drawn, figures drawn are stored there. ``worker``: a started
-    :class:`~.render_worker.RenderWorker` that draws part of them (None: all here; not used
-    with ``on_print``, when the worker is busy with the PDF). ``on_print``: see
-    :data:`OnPrint`; found figures first, then the drawn ones in request order (from the
-    encoding thread).
+    :class:`~.render_worker.RenderWorker` that draws part of them (None: all here).
     """
     for m in media:
         if m not in MEDIA:
@@ -321,19 +293,16 @@ def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MED
             continue
         found = {m: _load(folder, req.key, m) for m in media}
         if media and all(found.values()):
-            w, h = png_size(found.get("screen") or found["print"])
+            w, h = png_size(found["screen"]) if found.get("screen") else (0, 0)
             out[req.key] = RenderedFigure(req.key, w, h, found.get("print"),
                                           found.get("screen"))
-            if on_print and found.get("print"):
-                on_print(req.key, found["print"])
         else:
             missing[req.key] = req
     if missing:
-        drawn = _draw_missing(list(missing.values()), media,
-                              None if on_print else worker, on_print)
+        drawn = _draw_missing(list(missing.values()), media, worker)
         for fig in drawn.values():
             for m in media:
-                _store(folder, fig.key, m, fig.print_png if m == "print" else fig.screen_png)
+                _store(folder, fig.key, m, fig.print_svg if m == "print" else fig.screen_png)
         out.update(drawn)
     return out
 
@@ -357,12 +326,12 @@ def share(requests: Sequence[FigureRequest]) -> tuple[list[FigureRequest], list[
     return [requests[i] for i in here], [requests[i] for i in there]
 
 
-def _draw_missing(requests: list[FigureRequest], media: Sequence[str], worker=None,
-                  on_print: OnPrint | None = None) -> dict[str, RenderedFigure]:
+def _draw_missing(requests: list[FigureRequest], media: Sequence[str],
+                  worker=None) -> dict[str, RenderedFigure]:
     """Draw ``requests``: about half in ``worker`` when there is one and enough to share,
     the rest here; what the worker fails to draw is drawn here too."""
     if worker is None or len(requests) < SHARE_MIN_FIGURES:
-        return draw_batch(requests, media, on_print)
+        return draw_batch(requests, media)
     here, there = share(requests)
     future = worker.submit(draw_batch, there, tuple(media))
     out = draw_batch(here, media)
@@ -373,42 +342,27 @@ def _draw_missing(requests: list[FigureRequest], media: Sequence[str], worker=No
     return {r.key: out[r.key] for r in requests}
 
 
-#: With ``on_print``, the screen rasters of up to this many figures are encoded only after
-#: every print raster has been handed over (their pixels are kept meanwhile: ~1-3 MB each).
-DEFER_SCREEN_MAX = 48
-
-
-def draw_batch(requests: Sequence[FigureRequest], media: Sequence[str],
-               on_print: OnPrint | None = None) -> dict[str, RenderedFigure]:
-    """Draw and rasterise in this thread while a worker thread encodes (Pillow's quantiser
-    and zlib release the GIL; matplotlib's drawing does not). With ``on_print``, each print
-    raster is encoded and handed over first, and the screen rasters follow once every print
-    raster is out (the process waiting for them is then kept busy soonest)."""
+def draw_batch(requests: Sequence[FigureRequest],
+               media: Sequence[str]) -> dict[str, RenderedFigure]:
+    """Draw each figure once, then make its SVG (``print``) and its screen raster here while
+    a worker thread quantises and compresses the rasters (Pillow's quantiser and zlib
+    release the GIL; matplotlib does not)."""
     from concurrent.futures import ThreadPoolExecutor
 
     import matplotlib
 
-    def encode_print(req: FigureRequest, raster: Raster) -> bytes:
-        png = encode(raster, "print")
-        if on_print:
-            on_print(req.key, png)
-        return png
-
-    def figure(req: FigureRequest, raster: Raster, print_png) -> RenderedFigure:
-        return RenderedFigure(req.key, raster.screen.shape[1], raster.screen.shape[0],
-                              print_png.result() if print_png else None,
-                              encode(raster, "screen") if "screen" in media else None)
+    def figure(req: FigureRequest, raster, svg: bytes | None) -> RenderedFigure:
+        if raster is None:
+            return RenderedFigure(req.key, 0, 0, svg, None)
+        return RenderedFigure(req.key, raster.shape[1], raster.shape[0], svg,
+                              encode_screen(raster))
 
     with ThreadPoolExecutor(max_workers=1) as pool, matplotlib.rc_context(plots.STYLE):
-        deferred, pending = [], []
-        for i, req in enumerate(requests):
-            raster = rasterise(draw(req))
-            print_png = pool.submit(encode_print, req, raster) if "print" in media else None
-            if on_print and i < DEFER_SCREEN_MAX:
-                deferred.append((req, raster, print_png))
-            else:
-                pending.append((req.key, pool.submit(figure, req, raster, print_png)))
-        pending += [(req.key, pool.submit(figure, req, raster, print_png))
-                    for req, raster, print_png in deferred]
+        pending = []
+        for req in requests:
+            fig = draw(req)
+            raster = rasterise(fig) if "screen" in media else None
+            svg = to_svg(fig) if "print" in media else None
+            pending.append((req.key, pool.submit(figure, req, raster, svg)))
         done = {key: fut.result() for key, fut in pending}
     return {req.key: done[req.key] for req in requests}

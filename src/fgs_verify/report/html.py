@@ -1,25 +1,20 @@
-"""HTML report: jinja2 with autoescape, inline CSS, figures embedded once.
+"""HTML report (report.html): jinja2 with autoescape, inline CSS, figures embedded once.
 
-Two renderings of one view:
-
-* ``screen`` (report.html): each distinct figure is embedded once, as a palette PNG in an
-  SVG ``<image id="fig-...">`` at the first place that shows it; every later place draws
-  that element again with ``<svg><use href="#fig-..."/></svg>`` (a same-document reference:
-  no script, no request), so a figure shown under three requirements costs its bytes once
-  and is still seen in full where each requirement discusses it.
-* ``print`` (the input of the PDF): an SVG box of each figure's design size whose
-  ``<image>`` names the figure (``fgsfig:KEY``, :mod:`.figure_source`): the document needs
-  no figure to be drawn, and :func:`.pdf.render_pdf` takes the 150-dpi RGB PNGs as it paints.
+Each distinct figure is embedded once, as a palette PNG in an SVG ``<image id="fig-...">``
+at the first place that shows it; every later place draws that element again with
+``<svg><use href="#fig-..."/></svg>`` (a same-document reference: no script, no request),
+so a figure shown under three requirements costs its bytes once. The PDF is typeset from
+the same view by Typst (:mod:`.pdf`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-from .figures import MEDIA, RenderedFigure, render_figures
+from .figures import RenderedFigure, render_figures
 from .view import ReportView
 
 
@@ -39,18 +34,14 @@ def stylesheet() -> str:
         encoding="utf-8")
 
 
-def render_html(view: ReportView, medium: str = "screen",
-                figures: Mapping[str, RenderedFigure] | None = None,
+def render_html(view: ReportView, figures: Mapping[str, RenderedFigure] | None = None,
                 figure_cache_dir: str | Path | None = None) -> str:
-    """The HTML document of ``view`` for ``medium``: "screen" (report.html, self-contained;
-    ``figures``: the rendered figures by key, when None rendered here, reading and filling
-    ``figure_cache_dir`` if given) or "print" (the PDF's input; it needs no figure)."""
+    """The self-contained HTML document of ``view``; ``figures``: the rendered figures by
+    key (when None rendered here, reading and filling ``figure_cache_dir`` if given)."""
     from markupsafe import Markup
 
-    if medium not in MEDIA:
-        raise ValueError(f"unknown medium {medium!r}; expected one of {MEDIA}")
-    if figures is None and medium == "screen":
-        figures = render_figures(view.figures, [medium], figure_cache_dir)
+    if figures is None:
+        figures = render_figures(view.figures, ["screen"], figure_cache_dir)
     template = _environment().get_template("report.html.j2")
     embedded: set[str] = set()
 
@@ -61,16 +52,5 @@ def render_html(view: ReportView, medium: str = "screen",
         return new
 
     # The stylesheet is package data (never user input); escaping it would break its quotes.
-    boxes = {req.key: req.print_box for req in view.figures} if medium == "print" else {}
-    return template.render(v=view, css=Markup(stylesheet()), medium=medium, figs=figures,
-                           boxes=boxes, first_use=first_use)
-
-
-def render_documents(view: ReportView, media: Sequence[str] = MEDIA,
-                     figure_cache_dir: str | Path | None = None,
-                     worker=None) -> dict[str, str]:
-    """``{medium: HTML}`` for ``media``, the screen's figures drawn (or loaded) once, part
-    of them by ``worker`` (a :class:`~.render_worker.RenderWorker`) when given."""
-    figures = (render_figures(view.figures, ["screen"], figure_cache_dir, worker)
-               if "screen" in media else {})
-    return {m: render_html(view, m, figures) for m in media}
+    return template.render(v=view, css=Markup(stylesheet()), figs=figures,
+                           first_use=first_use)

@@ -1,110 +1,112 @@
-"""PDF report: the same HTML, paginated by WeasyPrint (A4, page numbers from the CSS).
+"""PDF report: the report view typeset by Typst (the ``typst`` package, in this process).
 
-What the PDF needs from the system: WeasyPrint draws text with Pango (``libpango-1.0-0``,
-``libpangoft2-1.0-0``) and HarfBuzz (``libharfbuzz0b``); without Pango it cannot start and
-the PDF is not written (the other reports are, see the README). ``libharfbuzz-subset0``
-(HarfBuzz-Subset, for font subsetting) is optional in WeasyPrint 70: without it WeasyPrint
-warns at import and subsets the fonts with fontTools (slower) — that warning is a note of
-the run
-(:func:`pdf_backend_notes`), never a failure.
+The template ``templates/report.typ`` (package data) reads the view as data:
+``json(bytes(sys.inputs.report))`` and each figure's SVG as ``sys.inputs."fig-KEY"``. No
+user string (statement, id, assumption) is ever spliced into markup, so nothing needs
+escaping and a hostile string prints verbatim. Only the fonts Typst embeds are used
+(``ignore_system_fonts``): the same inputs give a byte-identical PDF on every machine, and
+nothing is loaded from the system (no Pango, HarfBuzz or fontconfig). The document is
+PDF/A-2b, its bookmarks are the headings' outline.
 """
 
 from __future__ import annotations
 
-import logging
-import re
+import dataclasses
+import hashlib
+import json
+from collections.abc import Mapping
+from datetime import datetime, timezone
 from functools import lru_cache
+from importlib import resources
+from pathlib import Path
 
-from .figure_source import SCHEME, FigureFolder, FigureMemory, FigureUnavailable, key_of
-from .notes import capture_renderer_warnings
+from .figures import FigureRequest
+from .view import STATUS_TEXT, VERDICT_TEXT, ReportView
 
-#: What :func:`render_pdf` takes the figures from.
-FigureSource = FigureMemory | FigureFolder
-
-
-class PdfUnavailable(RuntimeError):
-    """The PDF backend cannot start on this machine (a system library is missing)."""
-
-
-def _import_html_class() -> type:
-    try:
-        from weasyprint import HTML
-    except (OSError, ImportError) as exc:   # OSError: cffi cannot dlopen Pango / HarfBuzz
-        first = " ".join(str(exc).split())[:200]
-        raise PdfUnavailable(
-            f"WeasyPrint cannot start ({type(exc).__name__}: {first}); the PDF needs the "
-            "system libraries Pango and HarfBuzz (Debian/Ubuntu: apt-get install "
-            "libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz0b)") from None
-    return HTML
+#: The PDF standard the document claims (checked by Typst while it writes it).
+PDF_STANDARDS = ("a-2b",)
+TEMPLATE = "templates/report.typ"
 
 
-@lru_cache(maxsize=1)
-def _backend() -> tuple[type, tuple[str, ...]]:
-    """WeasyPrint's ``HTML`` class and the notes its import raised (once per process: a
-    module warns only when first imported, so the notes are kept for later renders)."""
-    notes: list[str] = []
-    with capture_renderer_warnings(notes):
-        html_class = _import_html_class()
-    for name in ("weasyprint", "fontTools"):
-        logging.getLogger(name).setLevel(logging.ERROR)
-    return html_class, tuple(notes)
+class PdfError(RuntimeError):
+    """Typst rejected the document (a defect of the template or of the view, not of the
+    user's input: every value is data)."""
 
 
-def pdf_backend_notes() -> list[str]:
-    """Notes raised when the PDF backend was loaded (e.g. HarfBuzz-Subset missing)."""
-    return list(_backend()[1])
+def _plain(value):
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: _plain(getattr(value, f.name)) for f in dataclasses.fields(value)}
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
+def report_data(view: ReportView) -> dict:
+    """The view as the template's JSON document: every field but the figures' payloads
+    (``figure_sizes``: each figure's design size, inches, by key), the verdict and status
+    texts, and the cover's date."""
+    data = {f.name: _plain(getattr(view, f.name)) for f in dataclasses.fields(view)
+            if f.name != "figures"}
+    data["figure_sizes"] = {r.key: list(r.size_in) for r in view.figures}
+    data["verdict_text"] = {str(k).lower() if k else "none": v for k, v in VERDICT_TEXT.items()}
+    data["status_text"] = dict(STATUS_TEXT)
+    data["date"] = view.generated_at[:10] or "undated"
+    return data
 
 
 @lru_cache(maxsize=1)
-def _fetcher_class() -> type:
-    """WeasyPrint's URL fetcher, answering ``fgsfig:`` URLs from a figure source and keeping
-    what it gave and what failed (WeasyPrint logs a failed SVG image and draws on)."""
-    from weasyprint.urls import FatalURLFetchingError, URLFetcher, URLFetcherResponse
-
-    class FigureFetcher(URLFetcher):
-        def __init__(self, figures: FigureSource | None) -> None:
-            super().__init__()
-            self._figures = figures
-            self.given: set[str] = set()
-            self.failed: list[str] = []
-
-        def fetch(self, url, headers=None):
-            key = key_of(url)
-            if key is None:
-                return super().fetch(url, headers)
-            try:
-                if self._figures is None:
-                    raise FigureUnavailable(f"figure {key[:12]}: no figures were given")
-                png = self._figures.print_png(key)
-            except FigureUnavailable as exc:   # stop the render where WeasyPrint lets it
-                self.failed.append(str(exc))
-                raise FatalURLFetchingError(str(exc)) from exc
-            self.given.add(key)
-            return URLFetcherResponse(url, png, {"Content-Type": "image/png"})
-
-    return FigureFetcher
+def template_text() -> str:
+    return resources.files("fgs_verify.report").joinpath(TEMPLATE).read_text(encoding="utf-8")
 
 
-_FIGURE_KEYS = re.compile(re.escape(SCHEME) + r"([0-9A-Za-z_-]+)")
-
-
-def render_pdf(html: str, figures: FigureSource | None = None) -> bytes:
-    """PDF bytes of ``html`` (a self-contained document but for its figures, which
-    ``figures`` gives by key as the PDF is painted; no network access is needed). Raises
-    :class:`~.figure_source.FigureUnavailable` unless every figure was painted: never a PDF
-    with a figure missing."""
-    from weasyprint.urls import FatalURLFetchingError
-
-    html_class, _ = _backend()
-    fetcher = _fetcher_class()(figures)
+def _timestamp(generated_at: str) -> int | None:
+    """The document's date (PDF metadata), seconds since the epoch, from the results' time:
+    a fixed date keeps the PDF identical for identical results."""
     try:
-        pdf = html_class(string=html, base_url=".", url_fetcher=fetcher).write_pdf()
-    except FatalURLFetchingError:   # a BaseException: made an ordinary error below
-        pass
-    else:
-        unpainted = set(_FIGURE_KEYS.findall(html)) - fetcher.given
-        if not fetcher.failed and not unpainted:
-            return pdf
-        if not fetcher.failed:
-            fetcher.failed.append(f"figure {min(unpainted)[:12]} was not painted")
-    raise FigureUnavailable(fetcher.failed[0])
+        when = datetime.strptime(generated_at, "%Y-%m-%dT%H:%M:%SZ")
+    except ValueError:
+        return 0
+    return int(when.replace(tzinfo=timezone.utc).timestamp())
+
+
+def document_key(view: ReportView) -> str:
+    """sha256 of everything the PDF is made from but the figures' bytes (their keys are in
+    the view): the view's data, the template and the Typst version."""
+    import typst
+
+    h = hashlib.sha256()
+    for part in (json.dumps(report_data(view), sort_keys=True, ensure_ascii=False),
+                 template_text(), getattr(typst, "__version__", "?"), repr(PDF_STANDARDS)):
+        h.update(part.encode("utf-8"))
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def render_pdf(view: ReportView, svgs: Mapping[str, bytes]) -> bytes:
+    """The PDF of ``view``; ``svgs``: every figure's SVG by key (:attr:`RenderedFigure.
+    print_svg`). Raises :class:`KeyError` for a figure not given (never a PDF without one)
+    and :class:`PdfError` when Typst rejects the document."""
+    import typst
+
+    missing = [r.key for r in view.figures if r.key not in svgs]
+    if missing:
+        raise KeyError(f"figure {missing[0][:12]} was not drawn for the PDF")
+    inputs = {"report": json.dumps(report_data(view), ensure_ascii=False)}
+    inputs.update({f"fig-{r.key}": svgs[r.key].decode("utf-8") for r in _distinct(view)})
+    with resources.as_file(resources.files("fgs_verify.report").joinpath(TEMPLATE)) as path:
+        try:
+            return typst.compile(str(path), root=str(Path(path).parent), sys_inputs=inputs,
+                                 ignore_system_fonts=True, font_paths=[],
+                                 pdf_standards=list(PDF_STANDARDS),
+                                 timestamp=_timestamp(view.generated_at))
+        except typst.TypstError as exc:
+            raise PdfError(f"Typst could not typeset the report: {exc} {exc.args!r}") from None
+
+
+def _distinct(view: ReportView) -> list[FigureRequest]:
+    seen: dict[str, FigureRequest] = {}
+    for r in view.figures:
+        seen.setdefault(r.key, r)
+    return list(seen.values())

@@ -1,21 +1,20 @@
-"""A second process for the report: it renders the PDF while this process draws the figures.
+"""A second process for the report: it draws about half of the figures while this process
+draws the others (matplotlib is single-threaded Python; the PDF itself is typeset by Typst
+here, in a fraction of a second, once every figure is drawn).
 
-The report's work (matplotlib figures, WeasyPrint) is single-threaded Python. A
-:class:`RenderWorker` started early — when ``run`` has parsed its options — imports
-WeasyPrint (~1 s) while the simulations run. For the report it lays the PDF out while this
-process draws the figures, and takes each figure as it paints it (:mod:`.figure_source`);
-without a PDF to render it draws about half of the figures instead::
+A :class:`RenderWorker` started early — when ``run`` has parsed its options — imports
+matplotlib and loads the report's font while the simulations run::
 
     worker = RenderWorker.start()                  # imports in the background
     ...                                            # the verification
-    render_reports(results, ..., worker=worker)    # the PDF there, the figures here
+    render_reports(results, ..., worker=worker)    # half of the figures there
     worker.close()
 
-Nothing depends on where a figure or the PDF is made: the worker runs the same functions
-on the same inputs (:func:`.figures.draw_batch`, :func:`.pdf.render_pdf`). Warnings raised
-in the worker are sent back and re-issued here (:func:`reissue`), so they become notes or
-errors exactly as in-process ones do. A worker that cannot start, raises or dies only costs
-speed: :meth:`call` then returns None and the caller does the work itself.
+Nothing depends on where a figure is drawn: the worker runs the same function on the same
+inputs (:func:`.figures.draw_batch`). Warnings raised in the worker are sent back and
+re-issued here (:func:`reissue`), so they become notes or errors exactly as in-process ones
+do. A worker that cannot start, raises or dies only costs speed: :meth:`call` then returns
+None and the caller does the work itself.
 """
 
 from __future__ import annotations
@@ -49,20 +48,10 @@ def _mp_context():
 
 # --- in the worker ---------------------------------------------------------------------------
 
-#: The PDF backend's import notes, or why it cannot start (set by :func:`_init`).
-_BACKEND: tuple[list[str], str | None] = ([], None)
-
-
 def _init() -> None:
-    """Worker initialiser: import the PDF backend (matplotlib is imported only should the
-    worker be asked to draw)."""
-    global _BACKEND
-    from .pdf import PdfUnavailable, pdf_backend_notes
-
-    try:
-        _BACKEND = (pdf_backend_notes(), None)
-    except PdfUnavailable as exc:
-        _BACKEND = ([], str(exc))
+    """Worker initialiser: import matplotlib and load the report's font (a failure is left
+    to the drawing itself, which then fails as it would here)."""
+    _preload_matplotlib()
 
 
 def _recorded(fn: Callable, *args: Any) -> tuple[Any, list[SentWarning]]:
@@ -71,10 +60,6 @@ def _recorded(fn: Callable, *args: Any) -> tuple[Any, list[SentWarning]]:
         warnings.simplefilter("always")
         value = fn(*args)
     return value, [(w.message, w.category, w.filename, w.lineno) for w in caught]
-
-
-def _backend_state() -> tuple[list[str], str | None]:
-    return _BACKEND
 
 
 def _ready() -> bool:
@@ -139,11 +124,6 @@ class RenderWorker:
         """:meth:`submit` and wait for its :meth:`result`."""
         return self.result(self.submit(fn, *args))
 
-    def backend(self) -> tuple[list[str], str | None] | None:
-        """(the PDF backend's import notes, why it cannot start or None), as the worker
-        found them; None when the worker failed."""
-        return self.call(_backend_state)
-
     def close(self) -> None:
         """Stop the worker (idempotent). A worker that was never asked for anything (every
         figure and the PDF came from the cache) is terminated instead of being waited for
@@ -163,7 +143,7 @@ class RenderWorker:
 class WorkerSlot:
     """A :class:`RenderWorker` started on demand (:meth:`start`, idempotent), e.g. when the
     first simulation starts: a rerun whose results, figures and PDF all come from the caches
-    then never pays for one (~1 s of imports on the second CPU). It is started on a thread
+    then never pays for one (~0.5 s of imports on the second CPU). It is started on a thread
     (starting a process waits for the fork server, which may still be importing the
     simulation); a second thread imports matplotlib and loads the report's font here
     meanwhile (:func:`.figures.preload`, ~0.5 s that would otherwise delay the first

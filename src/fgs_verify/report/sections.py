@@ -7,7 +7,9 @@
   beside the Monte Carlo one, per axis, with the > 25 % warning);
 * :func:`trades_view` — every trade study whose results were found, with its answer and
   figures; a trade whose inputs changed since it ran is labelled stale, never shown as
-  current.
+  current;
+* :func:`guidance_view` — the "Design guidance" lines: one per trade spec of the project,
+  its answer and its freshness (fresh, stale, never run).
 """
 
 from __future__ import annotations
@@ -104,6 +106,8 @@ def trades_view(results: dict, book: FigureBook) -> list[TradeView]:
     :func:`fgs_verify.trade.report.load_trade_results`)."""
     out = []
     for t in results.get("trades") or []:
+        if t.get("never_run"):
+            continue
         figs = []
         for f in t.get("figures", []):
             png = f.get("png")
@@ -116,4 +120,36 @@ def trades_view(results: dict, book: FigureBook) -> list[TradeView]:
         out.append(TradeView(t["name"], t.get("title", t["name"]), t.get("answer", ""),
                              bool(t.get("stale")), list(t.get("stale_reasons", [])),
                              bool(t.get("quick_look")), summary, figs))
+    return out
+
+
+@dataclass(frozen=True)
+class GuidanceLine:
+    name: str
+    title: str
+    freshness: str        # "fresh", "stale" or "never run"
+    answer: str           # one line
+    note: str             # when it ran / why stale / how to run it
+
+
+def guidance_view(results: dict) -> list[GuidanceLine]:
+    """One line per trade of the project (``results["trades"]``, see
+    :func:`fgs_verify.trade.report.load_trade_results`): the latest answer and whether it
+    still holds for the current inputs."""
+    out = []
+    for t in results.get("trades") or []:
+        name = t["name"]
+        if t.get("never_run"):
+            out.append(GuidanceLine(name, t.get("title") or name, "never run", "",
+                                    f"run: fgs-verify trade run {name}"))
+            continue
+        answer = " ".join(str(t.get("answer") or "no answer recorded").split())
+        if t.get("stale"):
+            reasons = "; ".join(t.get("stale_reasons", [])) or "inputs changed"
+            note = f"{reasons}; re-run: fgs-verify trade run {name}"
+        else:
+            note = f"run {t.get('generated_at') or '?'}" + (
+                " (quick look: --points/--runs)" if t.get("quick_look") else "")
+        out.append(GuidanceLine(name, t.get("title") or name,
+                                "stale" if t.get("stale") else "fresh", answer, note))
     return out

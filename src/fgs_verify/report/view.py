@@ -127,6 +127,10 @@ class CaseView:
     statistics: list = field(default_factory=list)
     cross_check: list[str] = field(default_factory=list)
     cross_check_warning: bool = False
+    #: set when the case was shown in full under an earlier requirement: that block's
+    #: anchor (this place shows the case's checks of this requirement and refers to it)
+    full_at: str = ""
+    full_under: str = ""
 
 
 @dataclass(frozen=True)
@@ -183,6 +187,12 @@ class ReportView:
     figures: list[FigureRequest] = field(default_factory=list)
     #: the trade studies found for this project (see :mod:`.sections`)
     trades: list = field(default_factory=list)
+    #: document control: number, revision, title, approvers (:mod:`.document`)
+    document: dict = field(default_factory=dict)
+    #: the run's id: the first 12 hex digits of the sha256 of its results (time aside)
+    run_id: str = ""
+    #: "Design guidance": one line per trade spec with its freshness (:mod:`.sections`)
+    guidance: list = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -306,8 +316,21 @@ def _case_view(c: dict, req_id: str, series: _SeriesFigures, book: FigureBook) -
                     cross_check_warning=warn)
 
 
+def _reference_view(c: dict, req_id: str, full: CaseView) -> CaseView:
+    """A case shown in full under an earlier requirement: its checks of ``req_id`` and a
+    reference to the full block (no figure, nothing printed twice)."""
+    own = [ch for ch, raw in zip(full.checks, c["checks"], strict=True)
+           if raw["requirement"] == req_id]
+    return CaseView(id=full.id, anchor=f"{req_id}--{full.id}", role=full.role,
+                    title=full.title, description="", verdict=full.verdict,
+                    reason=full.reason, value=full.value, checks=own, scenario=[],
+                    assumptions=[], runs=full.runs, figures=[], file=full.file,
+                    full_at=full.anchor, full_under=full.anchor.split("--", 1)[0])
+
+
 def _requirement_view(r: dict, cases: dict[str, dict], objectives: dict[str, dict],
-                      series: _SeriesFigures, book: FigureBook) -> RequirementView:
+                      series: _SeriesFigures, book: FigureBook,
+                      shown: dict[str, CaseView] | None = None) -> RequirementView:
     crits = [CriterionView(cr["id"], f"{cr['metric']} {cr['operator']} {cr['threshold']}"
                            + (f" ({_conditions_text(cr['conditions'])})"
                               if cr["conditions"] else "")
@@ -320,9 +343,20 @@ def _requirement_view(r: dict, cases: dict[str, dict], objectives: dict[str, dic
         source=r.get("source", ""), parents=parents, method=r["method"],
         spec_status=r["spec_status"], tags=", ".join(r["tags"]), status=r["status"],
         notes=r.get("notes", ""), criteria=crits,
-        cases=[_case_view(cases[cid], r["id"], series, book) for cid in r["cases"]
+        cases=[_case_once(cases[cid], r["id"], series, book, shown) for cid in r["cases"]
                if cid in cases],
         file=r.get("file", ""))
+
+
+def _case_once(c: dict, req_id: str, series: _SeriesFigures, book: FigureBook,
+               shown: dict[str, CaseView] | None) -> CaseView:
+    """The case in full the first time it is shown, a reference to that block after."""
+    if shown is not None and c["id"] in shown:
+        return _reference_view(c, req_id, shown[c["id"]])
+    full = _case_view(c, req_id, series, book)
+    if shown is not None:
+        shown[c["id"]] = full
+    return full
 
 
 def _matrix_view(results: dict) -> list[MatrixRow]:
@@ -333,8 +367,25 @@ def _matrix_view(results: dict) -> list[MatrixRow]:
             for m in results["matrix"]]
 
 
-def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
-    """Build the view model of ``results`` (a results document)."""
+def run_id(results: dict) -> str:
+    """The run's id: sha256 of the results apart from their time, first 12 hex digits (the
+    same results give the same id; any changed value, another)."""
+    import hashlib
+    import json
+
+    body = json.dumps({k: v for k, v in results.items() if k not in ("generated_at", "trades")},
+                      sort_keys=True, default=str).encode()
+    return hashlib.sha256(body).hexdigest()[:12]
+
+
+def build_view(results: dict, stale: list[str] | None = None,
+               document=None) -> ReportView:
+    """Build the view model of ``results`` (a results document); ``document``: the
+    :class:`~.document.DocumentSettings` of the cover (None: the defaults)."""
+    from .document import DocumentSettings
+    from .sections import guidance_view
+
+    doc = document if document is not None else DocumentSettings()
     prov = results.get("provenance", {})
     git = prov.get("git", {})
     cases = {c["id"]: c for c in results["cases"]}
@@ -342,7 +393,8 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
     margin_key = book.add("margins", plots.margin_payload(results["cases"]))
     series = _SeriesFigures(results.get("scenarios", []), book)
     objectives = {o["id"]: o for o in results.get("objectives", [])}
-    reqs = [_requirement_view(r, cases, objectives, series, book)
+    shown: dict[str, CaseView] = {}
+    reqs = [_requirement_view(r, cases, objectives, series, book, shown)
             for r in results["requirements"]]
     trades = trades_view(results, book)
     summ = results["summary"]
@@ -355,7 +407,7 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
                 f"{summ.get('scenarios', 0)} scenario(s)")
     opts = prov.get("options", {})
     return ReportView(
-        title="GigaBIT FGS verification report",
+        title=doc.title,
         generated_at=results.get("generated_at", ""),
         git=f"{git.get('commit', 'unknown')}" + (" (uncommitted changes)" if git.get("dirty")
                                                  else ""),
@@ -379,4 +431,5 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
                   if r["status"] != "verified"],
         models=_models_view(results), consistency=_consistency_view(results),
         render_notes=list(prov.get("render_notes", [])), figures=book.requests,
-        trades=trades)
+        trades=trades, document=doc.model_dump(mode="json"), run_id=run_id(results),
+        guidance=guidance_view(results))

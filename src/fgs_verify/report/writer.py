@@ -61,20 +61,18 @@ def _with_notes(results: dict, notes: list[str]) -> dict:
 def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
                    stale: list[str] | None = None,
                    figure_cache_dir: str | Path | None = None,
-                   trades: list[dict] | None = None, worker=None) -> RenderedReports:
+                   trades: list[dict] | None = None, worker=None,
+                   document=None) -> RenderedReports:
     """Render the requested formats; third-party warnings become ``notes`` (see
     :mod:`.notes`), recorded in the results' ``provenance.render_notes``.
-    ``figure_cache_dir``: folder of rendered figures reused across runs (None: no cache).
-    ``trades``: the project's trade studies for the HTML/PDF "Trade studies" section
-    (:func:`fgs_verify.trade.report.load_trade_results`; not part of results.json).
-    ``worker``: a started :class:`~.render_worker.RenderWorker` that renders the PDF while
-    this process draws the figures (or, without a PDF to render, draws part of them; None:
-    all in this process; the outputs are the same)."""
-    from .figures import render_figures
-    from .html import render_html
+    ``figure_cache_dir``: folder of rendered figures (and PDFs) reused across runs (None: no
+    cache). ``trades``: the project's trade studies for the HTML/PDF "Design guidance" and
+    "Trade studies" sections (:func:`fgs_verify.trade.report.load_trade_results`; not part
+    of results.json). ``worker``: a started :class:`~.render_worker.RenderWorker` that draws
+    about half of the figures (None: all in this process; the outputs are the same).
+    ``document``: the cover's :class:`~.document.DocumentSettings` (None: the defaults)."""
     from .junit import render_junit
     from .tables import render_csv, render_json
-    from .view import build_view
 
     out: dict[str, bytes] = {}
     missing: dict[str, str] = {}
@@ -82,126 +80,55 @@ def render_reports(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
         out[OUTPUTS["csv"]] = render_csv(results).encode("utf-8")
     if "junit" in formats:
         out[OUTPUTS["junit"]] = render_junit(results)
-    backend, want_pdf = [], "pdf" in formats
-    if want_pdf:   # its import-time warnings belong in the HTML/PDF provenance too
-        known = reuse.known_backend_notes(figure_cache_dir)
-        backend = known if known is not None else _import_backend(missing, worker)
-        want_pdf = OUTPUTS["pdf"] not in missing
     rendering: list[str] = []   # warnings raised while rendering (figures, PDF)
-    if "html" in formats or want_pdf:
-        shown = reuse.stable_time(results, figure_cache_dir)
-        if trades:
-            shown = {**shown, "trades": trades}
-
-        def view_with(notes: list[str]):
-            with capture_renderer_warnings(rendering):
-                return build_view(_with_notes(shown, notes), stale)
-
-        view, pdf, print_html = view_with(backend), None, ""
-        if want_pdf:
-            print_html = render_html(view, "print")
-            pdf = reuse.load_pdf(figure_cache_dir, print_html)
-            if pdf is None:
-                real = _import_backend(missing, worker)
-                want_pdf = OUTPUTS["pdf"] not in missing
-                if want_pdf:
-                    reuse.store_backend_notes(figure_cache_dir, real)
-                    if real != backend:   # the machine changed since the notes were kept
-                        backend, view = real, view_with(real)
-                        print_html = render_html(view, "print")
-        to_render = want_pdf and pdf is None
-        media = [m for m, wanted in (("screen", "html" in formats), ("print", to_render))
-                 if wanted]
-        with _PdfJob(worker if to_render else None, print_html, rendering) as job:
-            with capture_renderer_warnings(rendering):
-                figs = render_figures(view.figures, media, figure_cache_dir, worker,
-                                      on_print=job.put if job.active else None
-                                      ) if media else {}   # a reused PDF alone needs none
-                if "html" in formats:
-                    out[OUTPUTS["html"]] = render_html(view, "screen", figs).encode("utf-8")
-            if to_render:
-                pdf = job.result()
-                if pdf is None:   # no worker, or it failed: here
-                    pdf = _render_pdf(print_html, figs, rendering)
-                reuse.store_pdf(figure_cache_dir, print_html, pdf)
-        if pdf is not None:
-            out[OUTPUTS["pdf"]] = pdf
-    notes = list(dict.fromkeys([*backend, *rendering]))
+    if "html" in formats or "pdf" in formats:
+        out.update(_documents(results, formats, stale, figure_cache_dir, trades, worker,
+                              document, rendering, missing))
+    notes = list(dict.fromkeys(rendering))
     if "json" in formats:
         out[OUTPUTS["json"]] = render_json(_with_notes(results, notes)).encode("utf-8")
     return RenderedReports(out, notes, missing)
 
 
-def _import_backend(missing: dict[str, str], worker=None) -> list[str]:
-    """The PDF backend's import-time notes (as ``worker`` found them, when given); records
-    why the PDF cannot be made instead."""
-    from .pdf import PdfUnavailable, pdf_backend_notes
+def _documents(results: dict, formats: Sequence[str], stale, figure_cache_dir, trades,
+               worker, document, notes: list[str], missing: dict[str, str]
+               ) -> dict[str, bytes]:
+    """report.html and report.pdf: one view, each figure drawn once for the media asked
+    (the PDF's SVG, the HTML's raster), the PDF reused when its inputs are unchanged."""
+    from .figures import render_figures
+    from .html import render_html
+    from .view import build_view
 
-    state = worker.backend() if worker is not None else None
-    if state is not None:
-        notes, why = state
-        if why:
-            missing[OUTPUTS["pdf"]] = why
-        return list(notes)
-    try:
-        return pdf_backend_notes()
-    except PdfUnavailable as exc:   # the other outputs are still made
-        missing[OUTPUTS["pdf"]] = str(exc)
-        return []
-
-
-def _render_pdf(print_html: str, figs: dict, notes: list[str]) -> bytes:
-    """The PDF rendered here from the drawn figures (its warnings into ``notes``)."""
-    from .figure_source import FigureMemory
-    from .pdf import render_pdf
-
+    shown = reuse.stable_time(results, figure_cache_dir)
+    if trades:
+        shown = {**shown, "trades": trades}
     with capture_renderer_warnings(notes):
-        return render_pdf(print_html, FigureMemory({k: f.print_png for k, f in figs.items()}))
-
-
-class _PdfJob:
-    """The PDF rendered by a worker while this process draws the figures: the worker lays
-    the pages out and takes each figure from a :class:`~.figure_source.FigureExchange` as it
-    paints it. Inactive without a worker (or when it cannot take the task); a figure that
-    cannot be handed over ends the job, and :meth:`result` is then None (the caller renders
-    the PDF itself)."""
-
-    def __init__(self, worker, print_html: str, notes: list[str]) -> None:
-        self._worker, self._notes, self._future, self._exchange = worker, notes, None, None
-        if worker is None:
-            return
-        from .figure_source import FigureExchange
-        from .pdf import render_pdf
-
-        self._exchange = FigureExchange()
-        self._future = worker.submit(render_pdf, print_html, self._exchange.reader())
-        if self._future is None:
-            self._exchange.close()
-            self._exchange = None
-
-    @property
-    def active(self) -> bool:
-        return self._exchange is not None
-
-    def put(self, key: str, png: bytes) -> None:
-        """Hand figure ``key``'s print raster to the worker (a failure ends the job)."""
+        view = build_view(shown, stale, document)
+    out: dict[str, bytes] = {}
+    pdf, key, want_pdf = None, "", "pdf" in formats
+    if want_pdf:
         try:
-            self._exchange.put(key, png)
-        except OSError:
-            self._exchange.abort()
-
-    def result(self) -> bytes | None:
-        if self._future is None:
-            return None
-        with capture_renderer_warnings(self._notes):
-            return self._worker.result(self._future)
-
-    def __enter__(self) -> _PdfJob:
-        return self
-
-    def __exit__(self, *exc) -> None:
-        if self._exchange is not None:
-            self._exchange.__exit__(*exc)
+            from .pdf import document_key
+            key = document_key(view)
+        except ImportError as exc:   # typst is a core dependency: a broken install
+            missing[OUTPUTS["pdf"]] = (f"the PDF needs the 'typst' package ({exc}); "
+                                       "reinstall: pip install typst")
+            want_pdf = False
+        else:
+            pdf = reuse.load_pdf(figure_cache_dir, key)
+    media = [m for m, wanted in (("screen", "html" in formats),
+                                 ("print", want_pdf and pdf is None)) if wanted]
+    with capture_renderer_warnings(notes):
+        figs = render_figures(view.figures, media, figure_cache_dir, worker) if media else {}
+        if "html" in formats:
+            out[OUTPUTS["html"]] = render_html(view, figs).encode("utf-8")
+        if want_pdf and pdf is None:
+            from .pdf import render_pdf
+            pdf = render_pdf(view, {k: f.print_svg for k, f in figs.items()})
+            reuse.store_pdf(figure_cache_dir, key, pdf)
+    if pdf is not None:
+        out[OUTPUTS["pdf"]] = pdf
+    return out
 
 
 def render_all(results: dict, formats: Sequence[str] = tuple(OUTPUTS),
@@ -319,12 +246,13 @@ def publish_reports(results: dict, out_dir: str | Path,
                     formats: Sequence[str] = tuple(OUTPUTS),
                     stale: list[str] | None = None,
                     figure_cache_dir: str | Path | None = None,
-                    trades: list[dict] | None = None, worker=None
+                    trades: list[dict] | None = None, worker=None, document=None
                     ) -> tuple[list[Path], RenderedReports]:
-    """Render and write the requested outputs (``worker``: see :func:`render_reports`);
-    returns (paths written, the rendering: its notes and the outputs this machine could
-    not make)."""
-    rendered = render_reports(results, formats, stale, figure_cache_dir, trades, worker)
+    """Render and write the requested outputs (``worker``, ``document``: see
+    :func:`render_reports`); returns (paths written, the rendering: its notes and the
+    outputs this machine could not make)."""
+    rendered = render_reports(results, formats, stale, figure_cache_dir, trades, worker,
+                              document)
     return write_atomically(rendered.files, out_dir), rendered
 
 

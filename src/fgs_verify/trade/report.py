@@ -11,7 +11,10 @@ is) and returns one dict per trade::
      "figures": [{"name", "path", "png": bytes}]}
 
 A stale trade is returned with its reasons (the report labels it, never shows it as
-current); an unreadable ``trade.json`` is returned as stale with the reason.
+current); an unreadable ``trade.json`` is returned as stale with the reason. With
+``include_never_run``, a trade spec ``trades/NAME.yaml`` without results is returned too, as
+``{"name", "title", "never_run": True}`` (after the others, by name), for the report's
+"Design guidance".
 """
 
 from __future__ import annotations
@@ -67,12 +70,14 @@ def check_trade(doc: dict, root: Path, project=None) -> list[str]:
     return _changes(stored, plan.digests, str(doc.get("base", {}).get("case") or "scenario"))
 
 
-def load_trade_results(project_root: str | Path) -> list[dict[str, Any]]:
-    """Every trade result under ``<project_root>/reports/trades/``, by name (see above)."""
+def load_trade_results(project_root: str | Path,
+                       include_never_run: bool = False) -> list[dict[str, Any]]:
+    """Every trade result under ``<project_root>/reports/trades/``, by name, and with
+    ``include_never_run`` the trade specs without results (see above)."""
     root = Path(project_root)
     paths = sorted(root.glob(RESULTS_GLOB))
     if not paths:
-        return []
+        return _never_run(root, set()) if include_never_run else []
     project = None
     try:
         from ..verify.project import load_project
@@ -102,4 +107,25 @@ def load_trade_results(project_root: str | Path) -> list[dict[str, Any]]:
             "verdict_rule": doc.get("verdict_rule", {}),
             "figures": _figures(path.parent, doc.get("figures", [])),
         })
+    if include_never_run:
+        out += _never_run(root, {t["name"] for t in out})
+    return out
+
+
+def _never_run(root: Path, ran: set[str]) -> list[dict[str, Any]]:
+    """The trade specs under ``root/trades`` that have no results (their title if it can be
+    read; the spec is validated when it is run, not here)."""
+    import yaml
+
+    out = []
+    for spec in sorted((root / "trades").glob("*.yaml")):
+        if spec.stem in ran:
+            continue
+        try:
+            data = yaml.safe_load(spec.read_text(encoding="utf-8"))
+            title = data.get("title") if isinstance(data, dict) else None
+        except (OSError, UnicodeDecodeError, yaml.YAMLError):
+            title = None
+        out.append({"name": spec.stem, "title": title if isinstance(title, str) else spec.stem,
+                    "never_run": True})
     return out

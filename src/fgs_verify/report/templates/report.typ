@@ -1,0 +1,287 @@
+// The PDF report. Every value comes from the report view, read as data (JSON from
+// sys.inputs.report; each figure's SVG from sys.inputs."fig-KEY"): no user string is ever
+// markup, so statements, ids and assumptions print verbatim whatever they hold.
+#let d = json(bytes(sys.inputs.report))
+#let doc = d.document
+
+#let vcol = (pass: rgb("#1a7f37"), fail: rgb("#c62828"), inconclusive: rgb("#b26a00"),
+  error: rgb("#6a1b9a"), not_run: rgb("#757575"), "none": rgb("#757575"),
+  verified: rgb("#1a7f37"), failed: rgb("#c62828"), partial: rgb("#b26a00"),
+  not_verified: rgb("#757575"), fresh: rgb("#1a7f37"), stale: rgb("#b26a00"),
+  never_run: rgb("#757575"))
+#let grey = luma(95)
+
+#set document(title: doc.title + " " + doc.id + " rev. " + doc.revision,
+  author: "fgs-verify " + d.version)
+#set text(font: "Libertinus Serif", size: 9.5pt, lang: "en", fallback: true)
+#set par(justify: false, leading: 0.55em, spacing: 0.8em)
+#set heading(numbering: "1.1")
+#show heading.where(level: 1): set text(size: 14pt)
+#show heading.where(level: 2): set text(size: 12pt)
+#show heading.where(level: 3): set text(size: 10.5pt)
+#show heading: set block(above: 1.1em, below: 0.6em)
+#show link: set text(fill: rgb("#0b5394"))
+#set table(stroke: 0.4pt + luma(170), inset: (x: 3pt, y: 2.5pt))
+#show table.cell.where(y: 0): set text(weight: "bold")
+#show table: set text(size: 8pt)
+#set figure(gap: 0.5em)
+#show figure.caption: set text(size: 8pt, fill: grey)
+
+#set page(paper: "a4", margin: (x: 1.7cm, top: 2.1cm, bottom: 2.0cm),
+  header: context {
+    if counter(page).get().first() > 1 {
+      set text(size: 7.5pt, fill: grey)
+      [#doc.id rev. #doc.revision #h(1fr) #doc.title]
+      v(-0.6em)
+      line(length: 100%, stroke: 0.3pt + luma(160))
+    }
+  },
+  footer: context {
+    set text(size: 7.5pt, fill: grey)
+    [Run #d.run_id · results of #d.generated_at #h(1fr) #doc.id rev. #doc.revision · page
+      #counter(page).display() of #counter(page).final().first()]
+  })
+
+#let mono(s) = text(font: "DejaVu Sans Mono", size: 0.85em, s)
+#let badge(key, label) = box(fill: vcol.at(key, default: grey).lighten(88%),
+  stroke: 0.5pt + vcol.at(key, default: grey), inset: (x: 2.5pt, y: 1.5pt), radius: 2pt,
+  baseline: 1.5pt, text(size: 7pt, weight: "bold", fill: vcol.at(key, default: grey), label))
+#let key-of(v) = if v == none { "none" } else { v }
+#let vbadge(v) = badge(key-of(v), d.verdict_text.at(key-of(v), default: upper(key-of(v))))
+#let sbadge(s) = badge(key-of(s), d.status_text.at(key-of(s), default: upper(key-of(s))))
+#let note(body) = text(size: 8pt, fill: grey, body)
+#let bullets(items) = if items.len() > 0 { list(tight: true, ..items) }
+#let boxed(colour, body) = block(width: 100%, fill: colour.lighten(90%), stroke: (left: 2pt + colour),
+  inset: 6pt, breakable: true, body)
+
+#let fig(ref) = {
+  let size = d.figure_sizes.at(ref.key)
+  figure(image(bytes(sys.inputs.at("fig-" + ref.key)), format: "svg",
+      width: calc.min(size.at(0), 6.8) * 1in),
+    caption: ref.caption)
+}
+
+// --- cover -----------------------------------------------------------------------------
+#page(header: none)[
+  #v(2.2cm)
+  #text(size: 22pt, weight: "bold", doc.title)
+  #v(0.2cm)
+  #text(size: 12pt, fill: grey)[Requirements verification report]
+  #v(1cm)
+  #table(columns: (4.2cm, 1fr), stroke: 0.4pt + luma(170), inset: 5pt,
+    [Document number], strong(doc.id),
+    [Revision], strong(doc.revision),
+    [Date], d.date,
+    [Run], [#d.run_id (results of #d.generated_at)],
+    [Produced by], [fgs-verify #d.version, git #d.git],
+    [Options], d.options,
+  )
+  #v(0.6cm)
+  #boxed(if d.all_verified { vcol.pass } else { vcol.fail }, strong(d.headline))
+  #if d.stale.len() > 0 {
+    boxed(vcol.stale)[*STALE:* these inputs changed since the run; re-run fgs-verify run:
+      #bullets(d.stale)]
+  }
+  #v(1fr)
+  #text(size: 11pt, weight: "bold")[Approval]
+  #table(columns: (3cm, 1fr, 4.5cm, 2.6cm), inset: (x: 5pt, y: 9pt),
+    table.header[Role][Name][Signature][Date],
+    ..doc.approvers.map(a => (a.role, a.name, [], [])).flatten())
+  #note[This document is generated from the results of the run named above; the same
+    results give the same document. Verdicts are those of the run; nothing here is edited by
+    hand.]
+]
+
+#outline(depth: 2, indent: 1.2em)
+
+// --- summary ---------------------------------------------------------------------------
+= Summary <summary>
+#boxed(if d.all_verified { vcol.pass } else { vcol.fail }, strong(d.headline))
+
+#grid(columns: (1fr, 1fr), gutter: 8pt,
+  [*Requirements* \ #for (key, label, n) in d.requirement_counts [#n #sbadge(key) #h(4pt)]],
+  [*Verification cases* \ #for (key, label, n) in d.case_counts [#n #vbadge(key) #h(4pt)]])
+
+#table(columns: (auto, 1fr, auto, auto),
+  table.header[Requirement][Title][Status][Cases],
+  ..d.requirements.map(r => (
+    link(label("req-" + r.id), mono(r.id)), r.title, sbadge(r.status),
+    if r.cases.len() == 0 [none] else {
+      r.cases.map(c => [#vbadge(c.verdict) #mono(c.id)#if c.role == "informative" [ (informative)]]).join(linebreak())
+    })).flatten())
+
+#if d.problems.len() > 0 {
+  boxed(vcol.fail)[*Why requirements are not verified*
+    #list(tight: true, ..d.problems.map(((rid, status, lines)) => [#mono(rid) #sbadge(status)
+      #list(tight: true, ..lines)]))]
+}
+#{
+  let n = d.consistency.map(c => c.conflicts.len()).sum(default: 0)
+  if n > 0 {
+    boxed(vcol.fail)[*Requirement consistency: #n requirement pair(s) cannot both hold* on
+      the model's optics; see @consistency.]
+  }
+}
+#note[Informative cases (another reading of an ambiguous requirement) are run and shown but
+  do not decide a requirement's status.]
+#if d.margin_figure != none { fig(d.margin_figure) }
+
+// --- design guidance -------------------------------------------------------------------
+= Design guidance <guidance>
+#if d.guidance.len() == 0 [
+  No trade study is defined for this project (`trades/*.yaml`).
+] else [
+  The latest answer of each trade study (fgs-verify trade run NAME) and whether it still
+  holds: _fresh_ (its trade spec, base case, model and requirements are unchanged since it
+  ran), _stale_ (one of them changed: not current evidence) or _never run_.
+
+  #table(columns: (auto, auto, 1fr),
+    table.header[Trade][Freshness][Answer],
+    ..d.guidance.map(g => (
+      [#mono(g.name) \ #note(g.title)],
+      badge(g.freshness.replace(" ", "_"), upper(g.freshness)),
+      [#if g.answer != "" [#g.answer \ ]#note(g.note)])).flatten())
+]
+
+// --- traceability matrix ---------------------------------------------------------------
+= Traceability matrix <matrix>
+#{
+  show table: set text(size: 7.2pt)
+  table(columns: (auto, auto, 1fr, auto, auto, auto, auto, auto, auto, auto),
+    inset: (x: 2.5pt, y: 2pt),
+    table.header[Requirement][Status][Criterion][Case][Role][Verdict][Value][Threshold][Margin][Margin~%],
+    ..d.matrix.map(m => (mono(m.requirement), sbadge(m.requirement_status), m.criterion,
+      mono(m.case), m.role, vbadge(m.verdict), m.value, m.threshold, m.margin,
+      m.margin_pct)).flatten())
+}
+#note[Margin is signed (positive: the criterion is met with room to spare), in the metric's
+  unit (the value's unit) and in % of the threshold.]
+
+// --- requirement consistency -----------------------------------------------------------
+#if d.consistency.len() > 0 [
+  = Requirement consistency: jitter budget <consistency>
+  For each GB-OTA-050 band: the diffraction-only PSF FWHM, the largest per-axis LOS jitter
+  (RMS) for which the FWHM limit still holds, the FWHM at the LOS stability allocation, and
+  the same for the Strehl limit under the reading of GB-OTA-060 that includes jitter. All
+  angles in arcsec.
+  #for c in d.consistency [
+    *Model #c.model* · allocation #c.allocation
+
+    #if c.error != "" [*Budget not computed:* #c.error]
+    #if c.rows.len() > 0 {
+      table(columns: 7,
+        table.header[Band (nm)][FWHM limit][FWHM, diffraction only][Max jitter for FWHM][FWHM at allocation][Max jitter for Strehl][Strehl at allocation],
+        ..c.rows.flatten())
+    }
+    #if c.conflicts.len() > 0 [*Conflicts (#c.conflicts.len()):* #list(tight: true, ..c.conflicts)] else [No conflict between the requirements on this model.]
+  ]
+]
+
+// --- model assumptions -----------------------------------------------------------------
+#if d.models.len() > 0 [
+  = Model assumptions <assumptions>
+  Where the paper is ambiguous or inconsistent, each reading is a named setting of the model
+  file; the verdicts rest on the values in force here. Values the paper does not give are
+  Phase-A assumptions.
+  #for m in d.models [
+    === Model #m.name (#mono(m.file))
+    #table(columns: (auto, auto, 1fr, 1.4fr),
+      table.header[Setting][In force][Readings][Ambiguity in the paper],
+      ..m.choices.map(((s, v, a, i)) => (mono(s), v, a, i)).flatten())
+    #if m.assumptions.len() > 0 {
+      table(columns: (auto, 1fr, 1fr),
+        table.header[Assumption][Value][Source],
+        ..m.assumptions.map(((i, t, s)) => (mono(i), t, s)).flatten())
+    }
+    #bullets(m.warnings.map(w => [warning: #w]))
+  ]
+]
+
+// --- evidence per requirement ----------------------------------------------------------
+#let case-block(r, c) = {
+  let informative = if c.role == "informative" [ #note[informative: reported, not rolled up]]
+  [#heading(level: 3)[#c.id: #c.title #vbadge(c.verdict)#informative] #label(c.anchor)]
+  if c.full_at != "" {
+    par[This case also checks #mono(r.id); its evidence (scenario, assumptions, figures) is
+      shown once, under #link(label(c.full_at), mono(c.full_under)) (page
+      #context counter(page).at(label(c.full_at)).first()). *Measured:* #c.value · #c.runs]
+    bullets(c.checks)
+    return
+  }
+  if c.description != "" { par(c.description) }
+  if c.reason != "" { par[*Why:* #c.reason] }
+  par[*Measured:* #c.value · #c.runs]
+  bullets(c.checks)
+  if c.statistics.len() > 0 {
+    [*Confidence-bounded verdict* (one-sided Clopper–Pearson; the run is the independent unit)]
+    table(columns: 8,
+      table.header[Criterion][Interpretation][Units meeting the bound][Estimate][Bounds on the fraction][Required][Runs to decide][Verdict],
+      ..c.statistics.map(s => (s.criterion, s.interpretation, s.units, s.estimate, s.interval,
+        s.requirement, s.runs_needed, vbadge(s.verdict))).flatten())
+  }
+  if c.cross_check.len() > 0 {
+    boxed(if c.cross_check_warning { vcol.fail } else { luma(150) })[*Frequency-domain
+      cross-check#if c.cross_check_warning [ — WARNING]:* #list(tight: true, ..c.cross_check)]
+  }
+  [*Scenario* #list(tight: true, ..c.scenario)]
+  [*Assumptions the verdict rests on* ]
+  if c.assumptions.len() > 0 { list(tight: true, ..c.assumptions) } else { note[none stated] }
+  for f in c.figures { fig(f) }
+  note[Case file: #mono(c.file)]
+}
+
+= Evidence per requirement <evidence>
+#for r in d.requirements [
+  #heading(level: 2)[#r.id — #r.title #sbadge(r.status)] #label("req-" + r.id)
+  #emph(r.statement)
+  #table(columns: (auto, 1fr, auto, 1fr, auto, 1fr),
+    [*Method*], r.method, [*Spec status*], r.spec_status, [*Tags*], r.tags,
+    [*Parents*], table.cell(colspan: 5, r.parents.join("; ")),
+    ..if r.source != "" { ([*Source*], table.cell(colspan: 5, r.source)) },
+    [*File*], table.cell(colspan: 5, mono(r.file)))
+  #if r.rationale != "" [*Rationale.* #r.rationale]
+  #if r.notes != "" [*Notes.* #r.notes]
+  #table(columns: (auto, 1fr, auto, auto),
+    table.header[Criterion][Check][Status][Cases],
+    ..r.criteria.map(c => (c.id, [#c.text#if c.description != "" [ \ #note(c.description)]],
+      sbadge(c.status), c.cases)).flatten())
+  #for c in r.cases { case-block(r, c) }
+]
+
+// --- trade studies ---------------------------------------------------------------------
+#if d.trades.len() > 0 [
+  = Trade studies <trades>
+  #note[Design-space studies (fgs-verify trade run NAME): each point's verdict with its
+    confidence, the boundary of the feasible region and the global sensitivities. A study
+    whose trade spec, base case, model or requirements changed since it ran is labelled
+    STALE and is not current evidence.]
+  #for t in d.trades [
+    == #t.title (#mono(t.name))#if t.stale [ #badge("stale", "STALE")]#if t.quick_look [ #note[quick look (--points/--runs)]]
+    #if t.stale { boxed(vcol.stale)[Stale: re-run fgs-verify trade run #t.name: #list(tight: true, ..t.stale_reasons)] }
+    *Answer:* #t.answer
+
+    #note(t.summary)
+    #for (key, caption) in t.figures { fig((key: key, caption: caption)) }
+  ]
+]
+
+// --- provenance ------------------------------------------------------------------------
+= Scenarios and provenance <provenance>
+#table(columns: (auto, 1fr, auto),
+  table.header[Scenario][Description][Runs],
+  ..d.scenarios.flatten())
+#if d.objectives.len() > 0 [
+  *Science objectives*
+  #table(columns: (auto, auto, 1fr),
+    table.header[Id][Objective][Statement],
+    ..d.objectives.flatten())
+]
+#if d.render_notes.len() > 0 [
+  *Notes of the renderers* #note[(warnings of third-party renderers on this machine; they do
+    not change any verdict)]
+  #list(tight: true, ..d.render_notes.map(mono))
+]
+*Input files (sha256)*
+#table(columns: (1fr, auto),
+  table.header[File][sha256 (first 12)],
+  ..d.files.map(((p, s)) => (mono(p), mono(s))).flatten())
