@@ -7,8 +7,8 @@ Without ``--results`` it first runs ``fgs-verify run --format json`` on the ship
 
 * ``render_all`` for ``html``, ``pdf`` and all five outputs in a warm process, and all five
   with the figure cache filled (the rerun with nothing changed);
-* one whole fresh process rendering all five (imports, matplotlib's and WeasyPrint's
-  first-use costs included: what ``fgs-verify run`` pays), split into its phases;
+* one whole fresh process rendering all five (imports, matplotlib's and Typst's first-use
+  costs included: what ``fgs-verify run`` pays), split into its phases;
 * the same document rendered by the report package of git revision ``--baseline`` (default
   ``f1a3ae2``, the implementation before issue 14), extracted into a temporary package, and
   the ratio;
@@ -51,20 +51,19 @@ import matplotlib.figure, matplotlib.backends.backend_agg
 t.append(time.perf_counter())
 figs = figures.render_figures(view.figures)
 t.append(time.perf_counter())
-docs = {m: html_mod.render_html(view, m, figs) for m in ("screen", "print")}
+html = html_mod.render_html(view, figs)
 t.append(time.perf_counter())
-import weasyprint
-from fgs_verify.report.figure_source import FigureMemory
+import typst
 from fgs_verify.report.pdf import render_pdf
 t.append(time.perf_counter())
-pdf = render_pdf(docs["print"], FigureMemory({k: f.print_png for k, f in figs.items()}))
+pdf = render_pdf(view, {k: f.print_svg for k, f in figs.items()})
 t.append(time.perf_counter())
 from fgs_verify.report.junit import render_junit
 from fgs_verify.report.tables import render_csv, render_json
 render_junit(results); render_csv(results); render_json(results)
 t.append(time.perf_counter())
-names = ("import report + read json", "view", "matplotlib import", "figures (draw, raster)",
-         "html templates (screen + print)", "weasyprint import", "pdf (weasyprint)",
+names = ("import report + read json", "view", "matplotlib import",
+         "figures (draw; svg + raster)", "html template", "typst import", "pdf (typst)",
          "junit + json + csv")
 out = {n: b - a for n, a, b in zip(names, t, t[1:])}
 ru = resource.getrusage(resource.RUSAGE_SELF)
@@ -120,10 +119,12 @@ def _baseline(rev: str, tmp: Path):
         return None
 
 
-def _pages(print_html: str) -> int:
-    from weasyprint import HTML
+def _pages(pdf: bytes) -> int:
+    import io
 
-    return len(HTML(string=print_html, base_url=".").render().pages)
+    import pypdf
+
+    return len(pypdf.PdfReader(io.BytesIO(pdf)).pages)
 
 
 def main() -> None:
@@ -143,7 +144,6 @@ def main() -> None:
 
 def _run(args, tmp: Path) -> None:
     from fgs_verify.report import render_all
-    from fgs_verify.report.html import render_documents
     from fgs_verify.report.view import build_view
 
     path = _results_file(args.results, tmp)
@@ -189,9 +189,9 @@ def _run(args, tmp: Path) -> None:
             print(f"baseline report.html {len(old_html) / 1e6:.2f} MB")
 
     files = render_all(results, ["html", "pdf"])
-    docs = render_documents(view, ["print"])
     print(f"\nreport.html {len(files['report.html']) / 1e6:.2f} MB (target < 1.5 MB), "
-          f"report.pdf {len(files['report.pdf']) / 1e6:.2f} MB, {_pages(docs['print'])} pages")
+          f"report.pdf {len(files['report.pdf']) / 1e6:.2f} MB (target <= 1.5 MB), "
+          f"{_pages(files['report.pdf'])} pages")
 
 
 if __name__ == "__main__":

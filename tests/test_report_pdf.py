@@ -141,8 +141,9 @@ def test_a_case_of_two_requirements_is_printed_once(hostile):
 
 
 def test_the_pdf_loads_no_system_text_library(hostile, tmp_path):
-    """Written in a fresh process, then its own memory map is read: no Pango, HarfBuzz,
-    fontconfig or cairo was loaded, and WeasyPrint was never imported."""
+    """Written in a fresh process where loading Pango & co. would fail, then its own memory
+    map is read: no Pango, HarfBuzz, fontconfig or cairo was loaded, and WeasyPrint was
+    never imported."""
     res, _, _ = hostile
     src = tmp_path / "results.json"
     src.write_text(json.dumps(res))
@@ -155,7 +156,16 @@ def test_the_pdf_loads_no_system_text_library(hostile, tmp_path):
             "print(json.dumps({'bad': bad, 'weasyprint': 'weasyprint' in sys.modules}))\n")
     if not Path("/proc/self/maps").exists():
         pytest.skip("no /proc on this system")
-    out = subprocess.run([sys.executable, "-c", code, str(src)], check=True,
+    # and any attempt to load them would find an empty file first, and fail
+    broken = tmp_path / "broken-libs"
+    broken.mkdir()
+    for name in ("libpango-1.0.so.0", "libpangoft2-1.0.so.0", "libharfbuzz.so.0",
+                 "libfontconfig.so.1", "libcairo.so.2"):
+        (broken / name).write_bytes(b"")
+    import os
+
+    env = {**os.environ, "LD_LIBRARY_PATH": str(broken)}
+    out = subprocess.run([sys.executable, "-c", code, str(src)], check=True, env=env,
                          capture_output=True, text=True, timeout=300).stdout
     assert json.loads(out) == {"bad": [], "weasyprint": False}
 

@@ -19,11 +19,8 @@ jobs:
       - uses: actions/setup-python@v5
         with:
           python-version: "3.11"
-      - name: Install fgs-verify (Pango for the PDF report)
-        run: |
-          sudo apt-get update
-          sudo apt-get install -y libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz-subset0
-          python -m pip install "fgs-verify @ git+https://github.com/OWNER/fgs-verify@v0.1.0"
+      - name: Install fgs-verify (everything from PyPI, the PDF's typesetter included)
+        run: python -m pip install "fgs-verify @ git+https://github.com/OWNER/fgs-verify@v0.1.0"
       - name: Validate the specs
         run: fgs-verify validate
       - name: Verify

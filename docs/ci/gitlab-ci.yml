@@ -8,7 +8,7 @@ fgs-verify:
   stage: test
   image: python:3.11-slim
   before_script:
-    - apt-get update && apt-get install -y --no-install-recommends git curl libpango-1.0-0 libpangoft2-1.0-0 libharfbuzz-subset0
+    - apt-get update && apt-get install -y --no-install-recommends git curl
     - python -m pip install "fgs-verify @ git+https://gitlab.com/OWNER/fgs-verify.git@v0.1.0"
   script:
     - fgs-verify validate

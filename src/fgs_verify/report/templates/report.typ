@@ -184,7 +184,7 @@
   file; the verdicts rest on the values in force here. Values the paper does not give are
   Phase-A assumptions.
   #for m in d.models [
-    === Model #m.name (#mono(m.file))
+    == Model #m.name (#mono(m.file))
     #table(columns: (auto, auto, 1fr, 1.4fr),
       table.header[Setting][In force][Readings][Ambiguity in the paper],
       ..m.choices.map(((s, v, a, i)) => (mono(s), v, a, i)).flatten())
