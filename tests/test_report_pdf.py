@@ -213,6 +213,8 @@ def test_a_bad_project_file_is_a_located_error_and_nothing_is_written(tmp_path, 
     err = capsys.readouterr().err
     assert "project.yaml:" in err and where in err and "Traceback" not in err
     assert not out.exists() or not any(out.iterdir())
+    assert main(["--project", str(root), "validate"]) == 2     # validate checks it too
+    assert where in capsys.readouterr().err
 
 
 def test_design_guidance_gives_each_trade_its_freshness(hostile):

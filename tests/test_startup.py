@@ -11,7 +11,7 @@ import sys
 import pytest
 
 #: Heavy top-level packages the quick commands must not import.
-HEAVY = ("numpy", "scipy", "numba", "llvmlite", "matplotlib", "weasyprint", "astropy",
+HEAVY = ("numpy", "scipy", "numba", "llvmlite", "matplotlib", "typst", "astropy",
          "control", "filterpy", "jinja2", "reqif", "lxml", "dask", "distributed")
 
 PROBE = """

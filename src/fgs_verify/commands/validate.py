@@ -29,10 +29,18 @@ def register(sub) -> None:
 def _validate(args: argparse.Namespace) -> int:
     from ..verify import load_project
 
+    from ..errors import SpecError
+    from ..report.document import load_document_settings
+
     project = load_project(args.project)
-    for issue in project.issues:
+    try:   # project.yaml (the report's document control) is an input too
+        load_document_settings(args.project)
+        settings_issues = []
+    except SpecError as exc:
+        settings_issues = list(exc.issues)
+    for issue in (*project.issues, *settings_issues):
         print(issue.format(), file=sys.stderr)
-    n_err, n_warn = len(project.errors), len(project.warnings)
+    n_err, n_warn = len(project.errors) + len(settings_issues), len(project.warnings)
     print(f"fgs-verify: {len(project.requirements)} requirement(s), {len(project.cases)} "
           f"case(s), {len(project.models)} model(s): {n_err} error(s), {n_warn} warning(s)",
           file=sys.stderr)

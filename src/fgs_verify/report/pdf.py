@@ -61,9 +61,9 @@ def template_text() -> str:
     return resources.files("fgs_verify.report").joinpath(TEMPLATE).read_text(encoding="utf-8")
 
 
-def _timestamp(generated_at: str) -> int | None:
+def _timestamp(generated_at: str) -> int:
     """The document's date (PDF metadata), seconds since the epoch, from the results' time:
-    a fixed date keeps the PDF identical for identical results."""
+    a fixed date keeps the PDF identical for identical results (0, the epoch, if unknown)."""
     try:
         when = datetime.strptime(generated_at, "%Y-%m-%dT%H:%M:%SZ")
     except ValueError:
