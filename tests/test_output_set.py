@@ -171,10 +171,10 @@ def test_without_typst_the_other_reports_are_written_and_the_run_says_why(
     rc = _run(optics_project, "--only", "GB-OTA-020", "--out", str(out))
     assert rc == 3
     err = capsys.readouterr().err
-    assert "report.pdf not written: the PDF needs the 'typst' package" in err
+    assert "report.pdf not written: report.html and report.pdf need the 'typst' package" in err
     assert "pip install typst" in err and "Traceback" not in err
     assert sorted(p.name for p in out.iterdir()) == sorted(
-        n for n in writer.OUTPUTS.values() if n != "report.pdf")
+        n for n in writer.OUTPUTS.values() if n not in ("report.pdf", "report.html"))
 
 
 def test_a_rerun_with_identical_results_reuses_the_report(tmp_path, monkeypatch):

@@ -154,19 +154,48 @@ def test_crop_leaves_a_white_margin_and_cuts_nothing(results):
             assert (inner != 255).any(axis=2).any(axis=0)[[0, -1]].any()  # paint at the pad
 
 
-def test_a_figure_wider_than_its_canvas_is_laid_out_tight():
+def test_every_figure_of_a_shipped_like_report_fits_its_design_canvas(shipped_like):
+    """The PDF shows each SVG at its design canvas (nothing past it would be seen): every
+    kind's margins keep the painting inside, with white at every edge."""
     import matplotlib
-    from matplotlib.figure import Figure
 
+    res, _ = shipped_like
+    view = build_view(res)
     with matplotlib.rc_context(plots.STYLE):
-        fig = Figure(figsize=(2.0, 1.5))
-        ax = fig.subplots()
-        ax.plot([0, 1], [0, 1])
-        ax.set_title("a title far longer than the two inches of this figure's canvas")
-        rgb = figures.rasterise(fig)
-    assert rgb.shape[1] > 2.0 * figures.DPI          # grew to show the whole title
-    ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
-    assert (ring == 255).all()
+        svgs = [figures.to_svg(figures.draw(req)) for req in view.figures]
+    assert {req.kind for req in view.figures} >= {"margins", "runs", "curve", "series"}
+    for req, rgb in zip(view.figures, figures.rasterise_svgs(svgs, crop=False), strict=True):
+        assert rgb.shape[:2] == (round(req.size_in[1] * figures.DPI),
+                                 round(req.size_in[0] * figures.DPI)), req.kind
+        ring = np.concatenate([rgb[0], rgb[-1], rgb[:, 0], rgb[:, -1]])
+        assert (ring == 255).all(), f"{req.kind} figure reaches its canvas's edge"
+
+
+def test_the_screen_raster_agrees_with_matplotlibs_own_rendering(results):
+    """Two renderers of one figure (Typst/resvg of the SVG, matplotlib's Agg) give nearly the
+    same pixels: the SVG carries the whole picture."""
+    import matplotlib
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    view = build_view(results)
+    with matplotlib.rc_context(plots.STYLE):
+        for req in view.figures:
+            fig = figures.draw(req)
+            svg = figures.to_svg(fig)
+            fig.set_dpi(figures.DPI)
+            canvas = FigureCanvasAgg(fig)
+            canvas.draw()
+            agg = np.asarray(canvas.buffer_rgba())[:, :, :3].astype(float)
+            ours = figures.rasterise_svgs([svg], crop=False)[0].astype(float)
+            assert ours.shape == agg.shape
+            # compared in 10 x 10 pixel blocks: the two place glyphs a subpixel apart
+            h, w = (d // 10 * 10 for d in agg.shape[:2])
+            blocks = [a[:h, :w].reshape(h // 10, 10, w // 10, 10, 3).mean(axis=(1, 3))
+                      for a in (ours, agg)]
+            diff = np.abs(blocks[0] - blocks[1])
+            assert diff.mean() < 4.0 and np.quantile(diff, 0.99) < 60, (req.kind, diff.mean())
+            ink = [255.0 - a.mean() for a in (ours, agg)]   # the same amount painted
+            assert ink[0] == pytest.approx(ink[1], rel=0.15), req.kind
 
 
 def test_the_same_figure_gives_the_same_svg_bytes(results):

@@ -7,11 +7,12 @@ give one key, so a figure shown under three requirements is drawn once and embed
 
 One drawing per figure (a matplotlib ``Figure`` at its design size) serves both uses:
 
-* ``print``: the figure as SVG (vector, text as paths, so the PDF looks the same on every
-  machine), shown in the PDF at its design size (:attr:`FigureRequest.size_in`, known before
+* ``print``: the figure as SVG (vector; its text set by Typst in the DejaVu fonts that ship
+  with matplotlib, :func:`font_dirs`, so the PDF looks the same on every machine), shown in
+  the PDF at its design size (:attr:`FigureRequest.size_in`, known before
   it is drawn); ids and metadata are fixed, so the same payload gives the same bytes;
-* ``screen``: rasterised by Agg at :data:`DPI`, the painted area plus :data:`PAD_IN` (what
-  ``bbox_inches="tight"`` gives, without drawing the figure twice) on a palette of
+* ``screen``: that SVG rasterised at :data:`DPI` by Typst (resvg; matplotlib does not draw
+  the figure a second time), the painted area plus :data:`PAD_IN` on a palette of
   :data:`SCREEN_COLOURS` colours, shown at the design size in CSS pixels (96 per inch),
   i.e. 1.56 image pixels per CSS pixel, so the figure stays sharp on high-density screens.
 
@@ -50,7 +51,8 @@ SCREEN_ZLIB_LEVEL = 6
 CSS_PX_PER_IN = 96
 MEDIA = ("screen", "print")
 #: How each use is made (part of the cache key).
-RASTER = f"print: svg, whole canvas; screen: painted area, zlib {SCREEN_ZLIB_LEVEL}"
+RASTER = (f"print: svg, whole canvas; screen: the svg by typst/resvg, painted area, "
+          f"zlib {SCREEN_ZLIB_LEVEL}")
 #: File suffix of each use in the cache folder.
 SUFFIX = {"print": "svg", "screen": "png"}
 
@@ -138,7 +140,8 @@ def _jsonable(value):
 def _library_versions() -> str:
     from importlib.metadata import version
 
-    return f"matplotlib {version('matplotlib')}; pillow {version('pillow')}"
+    return (f"matplotlib {version('matplotlib')}; pillow {version('pillow')}; "
+            f"typst {version('typst')}")
 
 
 def figure_key(kind: str, payload: dict) -> str:
@@ -163,38 +166,68 @@ def _complete(data: bytes, medium: str) -> bool:
 
 # --- drawing and rasterising --------------------------------------------------------------
 
-def rasterise(fig):
-    """The screen raster of ``fig``, ``(H, W, 3)`` uint8 RGB: what is painted plus
-    :data:`PAD_IN` at :data:`DPI` (matplotlib's tight layout when something reaches the
-    canvas's edge; figures have a white background)."""
-    import numpy as np
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+#: Typst source that rasterises SVGs: one page per figure, the page the SVG's size.
+_RASTER_TYP = """#set page(width: auto, height: auto, margin: 0pt, fill: white)
+#for k in json(bytes(sys.inputs.keys)) { page(image(bytes(sys.inputs.at(k)), format: "svg")) }
+"""
 
-    fig.set_dpi(DPI)
-    canvas = FigureCanvasAgg(fig)
-    canvas.draw()
-    rgba = np.asarray(canvas.buffer_rgba())
-    whole = np.ascontiguousarray(rgba[:, :, :3])
-    painted = rgba.view(np.uint32)[:, :, 0] != np.uint32(0xFFFFFFFF)
+
+@lru_cache(maxsize=1)
+def font_dirs() -> tuple[str, ...]:
+    """The folders of the fonts the figures' SVG names (matplotlib's own DejaVu fonts: the
+    same files wherever this matplotlib version is installed; never the system's)."""
+    import matplotlib
+
+    return (str(Path(matplotlib.get_data_path()) / "fonts" / "ttf"),)
+
+
+def crop_painted(rgb):
+    """What is painted of an ``(H, W, 3)`` uint8 RGB raster on white, plus :data:`PAD_IN`
+    (the whole raster when nothing is painted)."""
+    import numpy as np
+
+    painted = (rgb != 255).any(axis=2)
     rows = np.flatnonzero(painted.any(axis=1))
     cols = np.flatnonzero(painted.any(axis=0))
-    h, w = painted.shape
     if rows.size == 0:
-        return whole
-    if rows[0] == 0 or cols[0] == 0 or rows[-1] == h - 1 or cols[-1] == w - 1:
-        return _tight_raster(fig)   # something reaches the edge: let matplotlib lay out
+        return rgb
     pad = round(PAD_IN * DPI)
-    return whole[max(0, rows[0] - pad):rows[-1] + 1 + pad, max(0, cols[0] - pad):cols[-1] + 1 + pad]
+    return rgb[max(0, rows[0] - pad):rows[-1] + 1 + pad, max(0, cols[0] - pad):cols[-1] + 1 + pad]
 
 
-def _tight_raster(fig):
-    """The slow path: matplotlib's tight bounding box (it may grow past the canvas)."""
+def rasterise_svgs(svgs: Sequence[bytes], crop: bool = True) -> list:
+    """The screen rasters of ``svgs`` (figures of :func:`to_svg`), ``(H, W, 3)`` uint8 RGB at
+    :data:`DPI`, each cropped to what is painted (:func:`crop_painted`; ``crop`` False: the
+    whole canvas): all of them in one
+    Typst compile (resvg, in Rust: a fraction of a second where matplotlib's Agg would draw
+    every figure a second time)."""
+    import tempfile as _tempfile
+
     import numpy as np
+    import typst
     from PIL import Image
 
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight", pad_inches=PAD_IN)
-    return np.asarray(Image.open(io.BytesIO(buf.getvalue())).convert("RGB"))
+    if not svgs:
+        return []
+    keys = [f"f{i}" for i in range(len(svgs))]
+    inputs = {"keys": json.dumps(keys), **{k: svg.decode("utf-8") for k, svg in zip(keys, svgs,
+                                                                                   strict=True)}}
+    with _tempfile.TemporaryDirectory(prefix="fgs-verify-raster-") as tmp:
+        src = Path(tmp) / "raster.typ"
+        src.write_text(_RASTER_TYP, encoding="utf-8")
+        pages = typst.compile(str(src), root=tmp, sys_inputs=inputs, format="png",
+                              ppi=float(DPI), ignore_system_fonts=True,
+                              font_paths=list(font_dirs()))
+    if isinstance(pages, bytes):   # one page
+        pages = [pages]
+    rgbs = [np.asarray(Image.open(io.BytesIO(png)).convert("RGB")) for png in pages]
+    return [crop_painted(rgb) for rgb in rgbs] if crop else rgbs
+
+
+def rasterise(fig):
+    """The screen raster of a matplotlib ``fig``: its SVG rasterised (:func:`rasterise_svgs`),
+    the same pixels the report shows."""
+    return rasterise_svgs([to_svg(fig)])[0]
 
 
 def encode_screen(raster) -> bytes:
@@ -211,8 +244,7 @@ def encode_screen(raster) -> bytes:
 
 
 def to_svg(fig) -> bytes:
-    """The SVG of ``fig`` at its design size: text as paths, no date, element ids from a
-    fixed salt (call inside ``matplotlib.rc_context(plots.STYLE)``): the same figure gives
+    """The SVG of ``fig`` at its design size: no date, element ids from a fixed salt (call inside ``matplotlib.rc_context(plots.STYLE)``): the same figure gives
     the same bytes."""
     buf = io.BytesIO()
     fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "fgs-verify"})
@@ -220,18 +252,18 @@ def to_svg(fig) -> bytes:
 
 
 def preload() -> None:
-    """Import matplotlib, its Agg canvas and Pillow and load the report's font (~0.5 s),
-    e.g. in a worker process before it draws (it changes rcParams while it runs: not on a
-    thread of a process that draws)."""
+    """Import matplotlib, its SVG backend, Pillow and Typst and load the report's font
+    (~0.5 s), e.g. in a worker process before it draws (it changes rcParams while it runs:
+    not on a thread of a process that draws)."""
     import matplotlib
     import PIL.Image  # noqa: F401
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    import typst  # noqa: F401
     from matplotlib.figure import Figure
 
     with matplotlib.rc_context(plots.STYLE):
         fig = Figure(figsize=(1.0, 1.0))
         fig.text(0.5, 0.5, "0")
-        FigureCanvasAgg(fig).draw()
+        to_svg(fig)
 
 
 def draw(request: FigureRequest):
@@ -343,25 +375,22 @@ def _draw_missing(requests: list[FigureRequest], media: Sequence[str],
 
 def draw_batch(requests: Sequence[FigureRequest],
                media: Sequence[str]) -> dict[str, RenderedFigure]:
-    """Draw each figure once, then make its SVG (``print``) and its screen raster here while
-    a worker thread quantises and compresses the rasters (Pillow's quantiser and zlib
-    release the GIL; matplotlib does not)."""
+    """Draw each figure once, as SVG (matplotlib: the costly part); the PDF takes the SVGs,
+    and the HTML's rasters are rasterised from them in one go (:func:`rasterise_svgs`) and
+    quantised on a thread pool (Pillow's quantiser and zlib release the GIL)."""
     from concurrent.futures import ThreadPoolExecutor
 
     import matplotlib
 
-    def figure(req: FigureRequest, raster, svg: bytes | None) -> RenderedFigure:
-        if raster is None:
-            return RenderedFigure(req.key, 0, 0, svg, None)
-        return RenderedFigure(req.key, raster.shape[1], raster.shape[0], svg,
-                              encode_screen(raster))
-
-    with ThreadPoolExecutor(max_workers=1) as pool, matplotlib.rc_context(plots.STYLE):
-        pending = []
-        for req in requests:
-            fig = draw(req)
-            raster = rasterise(fig) if "screen" in media else None
-            svg = to_svg(fig) if "print" in media else None
-            pending.append((req.key, pool.submit(figure, req, raster, svg)))
-        done = {key: fut.result() for key, fut in pending}
-    return {req.key: done[req.key] for req in requests}
+    with matplotlib.rc_context(plots.STYLE):
+        svgs = [to_svg(draw(req)) for req in requests]
+    if "screen" not in media:
+        return {req.key: RenderedFigure(req.key, 0, 0, svg, None)
+                for req, svg in zip(requests, svgs, strict=True)}
+    rasters = rasterise_svgs(svgs)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        pngs = list(pool.map(encode_screen, rasters))
+    keep = "print" in media
+    return {req.key: RenderedFigure(req.key, raster.shape[1], raster.shape[0],
+                                    svg if keep else None, png)
+            for req, svg, raster, png in zip(requests, svgs, rasters, pngs, strict=True)}

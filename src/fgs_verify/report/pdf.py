@@ -4,8 +4,9 @@ The template ``templates/report.typ`` (package data) reads the view as data:
 ``json(bytes(sys.inputs.report))`` and each figure's SVG as ``sys.inputs."fig-KEY"``. No
 user string (statement, id, assumption) is ever spliced into markup, so nothing needs
 escaping and a hostile string prints verbatim. Only the fonts Typst embeds are used
-(``ignore_system_fonts``): the same inputs give a byte-identical PDF on every machine, and
-nothing is loaded from the system (no Pango, HarfBuzz or fontconfig). The document is
+and, for the figures' text, matplotlib's own DejaVu fonts (``ignore_system_fonts``): the
+same inputs give a byte-identical PDF on every machine, and nothing is loaded from the
+system (no Pango, HarfBuzz or fontconfig). The document is
 PDF/A-2b, its bookmarks are the headings' outline.
 """
 
@@ -20,7 +21,7 @@ from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 
-from .figures import FigureRequest
+from .figures import FigureRequest, font_dirs
 from .view import STATUS_TEXT, VERDICT_TEXT, ReportView
 
 #: The PDF standard the document claims (checked by Typst while it writes it).
@@ -98,7 +99,7 @@ def render_pdf(view: ReportView, svgs: Mapping[str, bytes]) -> bytes:
     with resources.as_file(resources.files("fgs_verify.report").joinpath(TEMPLATE)) as path:
         try:
             return typst.compile(str(path), root=str(Path(path).parent), sys_inputs=inputs,
-                                 ignore_system_fonts=True, font_paths=[],
+                                 ignore_system_fonts=True, font_paths=list(font_dirs()),
                                  pdf_standards=list(PDF_STANDARDS),
                                  timestamp=_timestamp(view.generated_at))
         except typst.TypstError as exc:

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 #: Version of the drawing code and style; part of every figure's cache key.
-STYLE_VERSION = 4
+STYLE_VERSION = 5
 
 #: The one matplotlib style of the report (applied with ``rc_context`` while drawing).
 STYLE: dict[str, Any] = {
@@ -38,8 +38,10 @@ STYLE: dict[str, Any] = {
     "axes.grid": True, "grid.alpha": 0.3, "legend.fontsize": 6.5,
     "figure.facecolor": "white", "axes.facecolor": "white", "savefig.facecolor": "white",
     "path.simplify": True,
-    # the PDF's SVG: glyphs as paths (no font needed where it is shown), fixed element ids
-    "svg.fonttype": "path", "svg.hashsalt": "fgs-verify", "svg.image_inline": True,
+    # the PDF's SVG: text as text (Typst typesets it with matplotlib's own DejaVu fonts,
+    # figures.FONT_DIR: a quarter faster to write than glyph paths, half the bytes, and
+    # searchable in the PDF), fixed element ids
+    "svg.fonttype": "none", "svg.hashsalt": "fgs-verify", "svg.image_inline": True,
 }
 
 #: Design sizes of the one-panel figures, inches.

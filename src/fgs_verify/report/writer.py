@@ -99,6 +99,13 @@ def _documents(results: dict, formats: Sequence[str], stale, figure_cache_dir, t
     from .html import render_html
     from .view import build_view
 
+    try:   # a core dependency: its absence is a broken install, not a failed run
+        import typst  # noqa: F401
+    except ImportError as exc:
+        why = (f"report.html and report.pdf need the 'typst' package ({exc}); "
+               "reinstall: pip install typst")
+        missing.update({OUTPUTS[f]: why for f in ("html", "pdf") if f in formats})
+        return {}
     shown = reuse.stable_time(results, figure_cache_dir)
     if trades:
         shown = {**shown, "trades": trades}
@@ -107,15 +114,10 @@ def _documents(results: dict, formats: Sequence[str], stale, figure_cache_dir, t
     out: dict[str, bytes] = {}
     pdf, key, want_pdf = None, "", "pdf" in formats
     if want_pdf:
-        try:
-            from .pdf import document_key
-            key = document_key(view)
-        except ImportError as exc:   # typst is a core dependency: a broken install
-            missing[OUTPUTS["pdf"]] = (f"the PDF needs the 'typst' package ({exc}); "
-                                       "reinstall: pip install typst")
-            want_pdf = False
-        else:
-            pdf = reuse.load_pdf(figure_cache_dir, key)
+        from .pdf import document_key
+
+        key = document_key(view)
+        pdf = reuse.load_pdf(figure_cache_dir, key)
     media = [m for m, wanted in (("screen", "html" in formats),
                                  ("print", want_pdf and pdf is None)) if wanted]
     with capture_renderer_warnings(notes):
