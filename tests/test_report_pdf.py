@@ -75,6 +75,18 @@ def test_every_requirement_verdict_and_value_is_in_the_pdf(hostile):
             assert f"{m['margin_pct']:+.3g}" in text
 
 
+def test_the_matrix_header_is_whole_and_repeated_where_the_table_breaks(hostile):
+    res, _, _ = hostile
+    many = json.loads(json.dumps(res))
+    many["matrix"] = many["matrix"] * 40          # a matrix over several pages
+    pages, _ = _text(render_all(many, ["pdf"])["report.pdf"])
+    with_matrix = [p for p in pages if many["matrix"][0]["criterion"] in p and "Margin" in p]
+    assert len(with_matrix) >= 3
+    for page in with_matrix:     # the header on every page, "Margin %" never split
+        assert re.search(r"Requirement\s+Status\s+Criterion\s+Case\s+Role\s+Verdict\s+Value"
+                         r"\s+Threshold\s+Margin\s+Margin\s%", page), page[:400]
+
+
 def test_hostile_strings_print_verbatim(hostile):
     _, _, pdf = hostile
     text = _flat(_text(pdf)[0])

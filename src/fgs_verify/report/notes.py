@@ -1,8 +1,8 @@
 """Warnings of third-party renderers become notes of the run, never failures.
 
-WeasyPrint, fontTools and matplotlib warn about the machine they run on (WeasyPrint 70 warns
-at import when the system library HarfBuzz-Subset is missing, although the PDF is still
-written). Such a warning says nothing about the verification, so :func:`capture_renderer_warnings`
+A renderer library (matplotlib, Pillow) may warn about the machine it runs on (a font, a
+library version), although the report is still written. Such a warning says nothing about
+the verification, so :func:`capture_renderer_warnings`
 records it as a one-line note (shown on the terminal and in the report's provenance) instead
 of letting a ``-W error`` filter (as in the test suite) turn it into an exception.
 

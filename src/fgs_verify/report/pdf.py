@@ -15,6 +15,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import warnings
 from collections.abc import Mapping
 from datetime import datetime, timezone
 from functools import lru_cache
@@ -98,12 +99,15 @@ def render_pdf(view: ReportView, svgs: Mapping[str, bytes]) -> bytes:
     inputs.update({f"fig-{r.key}": svgs[r.key].decode("utf-8") for r in _distinct(view)})
     with resources.as_file(resources.files("fgs_verify.report").joinpath(TEMPLATE)) as path:
         try:
-            return typst.compile(str(path), root=str(Path(path).parent), sys_inputs=inputs,
-                                 ignore_system_fonts=True, font_paths=list(font_dirs()),
-                                 pdf_standards=list(PDF_STANDARDS),
-                                 timestamp=_timestamp(view.generated_at))
+            pdf, notes = typst.compile_with_warnings(
+                str(path), root=str(Path(path).parent), sys_inputs=inputs,
+                ignore_system_fonts=True, font_paths=list(font_dirs()),
+                pdf_standards=list(PDF_STANDARDS), timestamp=_timestamp(view.generated_at))
         except typst.TypstError as exc:
-            raise PdfError(f"Typst could not typeset the report: {exc} {exc.args!r}") from None
+            raise PdfError(f"Typst could not typeset the report: {exc}") from None
+    for note in notes:   # a template defect (the view is data): an error in the tests
+        warnings.warn(f"Typst: {note}", RuntimeWarning, stacklevel=2)
+    return pdf
 
 
 def _distinct(view: ReportView) -> list[FigureRequest]:
