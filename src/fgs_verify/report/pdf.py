@@ -76,11 +76,11 @@ def _timestamp(generated_at: str) -> int:
 def document_key(view: ReportView) -> str:
     """sha256 of everything the PDF is made from but the figures' bytes (their keys are in
     the view): the view's data, the template and the Typst version."""
-    import typst
+    from importlib.metadata import version
 
     h = hashlib.sha256()
     for part in (json.dumps(report_data(view), sort_keys=True, ensure_ascii=False),
-                 template_text(), getattr(typst, "__version__", "?"), repr(PDF_STANDARDS)):
+                 template_text(), version("typst"), repr(PDF_STANDARDS)):
         h.update(part.encode("utf-8"))
         h.update(b"\0")
     return h.hexdigest()

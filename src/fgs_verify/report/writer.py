@@ -99,10 +99,12 @@ def _documents(results: dict, formats: Sequence[str], stale, figure_cache_dir, t
     from .html import render_html
     from .view import build_view
 
-    try:   # a core dependency: its absence is a broken install, not a failed run
-        import typst  # noqa: F401
-    except ImportError as exc:
-        why = (f"report.html and report.pdf need the 'typst' package ({exc}); "
+    import importlib.util
+
+    # typst is a core dependency: its absence is a broken install, not a failed run. Looked
+    # up, not imported: a rerun served by the caches never loads it.
+    if importlib.util.find_spec("typst") is None:
+        why = ("report.html and report.pdf need the 'typst' package (not installed); "
                "reinstall: pip install typst")
         missing.update({OUTPUTS[f]: why for f in ("html", "pdf") if f in formats})
         return {}
