@@ -116,6 +116,11 @@ def test_page_count_is_stable_and_every_page_names_the_run(hostile):
     assert len(pypdf.PdfReader(io.BytesIO(again)).pages) == len(pages)
     rid = run_id(res)
     assert rid == run_id(later) and re.fullmatch(r"[0-9a-f]{12}", rid)
+    noted = {**res, "provenance": {**res["provenance"], "render_notes": ["a note"]}}
+    assert run_id(noted) == rid                       # a re-render keeps the run's id
+    changed = json.loads(json.dumps(res))
+    changed["cases"][0]["value"] = 1.0
+    assert run_id(changed) != rid
     for n, page in enumerate(pages, 1):
         assert f"Run {rid}" in page and f"page {n} of {len(pages)}" in page, n
 

@@ -373,8 +373,10 @@ def run_id(results: dict) -> str:
     import hashlib
     import json
 
-    body = json.dumps({k: v for k, v in results.items() if k not in ("generated_at", "trades")},
-                      sort_keys=True, default=str).encode()
+    doc = {k: v for k, v in results.items() if k not in ("generated_at", "trades")}
+    if "render_notes" in doc.get("provenance", {}):   # the renderers' notes: not the run's
+        doc["provenance"] = {k: v for k, v in doc["provenance"].items() if k != "render_notes"}
+    body = json.dumps(doc, sort_keys=True, default=str).encode()
     return hashlib.sha256(body).hexdigest()[:12]
 
 
