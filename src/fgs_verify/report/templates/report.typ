@@ -131,9 +131,10 @@
 #if d.guidance.len() == 0 [
   No trade study is defined for this project (`trades/*.yaml`).
 ] else [
-  The latest answer of each trade study (fgs-verify trade run NAME) and whether it still
-  holds: _fresh_ (its trade spec, base case, model and requirements are unchanged since it
-  ran), _stale_ (one of them changed: not current evidence) or _never run_.
+  #block(sticky: true)[The latest answer of each trade study (fgs-verify trade run NAME) and
+    whether it still holds: _fresh_ (its trade spec, base case, model and requirements are
+    unchanged since it ran), _stale_ (one of them changed: not current evidence) or _never
+    run_.]
 
   #table(columns: (auto, auto, 1fr),
     table.header[Trade][Freshness][Answer],
