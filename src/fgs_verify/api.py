@@ -98,7 +98,7 @@ def project_trades(root: str | Path, formats: Sequence[str]) -> list[dict]:
         return []
     from .trade.report import load_trade_results
 
-    return load_trade_results(root)
+    return load_trade_results(root, include_never_run=True)
 
 
 def verify_and_report(project_dir: str | Path, out: str | Path, formats: Sequence[str], *,
@@ -130,6 +130,9 @@ def verify_and_report(project_dir: str | Path, out: str | Path, formats: Sequenc
 
     project = load_project(project_dir, overrides=tuple(overrides))
     project.raise_for_errors()
+    from .report.document import load_document_settings
+
+    document = load_document_settings(project.root)   # the cover's settings: checked first
     for issue in project.warnings:
         warn(issue.format())
     select_ids(project, only)   # an unknown --only id is an input error: nothing written
@@ -145,5 +148,5 @@ def verify_and_report(project_dir: str | Path, out: str | Path, formats: Sequenc
                                    executor=executor, cache=cache)
         written, rendered = publish_reports(
             results, out, formats, figure_cache_dir=cache.figures_dir if cache else None,
-            trades=trades, worker=slot.worker)
+            trades=trades, worker=slot.worker, document=document)
     return results, written, rendered
