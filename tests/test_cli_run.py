@@ -210,8 +210,8 @@ def test_a_qe_table_short_of_the_band_fails_gb_ota_030_instead_of_exit_2(proj, t
     """GB-OTA-030 used to pass by construction: every table had to span design_band_nm."""
     model = proj / "models" / "gigabit.yaml"
     text = model.read_text(encoding="utf-8")
-    old_wl = ("    wavelength_nm: [300, 325, 350, 375, 400, 450, 500, 550, 600, 650, 700, 750, 800]\n"
-              "    qe: [0.009, 0.120,")
+    old_wl = ("    wavelength_nm: [300, 325, 350, 375, 400, 450, 500, 550, 600, 650, 700, 750, "
+              "800]\n    qe: [0.009, 0.120,")
     assert text.count(old_wl) == 1
     model.write_text(text.replace(old_wl, old_wl.replace("[300, 325,", "[320, 325,")),
                      encoding="utf-8")

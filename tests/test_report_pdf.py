@@ -110,7 +110,7 @@ def test_the_same_inputs_give_the_same_bytes_in_another_process(hostile, tmp_pat
 
 def test_page_count_is_stable_and_every_page_names_the_run(hostile):
     res, _, pdf = hostile
-    pages, reader = _text(pdf)
+    pages, _reader = _text(pdf)
     later = {**res, "generated_at": "2099-12-31T23:59:59Z"}
     again = render_all(later, ["pdf"])["report.pdf"]
     assert len(pypdf.PdfReader(io.BytesIO(again)).pages) == len(pages)

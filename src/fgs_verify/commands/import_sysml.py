@@ -42,7 +42,7 @@ def import_sysml(args: argparse.Namespace) -> int:
     from ..interchange.schemas import ensure_project_schemas
     from ..interchange.sysml_import import import_models
     from ..interchange.sysml_model import parse_file, sysml_files
-    from .import_ import finish
+    from .import_finish import finish
 
     if args.profile or args.mapping or args.strict:
         print("fgs-verify: note: --profile, --mapping and --strict apply to reqif only",

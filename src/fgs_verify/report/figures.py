@@ -245,8 +245,8 @@ def encode_screen(raster) -> bytes:
 
 
 def to_svg(fig) -> bytes:
-    """The SVG of ``fig`` at its design size: no date, element ids from a fixed salt (call inside ``matplotlib.rc_context(plots.STYLE)``): the same figure gives
-    the same bytes."""
+    """The SVG of ``fig`` at its design size: no date, element ids from a fixed salt (call
+    inside ``matplotlib.rc_context(plots.STYLE)``): the same figure gives the same bytes."""
     buf = io.BytesIO()
     fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "fgs-verify"})
     return buf.getvalue()

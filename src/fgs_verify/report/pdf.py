@@ -17,7 +17,7 @@ import hashlib
 import json
 import warnings
 from collections.abc import Mapping
-from datetime import datetime, timezone
+from datetime import datetime, UTC
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
@@ -70,7 +70,7 @@ def _timestamp(generated_at: str) -> int:
         when = datetime.strptime(generated_at, "%Y-%m-%dT%H:%M:%SZ")
     except ValueError:
         return 0
-    return int(when.replace(tzinfo=timezone.utc).timestamp())
+    return int(when.replace(tzinfo=UTC).timestamp())
 
 
 def document_key(view: ReportView) -> str:

@@ -14,11 +14,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..campaign.fingerprint import file_sha256 as sha256_file  # noqa: F401 (re-exported)
+from ..campaign.fingerprint import file_sha256 as sha256_file
 from ..errors import NO_PLACE, Issue, SpecError
 from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
-from .links import ResolvedLink, claimed_links, resolve_case  # noqa: F401 (re-exported)
+from .links import ResolvedLink, claimed_links, resolve_case
 from .metrics import MetricRegistry
 from .schema import POINTING_METRIC, CaseSpec, ObjectivesFile, RequirementSpec
 
