@@ -22,8 +22,9 @@ The paths and nominal values are checked against the model by
 :func:`fgs_verify.spec.uncertainty_check.check_uncertainty` (called by the model loader,
 located at each entry). A distribution of zero width (``sd: 0``, ``sd_relative: 0``,
 ``sd_factor: 1``, ``min == max`` around the nominal value) always gives the nominal value,
-so a robust verification over it reproduces the nominal one bit for bit. Nothing here changes a nominal run: the section is
-not part of a nominal simulation's content (``campaign.fingerprint.MODEL_INFORMATIVE``).
+so a robust verification over it reproduces the nominal one bit for bit. Nothing here
+changes a nominal run: the section is not part of a nominal simulation's content
+(``campaign.fingerprint.MODEL_INFORMATIVE``).
 
 Each distribution maps a unit-interval coordinate ``u`` in (0, 1) to a value
 (:meth:`UncertainParameter.value_at`): the inverse CDF, so a space-filling design of the unit
