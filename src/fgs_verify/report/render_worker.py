@@ -36,16 +36,6 @@ ENV = "FGS_VERIFY_RENDER_WORKER"
 SentWarning = tuple[Warning, type, str, int]
 
 
-def _mp_context():
-    """The fork server where there is one (its children start in milliseconds and never
-    inherit this possibly threaded process), else spawn."""
-    import multiprocessing
-
-    if "forkserver" in multiprocessing.get_all_start_methods():
-        return multiprocessing.get_context("forkserver")
-    return multiprocessing.get_context("spawn")
-
-
 # --- in the worker ---------------------------------------------------------------------------
 
 def _init() -> None:
@@ -88,11 +78,10 @@ class RenderWorker:
         or where no process can be started."""
         if (os.cpu_count() or 1) < MIN_CPUS or os.environ.get(ENV, "").strip() == "0":
             return None
-        from concurrent.futures import ProcessPoolExecutor
+        from ..campaign.executors import process_pool   # the one process-pool implementation
 
-        try:
-            return cls(ProcessPoolExecutor(max_workers=1, mp_context=_mp_context(),
-                                           initializer=_init))
+        try:   # preload=None: the fork server keeps the simulation's preload list
+            return cls(process_pool(1, initializer=_init, preload=None))
         except (OSError, RuntimeError, ValueError):
             return None
 
