@@ -47,8 +47,6 @@ SLOW = (
     "test_flight_cli.py::test_analyze_text_and_plots",
     "test_init.py::test_an_initialised_project_gives_the_repository_verdicts",
     "test_trade_analysis.py::test_results_document_and_figure_kind",
-    "test_report_figures.py::test_a_figure_shown_twice_is_drawn_and_embedded_once",
-    "test_report_figures.py::test_pdf_holds_one_opaque_image_per_distinct_figure",
     # figures drawn with matplotlib (a few seconds each)
     "test_report_figures.py::test_html_of_a_shipped_like_project_is_small_and_self_contained",
     "test_report_figures.py::test_figure_cache_returns_identical_bytes_without_drawing",

@@ -19,7 +19,7 @@ from fgs_verify.report import figures, render_all
 from fgs_verify.report.document import DocumentSettings, load_document_settings
 from fgs_verify.report.view import VERDICT_TEXT, build_view, fmt, run_id
 from fgs_verify.report.writer import render_reports
-from fgs_verify.verify import load_project, run_verification
+from fgs_verify.api import load_project, run_verification
 
 from verify_builders import FakeSimulator, empty_project, requirement, sim_case, write
 
@@ -55,7 +55,7 @@ def hostile(tmp_path_factory):
     write(root / "verification" / "VC-FGS-020-01.yaml",
           sim_case("VC-FGS-020-01", "[GB-FGS-020]", sensors="ideal", runs=2))
     sim = FakeSimulator(std_mas=lambda kw, s: 12.0 + s if kw["sensors"] == "ideal" else 45.0 + s)
-    res = run_verification(load_project(root), simulator=sim)
+    res = run_verification(load_project(root), executor=sim.executor())
     return res, root, render_all(res, ["pdf"])["report.pdf"]
 
 
