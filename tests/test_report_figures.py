@@ -55,6 +55,9 @@ def _expected(res: dict) -> tuple[int, int]:
             out.append(("elevation", c["id"]))
         if (c.get("evidence") or {}).get("x"):
             out.append(("curve", c["id"]))
+        # a statistical case's CDF and PSD cross-check (payloads as the view builds them)
+        out += [(k, c["id"]) for k, f in (("cdf", plots.cdf_payload), ("psd", plots.psd_payload))
+                if f(c) is not None]
         sid = (c["scenario_ids"] or [None])[0]
         if sid and (scen[sid].get("evidence") or {}).get("signals"):
             out.append(("series", sid))
@@ -323,9 +326,11 @@ class NoisySimulator(FakeSimulator):
 
 @pytest.fixture(scope="module")
 def shipped_like(tmp_path_factory):
+    """The shipped project run for real, two seeds per case (every figure kind a shipped
+    report has, with real signals; the fake simulator cannot feed the windowed pointing
+    products of the shipped statistical cases)."""
     root = copy_shipped_project(Path(tmp_path_factory.mktemp("shipped")))
-    noisy = NoisySimulator(std_mas=lambda kw, s: 20.0 + s % 7)
-    res = run_verification(load_project(root), executor=noisy.executor())
+    res = run_verification(load_project(root), max_runs=2)
     return res, render_all(res, ["html"])["report.html"].decode()
 
 
@@ -346,7 +351,8 @@ def test_every_requirement_still_shows_verdict_value_threshold_margin_assumption
         section = html.split(f'<section class="req" id="{r["id"]}">')[1].split("</section>")[0]
         for cid in r["cases"]:
             c = cases[cid]
-            block = section.split(f'id="{r["id"]}--{cid}">')[1].split("</div>")[0]
+            # the case's block runs to the next case's (it nests divs of its own)
+            block = section.split(f'id="{r["id"]}--{cid}">')[1].split('<div class="case ')[0]
             assert f"badge v-{c['verdict']}" in block and "<b>Measured:</b>" in block
             first = next(q["id"] for q in res["requirements"] if cid in q["cases"])
             if first != r["id"]:   # shown in full once: here its own checks and a link

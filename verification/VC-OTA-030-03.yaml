@@ -12,5 +12,5 @@ conditions:
   include_detector_qe: false   # reading: mirrors x dewar window only
 role: informative
 assumptions:
-  - Coverage of mirrors x dewar window at >= 10 % of their peak response (tables of models/gigabit.yaml).
+  - Coverage of mirrors x dewar window where their response is at least 10 % of its peak (tables of models/gigabit.yaml).
 tags: [ota, spectral, paper-reading]

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 #: Version of the drawing code and style; part of every figure's cache key.
-STYLE_VERSION = 5
+STYLE_VERSION = 6
 
 #: The one matplotlib style of the report (applied with ``rc_context`` while drawing).
 STYLE: dict[str, Any] = {
@@ -379,8 +379,9 @@ def draw_cdf(p: dict):
     ax.set_ylim(-0.02, 1.05)
     ax.set_xlabel(f"{p['metric']} per window [{p['unit']}]")
     ax.set_ylabel("fraction of windows <= value")
-    ax.set_title(f"{p['id']}: {p['interpretation']} interpretation, verdict "
-                 f"{p['verdict'].upper()} ({p['k']:g} of {p['n']:g} units meet the bound)")
+    # short enough for the 6-inch canvas (the PDF shows the SVG at its design size)
+    ax.set_title(f"{p['id']}: {p['verdict'].upper()}, {p['k']:g} of {p['n']:g} units meet "
+                 f"the bound ({p['interpretation']})")
     ax.legend(loc="lower right")
     return fig
 
