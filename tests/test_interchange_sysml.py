@@ -144,7 +144,9 @@ def test_cli_export_then_import_into_a_new_folder_gives_a_valid_project(shipped,
     shutil.copytree(REPO / "models", proj / "models")
     assert main(["import", "sysml", str(out), "--into", str(proj)]) == 0
     err = capsys.readouterr().err
-    assert "8 requirement(s), 6 objective(s) and 18 case(s) read" in err
+    n_req = len(list((REPO / "requirements").glob("[!_]*.yaml")))
+    n_case = len(list((REPO / "verification").glob("*.yaml")))
+    assert f"{n_req} requirement(s), 6 objective(s) and {n_case} case(s) read" in err
     assert "next: fgs-verify --project" in err
     loaded = load_project(proj)
     assert loaded.errors == []
