@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 #: Top-level model fields that cannot change a simulation or a verdict (free text).
-MODEL_INFORMATIVE = frozenset({"description"})
+MODEL_INFORMATIVE = frozenset({"description", "pedigree"})
 
 #: Source folders / files of ``fgs_verify`` that cannot change a run's record (CLI, reports,
 #: verdict logic, interchange, trades, the campaign machinery itself). Everything else —

@@ -39,7 +39,7 @@ REQ_NORMATIVE = frozenset({"statement", "parents"})
 #: Case fields that cannot change a result (free text).
 CASE_INFORMATIVE = frozenset({"title", "description", "assumptions", "tags"})
 #: Model fields that cannot change a result.
-MODEL_INFORMATIVE = frozenset({"description"})
+MODEL_INFORMATIVE = frozenset({"description", "pedigree"})
 
 
 @dataclass(frozen=True)

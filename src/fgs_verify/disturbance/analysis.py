@@ -212,16 +212,17 @@ def analyze_telemetry(tel: Telemetry, *, min_peak_hz: float = 0.05, max_peak_hz:
     """The paper's flight-data analysis of ``tel`` (needs at least one FSC)."""
     if not tel.fsc:
         raise TelemetryError("telemetry has no FSC sensor; the analysis needs at least one")
-    for s in tel.sensors:
+    flight = [s for s in tel.sensors if s.kind in ("fsc", "gyro")]   # not FSM bench kinds
+    for s in flight:
         if s.samples < MIN_SAMPLES:
             raise TelemetryError(f"sensor {s.name} has {s.samples} samples over "
                                  f"{float(s.t_s[-1] - s.t_s[0]):.3g} s; the analysis needs at "
                                  f"least {MIN_SAMPLES} per sensor (a record of several "
                                  "pendulation periods, ideally minutes)")
-    t_all0 = min(s.t_s[0] for s in tel.sensors)
-    t_all1 = max(s.t_s[-1] for s in tel.sensors)
+    t_all0 = min(s.t_s[0] for s in flight)
+    t_all1 = max(s.t_s[-1] for s in flight)
     out = {}
-    for s in tel.sensors:
+    for s in flight:
         ang = sensor_angle_arcsec(tel, s)
         dur = float(s.t_s[-1] - s.t_s[0])
         rate = (s.samples - 1) / dur

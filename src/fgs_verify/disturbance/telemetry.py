@@ -21,13 +21,15 @@ Header lines (``# key: value``, before the column row):
 * ``fgs-verify telemetry v1`` (first line, required);
 * ``synthetic: true|false`` (required; real flight data say ``false``);
 * ``pixel_scale_arcsec_per_px`` (required when an FSC is given in px);
-* ``sensor NAME: kind=fsc|gyro, unit=U``, one per sensor. FSC units: ``px``, ``arcsec``,
-  ``mas`` (centroid on the FSC, focal-plane axes x, y); gyro units: ``arcsec/s``, ``mas/s``,
-  ``deg/s``, ``deg/h``, ``rad/s`` (body rate already projected to the FSC x, y axes);
+* ``sensor NAME: kind=fsc|gyro|fsm_command|fsm_angle, unit=U``, one per sensor. FSC units:
+  ``px``, ``arcsec``, ``mas`` (centroid on the FSC, focal-plane axes x, y); gyro units:
+  ``arcsec/s``, ``mas/s``, ``deg/s``, ``deg/h``, ``rad/s`` (body rate already projected to the
+  FSC x, y axes); FSM bench kinds (the commanded and the measured tip/tilt angle, x = tip,
+  y = tilt): ``rad``, ``mrad``, ``urad``;
 * ``meta KEY: VALUE``: free provenance (model, seed, FGS on/off, ...).
 
 Columns: ``sensor`` (a declared name), ``t_s`` (time, s, any origin), ``x``, ``y``. In memory
-(:class:`Telemetry`) FSC values are in px and gyro rates in arcsec/s.
+(:class:`Telemetry`) FSC values are in px, gyro rates in arcsec/s and FSM angles in rad.
 
 NPZ: ``format`` (the magic string), ``header_json`` (JSON with ``synthetic``,
 ``pixel_scale_arcsec_per_px``, ``sensors`` [{name, kind, unit}], ``metadata``), and per sensor
@@ -38,7 +40,7 @@ row (NPZ), and column (or NPZ array / ``header_json.FIELD``). Limits
 (:mod:`.telemetry_model`, each stated in its error): at most 10 M samples and 512 MiB (CSV
 file, or NPZ arrays uncompressed, checked from the zip directory before loading); one
 sensor's record spans at most one day and |t_s| <= 1e10 s; |FSC| <= 1e6 px and
-|gyro| <= 1000 deg/s. NPZ arrays must hold real numbers (no pickled objects, no complex).
+|gyro| <= 1000 deg/s, |FSM angle| <= 1 rad. NPZ arrays must hold real numbers (no pickled objects, no complex).
 One documented **repair**: a sample with NaN or an empty cell in x or y is dropped, and
 every drop is listed in ``TelemetryLoad.repairs`` (the CLI prints it). Inf, non-numeric
 cells, NaN time stamps, duplicate or decreasing time stamps are errors.
@@ -58,10 +60,10 @@ from ..errors import TelemetryError
 from ..spec.limits import size_text
 from ..units import MAS_PER_ARCSEC
 from .replay import replay_focal_plane_arcsec  # noqa: F401 (re-exported, it lived here)
-from .telemetry_model import (COLUMNS, FSC_UNITS, GYRO_UNITS, MAGIC, MAX_ABS_FSC_PX,
-                              MAX_ABS_GYRO_ARCSEC_PER_S, MAX_ABS_TIME_S, MAX_FILE_BYTES,
-                              MAX_SAMPLES, MAX_SPAN_S, SensorSeries, Telemetry, TelemetryLoad,
-                              _frozen, telemetry_error)
+from .telemetry_model import (COLUMNS, FSM_UNITS, GYRO_UNITS, KINDS, MAGIC, MAX_ABS_FSC_PX,
+                              MAX_ABS_FSM_RAD, MAX_ABS_GYRO_ARCSEC_PER_S, MAX_ABS_TIME_S,
+                              MAX_FILE_BYTES, MAX_SAMPLES, MAX_SPAN_S, SensorSeries, Telemetry,
+                              TelemetryLoad, _frozen, kind_units, telemetry_error)
 
 
 # ----------------------------------------------------------------------------- writing
@@ -112,14 +114,15 @@ def _parse_sensor_decl(path, line_no: int, name: str, value: str) -> tuple[str, 
     fields = {}
     for part in value.split(","):
         if "=" not in part:
-            raise _err(path, line_no, None, f"sensor {name}: expected 'kind=fsc|gyro, unit=U', "
-                                            f"got {value!r}")
+            raise _err(path, line_no, None, f"sensor {name}: expected 'kind={'|'.join(KINDS)}, "
+                                            f"unit=U', got {value!r}")
         k, v = part.split("=", 1)
         fields[k.strip()] = v.strip()
     kind, unit = fields.get("kind"), fields.get("unit")
-    if kind not in ("fsc", "gyro"):
-        raise _err(path, line_no, None, f"sensor {name}: kind must be fsc or gyro, got {kind!r}")
-    valid = FSC_UNITS if kind == "fsc" else tuple(GYRO_UNITS)
+    if kind not in KINDS:
+        raise _err(path, line_no, None, f"sensor {name}: kind must be one of "
+                                        f"{', '.join(KINDS)}, got {kind!r}")
+    valid = kind_units(kind)
     if unit not in valid:
         raise _err(path, line_no, None, f"sensor {name}: wrong unit {unit!r} for a {kind}; "
                                         f"valid: {', '.join(valid)}")
@@ -179,6 +182,8 @@ def _raw_value_limit(kind: str, unit: str, pixel_scale: float | None) -> float |
     """Largest |x|, |y| in the file's ``unit`` (None: unknown without the pixel scale)."""
     if kind == "gyro":
         return MAX_ABS_GYRO_ARCSEC_PER_S / GYRO_UNITS[unit]
+    if unit in FSM_UNITS:
+        return MAX_ABS_FSM_RAD / FSM_UNITS[unit]
     if unit == "px":
         return MAX_ABS_FSC_PX
     if pixel_scale is None:
@@ -263,8 +268,10 @@ def _finish(path, hdr: _Header, data: dict[str, tuple[np.ndarray, np.ndarray, li
                     raise _err(path, None, None, "pixel_scale_arcsec_per_px is required to "
                                                  f"convert {name} from {unit} to px")
                 xy = xy / (MAS_PER_ARCSEC if unit == "mas" else 1.0) / hdr.pixel_scale
-        else:
+        elif kind == "gyro":
             xy = xy * GYRO_UNITS[unit]
+        else:
+            xy = xy * FSM_UNITS[unit]
         series.append(SensorSeries(name=name, kind=kind, t_s=_frozen(t), xy=_frozen(xy)))
     if any(s.kind == "fsc" for s in series) and hdr.pixel_scale is None:
         raise _err(path, 1, None, "missing header '# pixel_scale_arcsec_per_px: VALUE' "

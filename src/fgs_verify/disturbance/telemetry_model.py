@@ -17,6 +17,11 @@ COLUMNS = ("sensor", "t_s", "x", "y")
 FSC_UNITS = ("px", "arcsec", "mas")
 GYRO_UNITS = {"arcsec/s": 1.0, "mas/s": 1.0 / MAS_PER_ARCSEC, "deg/s": ARCSEC_PER_DEG,
               "deg/h": ARCSEC_PER_DEG / S_PER_H, "rad/s": ARCSEC_PER_RAD}
+#: FSM bench kinds (commanded / measured tip-tilt angle) and their units -> factor to rad.
+FSM_KINDS = ("fsm_command", "fsm_angle")
+FSM_UNITS = {"rad": 1.0, "mrad": 1.0e-3, "urad": 1.0e-6}
+#: Every sensor kind of the format.
+KINDS = ("fsc", "gyro", *FSM_KINDS)
 
 # Limits of what a telemetry file may hold: beyond them the analysis would overflow, run out
 # of memory or describe a record no FGS produces. Each error states the limit it hit.
@@ -31,6 +36,17 @@ MAX_ABS_TIME_S = 1.0e10
 #: Largest |FSC centroid|, px, and |gyro rate|, arcsec/s (1000 deg/s).
 MAX_ABS_FSC_PX = 1.0e6
 MAX_ABS_GYRO_ARCSEC_PER_S = 3.6e6
+#: Largest |FSM angle| (commanded or measured), rad (no tip/tilt stage moves further).
+MAX_ABS_FSM_RAD = 1.0
+
+
+def kind_units(kind: str) -> tuple[str, ...]:
+    """The units a sensor of ``kind`` may declare."""
+    if kind == "fsc":
+        return FSC_UNITS
+    if kind == "gyro":
+        return tuple(GYRO_UNITS)
+    return tuple(FSM_UNITS)
 
 
 def telemetry_error(path, line: int | None, column: str | None, msg: str) -> TelemetryError:
@@ -47,15 +63,18 @@ def _frozen(a) -> np.ndarray:
 @dataclass(frozen=True)
 class SensorSeries:
     """One sensor's samples: ``t_s`` (K,) s, strictly increasing; ``xy`` (K, 2) in px (fsc)
-    or arcsec/s (gyro), focal-plane axes (x, y)."""
+    or arcsec/s (gyro), focal-plane axes (x, y); FSM bench kinds (``fsm_command``,
+    ``fsm_angle``) in rad, tip (x) and tilt (y)."""
 
     name: str
-    kind: str  # "fsc" | "gyro"
+    kind: str  # "fsc" | "gyro" | "fsm_command" | "fsm_angle"
     t_s: np.ndarray
     xy: np.ndarray
 
     @property
     def unit(self) -> str:
+        if self.kind in FSM_KINDS:
+            return "rad"
         return "px" if self.kind == "fsc" else "arcsec/s"
 
     @property
@@ -90,6 +109,10 @@ class Telemetry:
     def gyros(self) -> tuple[SensorSeries, ...]:
         return tuple(s for s in self.sensors if s.kind == "gyro")
 
+    def of_kind(self, kind: str) -> tuple[SensorSeries, ...]:
+        """The sensors of ``kind`` (``fsc``, ``gyro``, ``fsm_command``, ``fsm_angle``)."""
+        return tuple(s for s in self.sensors if s.kind == kind)
+
     def fsc_arcsec(self, name: str) -> np.ndarray:
         """(K, 2) centroid of FSC ``name`` in sky arcsec (px * pixel scale)."""
         s = self.sensor(name)
@@ -106,5 +129,5 @@ class TelemetryLoad:
     repairs: list[str]
 
 
-__all__ = ["COLUMNS", "FSC_UNITS", "GYRO_UNITS", "MAGIC", "SensorSeries", "Telemetry",
-           "TelemetryLoad", "telemetry_error"]
+__all__ = ["COLUMNS", "FSC_UNITS", "FSM_KINDS", "FSM_UNITS", "GYRO_UNITS", "KINDS", "MAGIC", "SensorSeries", "Telemetry",
+           "TelemetryLoad", "kind_units", "telemetry_error"]

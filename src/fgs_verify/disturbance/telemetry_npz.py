@@ -22,7 +22,7 @@ import numpy as np
 from numpy.lib import format as npy_format
 
 from ..spec.limits import size_text
-from .telemetry_model import FSC_UNITS, GYRO_UNITS, MAX_FILE_BYTES, telemetry_error
+from .telemetry_model import KINDS, MAX_FILE_BYTES, kind_units, telemetry_error
 
 #: Most arrays in one NPZ file (two per sensor plus the header).
 MAX_MEMBERS = 1000
@@ -131,10 +131,10 @@ def _sensor(path, i: int, decl) -> tuple[str, str, str]:
     name, kind, unit = (decl.get(k) for k in ("name", "kind", "unit"))
     if not isinstance(name, str) or not name.strip():
         raise _field_error(path, f"{key}.name", f"must be a non-empty string, got {name!r}")
-    if kind not in ("fsc", "gyro"):
-        raise _field_error(path, f"{key}.kind", f"sensor {name}: kind must be fsc or gyro, "
-                                                f"got {kind!r}")
-    valid = FSC_UNITS if kind == "fsc" else tuple(GYRO_UNITS)
+    if kind not in KINDS:
+        raise _field_error(path, f"{key}.kind", f"sensor {name}: kind must be one of "
+                                                f"{', '.join(KINDS)}, got {kind!r}")
+    valid = kind_units(kind)
     if unit not in valid:
         raise _field_error(path, f"{key}.unit", f"sensor {name}: wrong unit {unit!r} for a "
                                                 f"{kind}; valid: {', '.join(valid)}")

@@ -13,6 +13,7 @@ from .base import StrictModel
 from .control import ControlSpec
 from .disturbance import DisturbanceSpec
 from .los import LosSpec
+from .pedigree import PedigreeSpec
 from .plant import FsmSpec
 from .sensors import SensorsSpec
 from .telescope import TelescopeSpec
@@ -31,6 +32,9 @@ class ModelSpec(StrictModel):
     sensors: SensorsSpec
     control: ControlSpec
     telescope: TelescopeSpec
+    pedigree: PedigreeSpec = Field(default_factory=PedigreeSpec,
+                                   description="where each parameter comes from (paper, "
+                                               "datasheet, assumption, identified)")
 
     @field_validator("control")
     @classmethod
