@@ -21,6 +21,31 @@ def register(sub) -> None:
     add_model_argument(show, positional=True)
     show.add_argument("--json", action="store_true", help="print the figures as JSON")
     show.set_defaults(func=_show)
+    val = msub.add_parser(
+        "validate", help="compare a model's prediction with a measured record (V&V 20)",
+        description="Model validation (ASME V&V 20): simulate the record's configuration "
+                    "(an FGS-off telemetry record: the model's jitter measured by its FSCs and "
+                    "gyro, same duration and elevation) over Monte Carlo runs and compare per "
+                    "metric (per-axis RMS, RPE over the record's windows, spectral peak, band "
+                    "RMS, FSC-gyro lag): E = S - D, u_val = sqrt(u_num^2 + u_input^2 + u_D^2), "
+                    "verdict pass (|E| + 2 u_val <= tolerance), fail (|E| - 2 u_val > "
+                    "tolerance) or inconclusive. Exit 0 pass, 1 fail or inconclusive.")
+    add_model_argument(val, positional=True)
+    val.add_argument("--data", required=True, metavar="FILE",
+                     help="measured telemetry record (.csv or .npz, telemetry v1)")
+    val.add_argument("--runs", type=int, default=8, metavar="N",
+                     help="Monte Carlo runs (default: 8)")
+    val.add_argument("--seed", type=int, default=0, metavar="N", help="first seed (default: 0)")
+    val.add_argument("--window", type=float, default=60.0, metavar="S",
+                     help="RPE window, s (default: 60)")
+    val.add_argument("--tolerance", action="append", default=[], metavar="METRIC=VALUE",
+                     help="tolerance of a metric or family (rms, rpe, band, peak, lag) in the "
+                          "metric's unit, e.g. rms=0.05 (arcsec); default: 30 %% of D for "
+                          "rms/rpe, 50 %% for band RMS, 0.01 Hz for peaks, 5 ms for the lag")
+    val.add_argument("--json", action="store_true",
+                     help="one JSON entry per metric: simulated, measured, error, "
+                          "uncertainty, tolerance, verdict")
+    val.set_defaults(func=_validate)
 
 
 def _show(args: argparse.Namespace) -> int:
@@ -30,6 +55,42 @@ def _show(args: argparse.Namespace) -> int:
     loaded = load_cli_model(args)
     summary = summarize_model(loaded)
     return emit(args, summary, format_summary)
+
+
+def _validate(args: argparse.Namespace) -> int:
+    from ..errors import BuildError
+    from ..validation.compare import overall_verdict, validate_record
+    from .common import load_cli_model, print_json
+
+    tol = {}
+    for text in args.tolerance:
+        key, sep, value = text.partition("=")
+        try:
+            tol[key.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep:
+            raise BuildError(f"--tolerance {text!r}: expected METRIC=NUMBER, e.g. rms=0.05")
+    if args.seed < 0:
+        raise BuildError(f"--seed must be a non-negative integer, got {args.seed}")
+    loaded = load_cli_model(args)
+    rows, config = validate_record(loaded, args.data, runs=args.runs, seed=args.seed,
+                                   window_s=args.window, tolerances=tol)
+    verdict = overall_verdict(rows)
+    if args.json:
+        print_json({"model": loaded.spec.name, "data": args.data, "configuration": config,
+                    "verdict": verdict, "metrics": [r.to_json() for r in rows]})
+    else:
+        print(f"validation of model {loaded.spec.name} against {args.data} "
+              f"({'SYNTHETIC ' if config['synthetic_data'] else ''}FGS-off record, "
+              f"{config['duration_s']:.0f} s, {config['runs']} runs): {verdict}")
+        print(f"  {'metric':<34} {'S':>10} {'D':>10} {'E':>10} {'u_val':>9} {'tol':>9}  verdict")
+        for r in rows:
+            print(f"  {r.metric:<34} {r.simulated:10.5g} {r.measured:10.5g} {r.error:10.3g} "
+                  f"{r.u_val:9.3g} {r.tolerance:9.3g}  {r.verdict}")
+        if config["propagated"]:
+            print(f"  u_input from: {', '.join(config['propagated'])}")
+    return 0 if verdict == "pass" else 1
 
 
 def format_summary(s: dict) -> str:
