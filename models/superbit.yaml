@@ -235,3 +235,35 @@ telescope:
     - {id: A-SB-04, text: "3 bare-Al mirrors in the science path (M1, M2, FSM)", source: "domain-notes §5.5"}
     - {id: A-SB-05, text: "detector QE = KAI CCD curve", source: "kai_20952_QE.csv via domain-notes §5.5"}
     - {id: A-SB-06, text: "GigaBIT GB-OTA-050 bands applied for comparison only", source: "no SuperBIT requirement exists"}
+
+# --- Parameter pedigree (issue 21): where each value comes from ---------------------------
+# paper: the source paper; datasheet: a vendor-class figure; assumption: everything not
+# listed. `fgs-verify identify` adds `identified` records with their source data.
+pedigree:
+  default: assumption
+  parameters:
+    fsm.damping_ratio: {pedigree: paper, source: "paper, Table 'State-space model parameter values'"}
+    fsm.natural_frequency_rad_s: {pedigree: paper, source: "paper, Table 'State-space model parameter values'"}
+    fsm.cross_coupling: {pedigree: paper, source: "paper, Table 'State-space model parameter values'"}
+    fsm.range_mrad: {pedigree: paper, source: "paper, Table (theta, phi in [-2, 2] mrad)"}
+    los.plate_scale.paper_table_arcsec_per_m: {pedigree: paper, source: "paper, Table J"}
+    disturbance.lines.0.frequency_hz: {pedigree: paper, source: "paper, flight data analysis (0.4108 Hz)"}
+    disturbance.lines.1.frequency_hz: {pedigree: paper, source: "paper, 'around 0.31 Hz'"}
+    disturbance.lines.2.frequency_hz: {pedigree: paper, source: "paper, 'around 0.6 Hz'"}
+    disturbance.target_rms_arcsec: {pedigree: paper, source: "paper, Simulation Results (200/400 mas)"}
+    disturbance.calibration_window_s: {pedigree: paper, source: "paper, 300 s exposure"}
+    sensors.fsc.pixel_scale_arcsec_per_px: {pedigree: paper, source: "paper, 0.1703 arcsec/px"}
+    sensors.fsc.quantum_px: {pedigree: paper, source: "paper, 1/10-px centroid grid"}
+    sensors.fsc.mean_rate_hz: {pedigree: paper, source: "paper, 10080 frames / 840 s"}
+    sensors.fsc.min_rate_hz: {pedigree: paper, source: "paper, 10-20 Hz"}
+    sensors.fsc.max_rate_hz: {pedigree: paper, source: "paper, 10-20 Hz"}
+    sensors.gyro.rate_hz: {pedigree: paper, source: "paper, iXBlue gyros at 300 Hz"}
+    sensors.gyro.arw_deg_per_sqrt_h: {pedigree: datasheet, source: "Astrix-120-class, domain-notes §2.3"}
+    sensors.gyro.bias_instability_deg_per_h: {pedigree: datasheet, source: "Astrix-120-class, domain-notes §2.3"}
+    control.base_rate_hz: {pedigree: paper, source: "domain-notes §4 (dt <= 1 ms)"}
+    telescope.aperture_diameter_m: {pedigree: paper, source: "collaboration code, domain-notes §2.1"}
+    telescope.focal_length_m: {pedigree: paper, source: "collaboration code (f/11)"}
+    telescope.coatings: {pedigree: datasheet, source: "McPeak+2015 n,k"}
+    telescope.detector_qe: {pedigree: datasheet, source: "kai_20952_QE.csv"}
+    telescope.fwhm_benchmarks: {pedigree: paper, source: "GB-OTA-050 table"}
+    telescope.strehl_min: {pedigree: paper, source: "GB-OTA-060"}

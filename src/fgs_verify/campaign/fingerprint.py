@@ -193,8 +193,13 @@ def project_inputs(project: Any) -> dict[str, dict]:
         if tele is not None and Path(tele).is_file():
             out[relative_path(tele, root)] = {"kind": "telemetry", "digest": file_digest(tele),
                                      "content": None}
+    from ..credibility.sources import identification_data   # issue 21 hook
     for path, model in project.models.items():
-        out[relative_path(path, root)] = _entry("model", model_content(model))
+        content = model_content(model)
+        ident = identification_data(path, getattr(model, "spec", model))
+        if ident:   # the identified parameters' source files, re-hashed: status sees changes
+            content = {**content, "identification_data": ident}
+        out[relative_path(path, root)] = _entry("model", content)
     return dict(sorted(out.items()))
 
 

@@ -55,9 +55,13 @@ def identified_data(base: LoadedModel, params: list[Identified], out: Path,
     ped = dict(data.get("pedigree") or {})
     entries = dict(ped.get("parameters") or {})
     if any(p.path.startswith("fsm.natural_frequency_rad_s.") for p in written):
+        fsm_src = next(p.source for p in written
+                       if p.path.startswith("fsm.natural_frequency_rad_s."))
         entries["fsm.natural_frequency_scale"] = {
-            "pedigree": "identified", "source": "set to 1 with the identified effective "
-                                                "natural frequency", "date": date}
+            "pedigree": "identified", "method": "set to 1: the identified natural frequency "
+                                                "is the effective one", "date": date,
+            "source": _relative(source_paths[fsm_src.file], out), "sha256": fsm_src.sha256,
+            "synthetic": fsm_src.synthetic}
     for p in params:
         src = p.source
         rec = {"pedigree": "identified", "method": p.method,

@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from . import plots
+from ..credibility.rows import credibility_rows
 from .sections import cross_check_lines, pointing_figures, statistics_rows, trades_view
 from .figures import FigureBook, FigureRequest
 
@@ -183,6 +184,8 @@ class ReportView:
     figures: list[FigureRequest] = field(default_factory=list)
     #: the trade studies found for this project (see :mod:`.sections`)
     trades: list = field(default_factory=list)
+    #: the credibility table (issue 21, :mod:`fgs_verify.credibility.rows`)
+    credibility: list = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -379,4 +382,4 @@ def build_view(results: dict, stale: list[str] | None = None) -> ReportView:
                   if r["status"] != "verified"],
         models=_models_view(results), consistency=_consistency_view(results),
         render_notes=list(prov.get("render_notes", [])), figures=book.requests,
-        trades=trades)
+        trades=trades, credibility=credibility_rows(results))

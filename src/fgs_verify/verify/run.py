@@ -81,6 +81,8 @@ def run_verification(project: Project, registry: MetricRegistry | None = None, *
                    "overrides": [ov.to_json() for ov in project.overrides]}
         doc = build_results(project, outcomes, scenarios, requirement_ids=req_ids,
                             options=options, consistency=consistency.result())
+    from ..credibility.attach import attach_credibility   # issue 21 hook
+    attach_credibility(doc, project)
     if log.corrupt:
         doc["provenance"]["cache_notes"] = [f"corrupt cache entry recomputed: {line}"
                                             for line in log.corrupt]

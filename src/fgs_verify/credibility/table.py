@@ -1,0 +1,168 @@
+"""The credibility table: per requirement, the model(s) its verdict rests on, their input
+pedigree, the validation cases covering them and a NASA-STD-7009A-style score per factor
+(0-4), each computed from the results document and the project, with its reason.
+
+Factors (NASA-STD-7009A Credibility Assessment Scale; the last three are statements by
+people and are left "not assessed", never invented):
+
+* ``code_verification``: oracle test modules beside the code (tests/ of the checkout)
+  covering the packages the verdict uses: 3 when present (they are not re-run here), 0
+  when the installation has no test suite;
+* ``validation``: the model's ``role: verdict`` validation cases: 4 passing against
+  measured data with the input uncertainty assessed, 3 passing against measured data or a
+  published figure, 1 passing against synthetic data only (never evidence of the real
+  system), 0 failing, inconclusive or none;
+* ``input_pedigree``: round(4 (identified from measured data + paper + datasheet) / all)
+  over the parameters the result depends on (the model sections its metric reads);
+* ``results_uncertainty``: 3 confidence-bounded Monte Carlo verdict, 2 several runs, 1 an
+  uncertainty stated, 0 a single deterministic value;
+* ``results_robustness``: 2 when informative cases test other readings of the same
+  requirement, else 0.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .pedigree import identified_sources, pedigree_counts
+
+PEOPLE_FACTORS = ("use_history", "management", "people_qualifications")
+#: Model sections a metric reads: simulation metrics (per sensor mode) and optics metrics.
+SIM_SECTIONS = ("fsm", "los", "disturbance", "control")
+OPTICS_SECTIONS = ("telescope",)
+#: Test-module name prefixes that cover each kind of verdict.
+TEST_PREFIXES = {"simulation": ("test_plant", "test_sim", "test_disturbance", "test_sensors",
+                                "test_control", "test_estimation", "test_pointing",
+                                "test_identify"),
+                 "optics": ("test_optics",)}
+
+
+def _sections(case: dict, spec) -> tuple[str, ...]:
+    if not case.get("seeds"):
+        return OPTICS_SECTIONS
+    sensors = (case.get("scenario") or {}).get("sensors") or spec.control.default_sensors
+    extra = () if sensors == "ideal" else ("sensors.fsc",) if sensors == "fsc" else (
+        "sensors.fsc", "sensors.gyro")
+    return SIM_SECTIONS + extra
+
+
+def _tests(root: Path, kind: str) -> list[str]:
+    for folder in (root / "tests", Path(__file__).resolve().parents[3] / "tests"):
+        if folder.is_dir():
+            return sorted(p.name for p in folder.glob("test_*.py")
+                          if p.name.startswith(TEST_PREFIXES[kind]))
+    return []
+
+
+def _validation_score(cases: list[dict]) -> tuple[int, str]:
+    verdict = [c for c in cases if c.get("role") == "verdict"]
+    if not verdict:
+        return 0, "no validation case covers this model"
+    passing = [c for c in verdict if c["verdict"] == "pass"]
+    if len(passing) < len(verdict):
+        bad = ", ".join(f"{c['id']} {c['verdict']}" for c in verdict if c["verdict"] != "pass")
+        return 0, f"validation not passed: {bad}"
+    measured = [c for c in passing if not c.get("synthetic_data")]
+    if not measured:
+        return 1, "passes against synthetic data only (not evidence of the real system)"
+    assessed = [c for c in measured if c.get("data") and all(
+        "u_input not assessed" not in " ".join(m.get("notes", [])) for m in c["metrics"])]
+    if assessed:
+        return 4, f"passes against measured data with input uncertainty ({', '.join(c['id'] for c in assessed)})"
+    return 3, (f"passes ({', '.join(c['id'] for c in measured)}); input uncertainty not "
+               "assessed")
+
+
+def _model_of(project, case: dict):
+    mf = case.get("model_file")
+    for path, loaded in project.models.items():
+        p = Path(path)
+        if mf and (str(p) == mf or p.resolve() == (Path(project.root) / mf).resolve()):
+            return p, getattr(loaded, "spec", loaded)
+    return None, None
+
+
+def credibility_section(results: dict, project, validation_cases: list[dict]) -> dict:
+    """The ``credibility`` section of ``results.json`` (module docstring)."""
+    root = Path(project.root)
+    cases = {c["id"]: c for c in results.get("cases", [])}
+    rows = []
+    sources: dict[str, list[dict]] = {}
+    for req in results.get("requirements", []):
+        rcases = [cases[c] for c in req.get("cases", []) if c in cases]
+        verdict_cases = [c for c in rcases if c.get("role") == "verdict"] or rcases
+        models = []
+        kinds = set()
+        for c in verdict_cases:
+            path, spec = _model_of(project, c)
+            if spec is None:
+                continue
+            kinds.add("simulation" if c.get("seeds") else "optics")
+            counts = pedigree_counts(spec, _sections(c, spec))
+            srcs = identified_sources(spec)
+            sources[spec.name] = srcs
+            vals = [v for v in validation_cases
+                    if v["model"] == spec.name or Path(v["model_file"]).resolve() == path.resolve()]
+            models.append({"name": spec.name, "file": c.get("model_file"), "case": c["id"],
+                           "sections": list(_sections(c, spec)), "parameters": counts,
+                           "identified_sources": srcs,
+                           "validation": [{"id": v["id"], "role": v["role"],
+                                           "verdict": v["verdict"],
+                                           "synthetic_data": v.get("synthetic_data", False)}
+                                          for v in vals],
+                           "_vals": vals})
+        rows.append(_row(req, rcases, models, kinds, root))
+    for m in (m for r in rows for m in r["models"]):
+        m.pop("_vals", None)
+    return {"requirements": rows, "identified_sources": sources,
+            "factors": ["code_verification", "validation", "input_pedigree",
+                        "results_uncertainty", "results_robustness", *PEOPLE_FACTORS],
+            "scale": "0-4 (NASA-STD-7009A CAS); computed, see fgs_verify.credibility.table"}
+
+
+def _row(req: dict, rcases: list[dict], models: list[dict], kinds: set, root: Path) -> dict:
+    f: dict[str, dict] = {}
+    tests = sorted({t for k in kinds for t in _tests(root, k)})
+    f["code_verification"] = ({"score": 3, "reason": f"{len(tests)} oracle test modules "
+                                                     "(not re-run by this command)"}
+                              if tests else {"score": 0, "reason": "no test suite found "
+                                                                   "beside the installation"})
+    if models:
+        scores = [_validation_score(m["_vals"]) for m in models]
+        s, why = min(scores)
+        f["validation"] = {"score": s, "reason": why}
+        tot = {k: sum(m["parameters"][k] for m in models) for k in models[0]["parameters"]}
+        good = tot["identified"] + tot["paper"] + tot["datasheet"]
+        f["input_pedigree"] = {"score": round(4 * good / max(tot["total"], 1)), "reason":
+                               f"{tot['identified']} identified (measured), "
+                               f"{tot['identified_synthetic']} identified from synthetic data, "
+                               f"{tot['paper']} paper, {tot['datasheet']} datasheet, "
+                               f"{tot['assumption']} assumed of {tot['total']}"}
+    else:
+        f["validation"] = {"score": 0, "reason": "no model (not verified by a case)"}
+        f["input_pedigree"] = {"score": 0, "reason": "no model"}
+    verdict_cases = [c for c in rcases if c.get("role") == "verdict"]
+    if any(c.get("statistics") for c in verdict_cases):
+        f["results_uncertainty"] = {"score": 3, "reason": "confidence-bounded Monte Carlo"}
+    elif any(len(c.get("seeds") or []) > 1 for c in verdict_cases):
+        f["results_uncertainty"] = {"score": 2, "reason": "several Monte Carlo runs"}
+    elif any(c.get("uncertainty") for c in verdict_cases):
+        f["results_uncertainty"] = {"score": 1, "reason": "an uncertainty is stated"}
+    else:
+        f["results_uncertainty"] = {"score": 0, "reason": "a single deterministic value"}
+    informative = [c["id"] for c in rcases if c.get("role") == "informative"]
+    f["results_robustness"] = ({"score": 2, "reason": "other readings tested: "
+                                                      + ", ".join(informative)}
+                               if informative else {"score": 0, "reason": "no other reading "
+                                                                          "or sensitivity case"})
+    for k in PEOPLE_FACTORS:
+        f[k] = {"score": None, "reason": "not assessed (a statement by people)"}
+    note = ""
+    if f["validation"]["score"] <= 1:
+        note = ("the model this verdict rests on has no passing validation against measured "
+                "data")
+    return {"requirement": req["id"], "status": req.get("status"), "models": models,
+            "factors": f, "note": note}
+
+
+__all__ = ["credibility_section"]
