@@ -30,7 +30,7 @@ def register(sub) -> None:
                         "95 %% interval, method, fit quality, source) as JSON")
     p.add_argument("--example-data", metavar="DIR", default=None,
                    help="instead: write synthetic example records of the base model into DIR "
-                        "(fsm_bench.npz, gyro_static.npz, flight_off.npz; synthetic: true)")
+                        "(fsm_bench.npz, gyro_static.npz, flight_off.npz, flight_val.npz; synthetic: true)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="seed of the example data (default: 0)")
     p.add_argument("--gyro-duration", type=float, default=7200.0, metavar="S",
@@ -53,7 +53,10 @@ def _examples(args, base) -> int:
     files = {"fsm_bench.npz": fsm_bench(base.spec, seed=args.seed),
              "gyro_static.npz": gyro_static(base.spec, duration_s=args.gyro_duration,
                                             seed=args.seed),
-             "flight_off.npz": synthesize_flight(base.spec, duration_s=840.0, seed=args.seed)}
+             "flight_off.npz": synthesize_flight(base.spec, duration_s=840.0, seed=args.seed),
+             # a second, independent record: validate against data the fit did not see
+             "flight_val.npz": synthesize_flight(base.spec, duration_s=840.0,
+                                                 seed=args.seed + 1)}
     for name, tel in files.items():
         write_telemetry(tel, out / name)
         print(f"wrote {out / name} (synthetic: true, model {base.spec.name}, seed {args.seed})")
