@@ -86,6 +86,7 @@ def test_fsm_intervals_cover_the_truth_at_their_stated_level(base):
     assert hits / total >= 0.85, hits / total
 
 
+@pytest.mark.slow
 def test_allan_closed_form_matches_allantools_on_white_plus_gauss_markov():
     rng = np.random.default_rng(3)
     rate, n = 100.0, 400_000
@@ -99,15 +100,51 @@ def test_allan_closed_form_matches_allantools_on_white_plus_gauss_markov():
         g[k] = phi * g[k - 1] + drive[k]
     y = arw * math.sqrt(rate) * e + g
     t = np.arange(n) / rate
-    _, tau, avar, edf = allan_points(t, y)
+    pts = allan_points(t, y)
+    tau, avar, edf = pts.tau_s, pts.avar, pts.edf
     model = avar_model(tau, arw, sb, tc, 0.0)
     rel = np.abs(avar / model - 1.0)
     tol = 4.0 * np.sqrt(2.0 / edf) + 0.02     # 4 sigma of each point + sampling detail
     assert np.all(rel[tau < 200] < tol[tau < 200])
+    # the block-mean Allan points are allantools.oadev of the full-rate record at those taus
+    import allantools
+
+    m0 = round(pts.h_s * rate)
+    k = n // m0 * m0
+    for i in range(2):
+        ref = allantools.oadev(y[:k, i], rate=rate, data_type="freq", taus=tau[:3])[1] ** 2
+        y_avar = allantools.oadev(y[:k, i].reshape(-1, m0).mean(1),
+                                  rate=rate / m0, data_type="freq", taus=tau[:3])[1] ** 2
+        # stride m0 instead of 1: the same expectation, within the points' scatter
+        assert np.all(np.abs(y_avar / ref - 1) < 3 * np.sqrt(2 / edf[:3]))
     fit = fit_allan(t, y)
-    n_fit, sb_fit, tc_fit, _ = fit.values
-    assert fit.intervals[0][0] <= arw <= fit.intervals[0][1]
+    _n_fit, sb_fit, tc_fit, _ = fit.values
+    for v, (lo, hi) in zip((arw, sb, tc), fit.intervals, strict=False):
+        assert lo <= v <= hi
     assert abs(sb_fit / sb - 1) < 0.3 and abs(tc_fit / tc - 1) < 0.5
+
+
+@pytest.mark.slow
+def test_bootstrap_records_have_the_closed_form_allan_variance_and_allantools_points():
+    """The bootstrap's exact block-mean simulation of white + OU + random walk averages to
+    the closed-form AVAR, and its vectorised overlapping AVAR is allantools.oadev's."""
+    import allantools
+
+    from fgs_verify.identify.gyro import cluster_sizes
+    from fgs_verify.identify.gyro_boot import oavar_of_block_means, simulate_block_means
+
+    rng = np.random.default_rng(11)
+    vals, h, nb = (0.12, 0.01, 30.0, 0.002), 0.1, 20000
+    ms = cluster_sizes(nb)
+    y = simulate_block_means(vals, h, nb, rng, 200)
+    av = oavar_of_block_means(y, h, ms)
+    ref = np.mean([allantools.oadev(y[3, :, i], rate=1 / h, data_type="freq",
+                                    taus=ms * h)[1] ** 2 for i in range(2)], axis=0)
+    np.testing.assert_allclose(av[3], ref, rtol=1e-10)
+    mean = av.mean(axis=0)
+    model = avar_model(ms * h, *vals)
+    edf = 2.0 * np.maximum(nb / ms - 1.0, 1.0) * 200
+    assert np.all(np.abs(mean / model - 1) < 4 * np.sqrt(2 / edf) + 0.005)
 
 
 def _write(tmp_path, name, sensors, synthetic=True):
@@ -153,7 +190,8 @@ def test_bad_records_exit_2_located_and_write_nothing(tmp_path, capsys, case):
     assert not out.exists()
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=25, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(kind=st.sampled_from(["fsm_command", "fsm_angle"]),
        unit=st.sampled_from(["rad", "mrad", "urad"]),
        values=st.lists(st.floats(min_value=-0.9, max_value=0.9, allow_nan=False), min_size=4,
@@ -170,7 +208,8 @@ def test_fsm_kinds_round_trip_in_any_unit(tmp_path, kind, unit, values, suffix):
     if suffix == ".csv":
         lines = ["# fgs-verify telemetry v1", "# synthetic: true",
                  f"# sensor S: kind={kind}, unit={unit}", "sensor,t_s,x,y"]
-        lines += [f"S,{float(a)!r},{float(b)!r},{float(c)!r}" for a, (b, c) in zip(t, raw, strict=True)]
+        lines += [f"S,{float(a)!r},{float(b)!r},{float(c)!r}"
+                  for a, (b, c) in zip(t, raw, strict=True)]
         p.write_text("\n".join(lines) + "\n")
     else:
         np.savez(p, format=np.array("fgs-verify telemetry v1"), header_json=np.array(json.dumps(
@@ -189,3 +228,34 @@ def test_fsm_angle_beyond_one_rad_is_located(tmp_path):
 
     with pytest.raises(TelemetryError, match=r"f.csv:6: column 'x'"):
         read_telemetry(p)
+
+
+@pytest.fixture(scope="module")
+def too_many_samples(tmp_path_factory):
+    """An NPZ gyro record of MAX_SAMPLES + 1 samples (int8 zeros, compressed: ~60 kB on
+    disk, 30 MB expanded; the sample limit is checked before anything else)."""
+    from fgs_verify.disturbance.telemetry_model import MAX_SAMPLES
+
+    n = MAX_SAMPLES + 1
+    p = tmp_path_factory.mktemp("big") / "huge.npz"
+    np.savez_compressed(p, format=np.array("fgs-verify telemetry v1"), header_json=np.array(
+        json.dumps({"synthetic": True, "sensors": [{"name": "G", "kind": "gyro",
+                                                    "unit": "arcsec/s"}]})),
+        **{"G.t_s": np.zeros(n, dtype=np.int8), "G.xy": np.zeros((n, 2), dtype=np.int8)})
+    return p, n
+
+
+@pytest.mark.parametrize("command", ["identify", "model validate"])
+def test_a_record_above_the_sample_limit_exits_2_located_writing_nothing(
+        too_many_samples, tmp_path, monkeypatch, capsys, command):
+    p, n = too_many_samples
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "m.yaml"
+    argv = (["identify", "--base", "superbit", "--out", str(out), str(p)]
+            if command == "identify" else ["model", "validate", "superbit", "--data", str(p)])
+    code = main(argv)
+    cap = capsys.readouterr()
+    assert code == 2
+    assert str(p) in cap.err and f"{n} samples" in cap.err and "limit" in cap.err
+    assert "Traceback" not in cap.err and cap.out == ""
+    assert list(tmp_path.iterdir()) == []

@@ -18,7 +18,8 @@ from . import __version__
 from .errors import FgsVerifyError, SpecError
 
 #: Subcommand modules, in the order ``--help`` lists them.
-COMMAND_MODULES = ("model", "flight", "identify", "simulate", "compare", "optics", "pointing", "validate",
+COMMAND_MODULES = ("model", "flight", "identify", "simulate", "compare", "optics", "pointing",
+                   "validate",
                    "run", "status", "diff", "cache", "trade", "report", "list", "trace",
                    "new", "init",
                    "export", "import_", "schema")   # import_: `import` is a Python keyword

@@ -30,7 +30,8 @@ def register(sub) -> None:
                         "95 %% interval, method, fit quality, source) as JSON")
     p.add_argument("--example-data", metavar="DIR", default=None,
                    help="instead: write synthetic example records of the base model into DIR "
-                        "(fsm_bench.npz, gyro_static.npz, flight_off.npz, flight_val.npz; synthetic: true)")
+                        "(fsm_bench.npz, gyro_static.npz, flight_off.npz, flight_val.npz; "
+                        "synthetic: true)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="seed of the example data (default: 0)")
     p.add_argument("--gyro-duration", type=float, default=7200.0, metavar="S",
@@ -87,18 +88,28 @@ def _identify(args: argparse.Namespace) -> int:
     data = identified_data(base, params, out, {r.source.file: r.path for r in reports})
     check_model(data, out)
     synthetic = [r.source.file for r in reports if r.source.synthetic]
-    header = (f"# Identified by fgs-verify identify from {', '.join(r.source.file for r in reports)}"
+    files = ", ".join(r.source.file for r in reports)
+    header = (f"# Identified by fgs-verify identify from {files}"
               f" on base model {base.spec.name}.\n")
     if synthetic:
         header += (f"# SYNTHETIC source data ({', '.join(synthetic)}: synthetic: true): these "
                    "values are NOT measured.\n")
     header += "# Each identified value's provenance is under pedigree.parameters.\n"
+    for q in params:
+        if not q.written:
+            header += (f"# NOT SIMULATED: {q.path} = {q.value:.6g} {q.unit} was identified but "
+                       f"the model has no field for it ({q.note}); it is recorded under "
+                       "pedigree.parameters only.\n")
     write_model(data, out, header)
     for r in reports:
         for note in r.repairs:
             print(f"fgs-verify: repair: {note}", file=sys.stderr)
         for note in r.notes:
             print(f"fgs-verify: note: {note}", file=sys.stderr)
+    for q in params:
+        if not q.written:
+            print(f"fgs-verify: note: {q.path} = {q.value:.6g} {q.unit} is identified but not "
+                  f"simulated: {q.note}", file=sys.stderr)
     if args.json:
         print_json({"model": str(out), "base": base.spec.name,
                     "files": [{"file": str(r.path), "sha256": r.source.sha256,

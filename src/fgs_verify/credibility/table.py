@@ -68,7 +68,8 @@ def _validation_score(cases: list[dict]) -> tuple[int, str]:
     assessed = [c for c in measured if c.get("data") and all(
         "u_input not assessed" not in " ".join(m.get("notes", [])) for m in c["metrics"])]
     if assessed:
-        return 4, f"passes against measured data with input uncertainty ({', '.join(c['id'] for c in assessed)})"
+        ids = ", ".join(c["id"] for c in assessed)
+        return 4, f"passes against measured data with input uncertainty ({ids})"
     return 3, (f"passes ({', '.join(c['id'] for c in measured)}); input uncertainty not "
                "assessed")
 

@@ -40,7 +40,8 @@ row (NPZ), and column (or NPZ array / ``header_json.FIELD``). Limits
 (:mod:`.telemetry_model`, each stated in its error): at most 10 M samples and 512 MiB (CSV
 file, or NPZ arrays uncompressed, checked from the zip directory before loading); one
 sensor's record spans at most one day and |t_s| <= 1e10 s; |FSC| <= 1e6 px and
-|gyro| <= 1000 deg/s, |FSM angle| <= 1 rad. NPZ arrays must hold real numbers (no pickled objects, no complex).
+|gyro| <= 1000 deg/s, |FSM angle| <= 1 rad. NPZ arrays must hold real numbers (no pickled
+objects, no complex).
 One documented **repair**: a sample with NaN or an empty cell in x or y is dropped, and
 every drop is listed in ``TelemetryLoad.repairs`` (the CLI prints it). Inf, non-numeric
 cells, NaN time stamps, duplicate or decreasing time stamps are errors.

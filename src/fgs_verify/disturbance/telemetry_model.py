@@ -129,5 +129,6 @@ class TelemetryLoad:
     repairs: list[str]
 
 
-__all__ = ["COLUMNS", "FSC_UNITS", "FSM_KINDS", "FSM_UNITS", "GYRO_UNITS", "KINDS", "MAGIC", "SensorSeries", "Telemetry",
+__all__ = ["COLUMNS", "FSC_UNITS", "FSM_KINDS", "FSM_UNITS", "GYRO_UNITS", "KINDS", "MAGIC",
+           "SensorSeries", "Telemetry",
            "TelemetryLoad", "kind_units", "telemetry_error"]

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.lib import format as npy_format
 
 from ..spec.limits import size_text
-from .telemetry_model import KINDS, MAX_FILE_BYTES, kind_units, telemetry_error
+from .telemetry_model import KINDS, MAX_FILE_BYTES, MAX_SAMPLES, kind_units, telemetry_error
 
 #: Most arrays in one NPZ file (two per sensor plus the header).
 MAX_MEMBERS = 1000
@@ -54,7 +54,7 @@ def _open_zip(path: Path) -> zipfile.ZipFile:
                                                 f"{exc.strerror or exc}") from None
 
 
-def _check_header(path: Path, name: str, fh, member_bytes: int) -> None:
+def _check_header(path: Path, name: str, fh, member_bytes: int) -> tuple[int, ...]:
     """Read the ``.npy`` header of member ``name`` and refuse what must not be loaded."""
     version = npy_format.read_magic(fh)
     if version == (1, 0):
@@ -80,6 +80,7 @@ def _check_header(path: Path, name: str, fh, member_bytes: int) -> None:
         raise telemetry_error(path, None, name, f"header announces {size_text(nbytes)} of data "
                                                 f"but the member holds {size_text(member_bytes)}"
                                                 " (damaged file)")
+    return tuple(shape)
 
 
 def read_npz_arrays(path: Path) -> dict[str, np.ndarray]:
@@ -95,18 +96,33 @@ def read_npz_arrays(path: Path) -> dict[str, np.ndarray]:
                                                     f"(zip directory), more than the limit of "
                                                     f"{size_text(MAX_FILE_BYTES)} for a "
                                                     "telemetry file; split the record")
-        arrays: dict[str, np.ndarray] = {}
-        for info in infos:
-            name = info.filename[:-4] if info.filename.endswith(".npy") else info.filename
+        names = [i.filename[:-4] if i.filename.endswith(".npy") else i.filename for i in infos]
+        samples = 0
+        for info, name in zip(infos, names, strict=True):
             try:
                 with zf.open(info) as fh:
-                    _check_header(path, name, fh, info.file_size)
+                    shape = _check_header(path, name, fh, info.file_size)
+            except _READ_ERRORS as exc:
+                raise _damaged(path, name, exc) from None
+            if name.endswith(".t_s"):
+                samples += shape[0] if shape else 1
+        if samples > MAX_SAMPLES:   # refused before any array is read
+            raise telemetry_error(path, None, None, f"{samples} samples, more than the limit "
+                                                    f"of {MAX_SAMPLES} per telemetry file; "
+                                                    "split the record")
+        arrays: dict[str, np.ndarray] = {}
+        for info, name in zip(infos, names, strict=True):
+            try:
                 with zf.open(info) as fh:
                     arrays[name] = npy_format.read_array(fh, allow_pickle=False)
             except _READ_ERRORS as exc:
-                raise telemetry_error(path, None, name, f"cannot read the array (truncated or "
-                                                        f"damaged file?): {exc}") from None
+                raise _damaged(path, name, exc) from None
     return arrays
+
+
+def _damaged(path, name: str, exc: Exception):
+    return telemetry_error(path, None, name, f"cannot read the array (truncated or damaged "
+                                             f"file?): {exc}")
 
 
 @dataclass

@@ -43,6 +43,8 @@ from .result import Z95, Identified, IdentificationError
 
 #: Shortest FGS-off record, s (a few pendulation correlation times).
 MIN_RECORD_S = 120.0
+#: Widest log half-width of a weight's interval (beyond it the record does not bound it).
+MAX_LOG_HALF_WIDTH = 20.0
 
 
 def unit_psd(kind: str, f: np.ndarray, a: float, b: float = 0.0) -> np.ndarray:
@@ -278,11 +280,13 @@ def disturbance_parameters(path, fit: WhittleFit, model: ModelSpec, elevation_de
 
     def logged(path_, i, unit):
         v = math.exp(th[i])
-        return Identified(path_, v, unit, (math.exp(th[i] - Z95 * sd[i]),
-                                           math.exp(th[i] + Z95 * sd[i])), m, q)
+        half = min(Z95 * sd[i], MAX_LOG_HALF_WIDTH)
+        lq = q if half < MAX_LOG_HALF_WIDTH else dict(q, determined="no")
+        return Identified(path_, v, unit, (math.exp(th[i] - half), math.exp(th[i] + half)),
+                          m, lq)
 
     out = []
-    for i, ln in enumerate(base.lines):
+    for i in range(len(base.lines)):
         out.append(logged(f"disturbance.lines.{i}.frequency_hz", 2 * i, "Hz"))
         out.append(logged(f"disturbance.lines.{i}.quality_factor", 2 * i + 1, ""))
     if base.drift is not None:
@@ -299,10 +303,17 @@ def disturbance_parameters(path, fit: WhittleFit, model: ModelSpec, elevation_de
             fp = axis if x_axis == "el" else 1 - axis
             rel = Z95 * sd[lay.v_index(c, fp)] / 2.0          # std of log sqrt(v)
             val = w[gax]
+            note = "" if gax == "pitch" else "yaw and roll keep the base model's roll/yaw ratio"
+            wq = q
+            if rel > MAX_LOG_HALF_WIDTH:      # the record does not bound this weight
+                rel = MAX_LOG_HALF_WIDTH
+                wq = dict(q, determined="no")
+                note = (note + "; " if note else "") + ("not determined by the record: the "
+                                                        "interval is clipped to a factor "
+                                                        f"e^{MAX_LOG_HALF_WIDTH:g}")
             out.append(Identified(f"disturbance.{name}.weight.{gax}", val, "arcsec",
-                                  (val * math.exp(-rel), val * math.exp(rel)), m, q,
-                                  note="" if gax == "pitch" else
-                                  "yaw and roll keep the base model's roll/yaw ratio"))
+                                  (val * math.exp(-rel), val * math.exp(rel)), m, wq,
+                                  note=note))
     tx, ty = _targets(fit, base, elevation_deg, th)
     # delta method for the targets: numerical gradient along the covariance
     grads = []

@@ -25,6 +25,7 @@ from ..disturbance.analysis import _mean_fsc, fsc_gyro_lag, sensor_angle_arcsec
 from ..disturbance.telemetry_model import Telemetry
 from ..spec.sensors import FscSpec
 from .result import Identified, IdentificationError, normal_interval
+import itertools
 
 #: Fewest frames of an FSC record for its rate distribution and noise.
 MIN_FRAMES = 50
@@ -106,7 +107,7 @@ def latency_parameters(path, tel: Telemetry, base: FscSpec) -> list[Identified]:
         lag, _, corr = fsc_gyro_lag(t_f, fsc, g.t_s, ang)
         quarters = []
         edges = np.linspace(t_f[0], t_f[-1], 5)
-        for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        for lo, hi in itertools.pairwise(edges):
             sf = (t_f >= lo) & (t_f <= hi)
             sg = (g.t_s >= lo) & (g.t_s <= hi)
             quarters.append(fsc_gyro_lag(t_f[sf], fsc[sf], g.t_s[sg], ang[sg])[0])

@@ -69,7 +69,7 @@ def discretize_delayed(p, dt_s: float):
     wx, wy, zx, zy, ax, ay, d = (float(v) for v in p)
     a, b, _ = state_space_matrices((zx, zy), (wx, wy), (ax, ay), (1.0, 1.0))
     steps = max(d, 0.0) / dt_s
-    n = int(math.floor(steps))
+    n = math.floor(steps)
     e = steps - n
     ad, bd = _int_expm(a, b, dt_s)
     if e <= 0.0:
@@ -232,9 +232,20 @@ def fsm_parameters(fit: FsmFit) -> list[Identified]:
            for path, i, unit, rng in rows]
     out.append(Identified("identified.fsm.delay_s", float(fit.p[6]), "s",
                           normal_interval(fit.p[6], sd[6], 0.0), m, q, written=False,
-                          note="the model has no FSM delay field; reported, not simulated"))
+                          note="the model has no FSM delay field: the compiled loop "
+                               "kernel applies each command at its tick (a sub-tick delay "
+                               "would need the held command's fractional-delay "
+                               "discretisation in the kernel); reported, not simulated"))
     return out
 
 
-__all__ = ["FsmFit", "MIN_SAMPLES", "PARAM_NAMES", "discretize_delayed", "fit_fsm",
-           "fsm_parameters", "simulate", "step_start_values"]
+__all__ = [
+    "MIN_SAMPLES",
+    "PARAM_NAMES",
+    "FsmFit",
+    "discretize_delayed",
+    "fit_fsm",
+    "fsm_parameters",
+    "simulate",
+    "step_start_values",
+]

@@ -51,7 +51,7 @@ def identified_data(base: LoadedModel, params: list[Identified], out: Path,
     data["description"] = (f"{base.spec.name} with parameters identified from measured data "
                            f"by fgs-verify identify ({', '.join(sorted(source_paths))}). "
                            + str(base.spec.description or ""))
-    date = date or _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    date = date or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     ped = dict(data.get("pedigree") or {})
     entries = dict(ped.get("parameters") or {})
     if any(p.path.startswith("fsm.natural_frequency_rad_s.") for p in written):

@@ -76,4 +76,4 @@ def normal_interval(value: float, std: float, lo: float = -float("inf"),
     return (max(lo, value - Z95 * std), min(hi, value + Z95 * std))
 
 
-__all__ = ["IdentificationError", "Identified", "Source", "Z95", "normal_interval"]
+__all__ = ["Z95", "IdentificationError", "Identified", "Source", "normal_interval"]

@@ -59,7 +59,8 @@ def identify_file(path: str | Path, base: LoadedModel) -> FileReport:
     if cmd or ang:
         if not (cmd and ang):
             raise IdentificationError(f"{p}: an FSM record needs both an fsm_command and an "
-                                      f"fsm_angle sensor; found only {'fsm_command' if cmd else 'fsm_angle'}")
+                                      "fsm_angle sensor; found only "
+                                      f"{'fsm_command' if cmd else 'fsm_angle'}")
         from .fsm import fit_fsm, fsm_parameters
 
         t0 = time.perf_counter()
@@ -72,8 +73,9 @@ def identify_file(path: str | Path, base: LoadedModel) -> FileReport:
 
         t0 = time.perf_counter()
         g = tel.gyros[0]
-        if spec.sensors.gyro.rate_hz and abs((g.samples - 1) / float(g.t_s[-1] - g.t_s[0])
-                                             - spec.sensors.gyro.rate_hz) > 0.01 * spec.sensors.gyro.rate_hz:
+        base_hz = spec.sensors.gyro.rate_hz
+        rec_hz = (g.samples - 1) / float(g.t_s[-1] - g.t_s[0])
+        if base_hz and abs(rec_hz - base_hz) > 0.01 * base_hz:
             rep.notes.append(f"{p}: the record's gyro rate differs from the base model's "
                              f"{spec.sensors.gyro.rate_hz:g} Hz; the noise densities are "
                              "rate-independent and are used as they are")

@@ -25,7 +25,7 @@ def fsm_bench(model: ModelSpec, *, duration_s: float = 2.0, rate_hz: float = 500
               ) -> Telemetry:
     """Bench telemetry of ``model``'s FSM (effective natural frequency) for ``duration_s``."""
     rng = np.random.default_rng(seed)
-    n = int(round(duration_s * rate_hz)) + 1
+    n = round(duration_s * rate_hz) + 1
     t = np.arange(n) / rate_hz
     u = np.zeros((n, 2))
     for ax in range(2):
@@ -58,7 +58,7 @@ def fsm_bench(model: ModelSpec, *, duration_s: float = 2.0, rate_hz: float = 500
 def gyro_static(model: ModelSpec, *, duration_s: float = 7200.0, seed: int = 0) -> Telemetry:
     """A static record of ``model``'s gyro (true rate 0), arcsec/s, ``duration_s`` long."""
     g = model.sensors.gyro
-    n = int(round(duration_s * g.rate_hz)) + 1
+    n = round(duration_s * g.rate_hz) + 1
     t = np.arange(n) / g.rate_hz
     s = simulate_gyro(g, t_s=t, true_rate_arcsec_per_s=np.zeros((n, 2)),
                       rng=np.random.default_rng(seed))

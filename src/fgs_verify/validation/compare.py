@@ -235,6 +235,14 @@ def validate_reference(loaded: LoadedModel, *, value_arcsec: float, resolution_a
     return [row], config
 
 
-__all__ = ["DEFAULT_TOLERANCES", "K_COVERAGE", "MetricComparison", "READINGS",
-           "overall_verdict", "tolerance_for", "validate_record", "validate_reference",
-           "verdict_of"]
+__all__ = [
+    "DEFAULT_TOLERANCES",
+    "K_COVERAGE",
+    "READINGS",
+    "MetricComparison",
+    "overall_verdict",
+    "tolerance_for",
+    "validate_record",
+    "validate_reference",
+    "verdict_of",
+]

@@ -18,6 +18,7 @@ import numpy as np
 from ..disturbance.analysis import (_mean_fsc, amplitude_spectrum, find_peaks, fsc_gyro_lag,
                                     sensor_angle_arcsec)
 from ..disturbance.telemetry_model import Telemetry
+import itertools
 
 #: Bands of the band-power metrics, Hz: drift, the pendulation lines, the floor.
 BANDS = ((0.01, 0.2), (0.2, 0.8), (0.8, 2.5))
@@ -37,8 +38,7 @@ def record_metrics(tel: Telemetry, *, window_s: float = 60.0) -> dict[str, float
         out[f"rms_{ax}_arcsec"] = float(std[i])
     edges = np.arange(t[0], t[-1] + 1e-9, window_s)
     for i, ax in enumerate(AXES):
-        vals = [float(xy[(t >= a) & (t < b), i].std()) for a, b in zip(edges[:-1], edges[1:],
-                                                                      strict=True)
+        vals = [float(xy[(t >= a) & (t < b), i].std()) for a, b in itertools.pairwise(edges)
                 if np.count_nonzero((t >= a) & (t < b)) > 2]
         out[f"rpe_{ax}_arcsec"] = float(np.mean(vals)) if vals else float("nan")
     rate = (t.size - 1) / float(t[-1] - t[0])

@@ -82,7 +82,7 @@ def run_verification(project: Project, registry: MetricRegistry | None = None, *
         doc = build_results(project, outcomes, scenarios, requirement_ids=req_ids,
                             options=options, consistency=consistency.result())
     from ..credibility.attach import attach_credibility   # issue 21 hook
-    attach_credibility(doc, project)
+    attach_credibility(doc, project, cache)
     if log.corrupt:
         doc["provenance"]["cache_notes"] = [f"corrupt cache entry recomputed: {line}"
                                             for line in log.corrupt]
