@@ -259,3 +259,17 @@ def test_a_record_above_the_sample_limit_exits_2_located_writing_nothing(
     assert str(p) in cap.err and f"{n} samples" in cap.err and "limit" in cap.err
     assert "Traceback" not in cap.err and cap.out == ""
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_record_marked_for_validation_is_held_out_of_identification(tmp_path, capsys):
+    t = np.arange(300) / 5000.0
+    cmd = SensorSeries("CMD", "fsm_command", t, np.ones((300, 2)) * t[:, None])
+    tel = Telemetry(sensors=(cmd,),
+                    pixel_scale_arcsec_per_px=None, synthetic=True, metadata={"use": "validation"})
+    p = tmp_path / "val.npz"
+    write_telemetry(tel, p)
+    out = tmp_path / "m.yaml"
+    code = main(["identify", "--base", "superbit", "--out", str(out), str(p)])
+    err = capsys.readouterr().err
+    assert code == 2 and "held out for validation" in err and str(p) in err
+    assert not out.exists()

@@ -39,6 +39,12 @@ def register(sub) -> None:
     p.set_defaults(func=_identify)
 
 
+def _held_out(tel):
+    import dataclasses
+
+    return dataclasses.replace(tel, metadata={**tel.metadata, "use": "validation"})
+
+
 def _examples(args, base) -> int:
     from ..disturbance.synthetic import synthesize_flight
     from ..disturbance.telemetry import write_telemetry
@@ -55,9 +61,10 @@ def _examples(args, base) -> int:
              "gyro_static.npz": gyro_static(base.spec, duration_s=args.gyro_duration,
                                             seed=args.seed),
              "flight_off.npz": synthesize_flight(base.spec, duration_s=840.0, seed=args.seed),
-             # a second, independent record: validate against data the fit did not see
-             "flight_val.npz": synthesize_flight(base.spec, duration_s=840.0,
-                                                 seed=args.seed + 1)}
+             # a second, independent record, marked 'use: validation': identify holds it
+             # out, model validate compares with it (data the fit did not see)
+             "flight_val.npz": _held_out(synthesize_flight(base.spec, duration_s=840.0,
+                                                           seed=args.seed + 1))}
     for name, tel in files.items():
         write_telemetry(tel, out / name)
         print(f"wrote {out / name} (synthetic: true, model {base.spec.name}, seed {args.seed})")
@@ -83,7 +90,8 @@ def _identify(args: argparse.Namespace) -> int:
     out = Path(args.out)
     if out.suffix.lower() not in (".yaml", ".yml"):
         raise BuildError(f"--out {out}: the identified model is a .yaml file")
-    reports = identify_files(args.data, base)
+    every = identify_files(args.data, base)
+    reports = [r for r in every if not r.held_out]
     params = [q for r in reports for q in r.parameters]
     data = identified_data(base, params, out, {r.source.file: r.path for r in reports})
     check_model(data, out)
@@ -101,7 +109,7 @@ def _identify(args: argparse.Namespace) -> int:
                        f"the model has no field for it ({q.note}); it is recorded under "
                        "pedigree.parameters only.\n")
     write_model(data, out, header)
-    for r in reports:
+    for r in every:
         for note in r.repairs:
             print(f"fgs-verify: repair: {note}", file=sys.stderr)
         for note in r.notes:
@@ -114,7 +122,7 @@ def _identify(args: argparse.Namespace) -> int:
         print_json({"model": str(out), "base": base.spec.name,
                     "files": [{"file": str(r.path), "sha256": r.source.sha256,
                                "synthetic": r.source.synthetic, "seconds": r.seconds,
-                               "notes": r.notes} for r in reports],
+                               "held_out": r.held_out, "notes": r.notes} for r in every],
                     "parameters": [q.to_json() for q in params]})
     else:
         print(f"wrote {out} ({len([q for q in params if q.written])} parameters identified"

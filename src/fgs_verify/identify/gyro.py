@@ -232,8 +232,10 @@ def fit_points(pts: AllanPoints, *, fix_rrw_zero: bool, path="", avar: np.ndarra
     span = float(pts.tau_s[-1])
     sb0 = math.sqrt(max(float(np.max(avar)), 1e-30))
     if start is not None:        # the bootstrap: Levenberg-Marquardt from the record's
-        sol = scipy.optimize.least_squares(resid, start, method="lm", max_nfev=400)
-        if not np.all(np.isfinite(sol.x)):   # fit (fast), the result clipped to the bounds
+        # fit (fast), on the parameters clipped to the bounds (flat beyond them)
+        sol = scipy.optimize.least_squares(lambda x: resid(np.clip(x, lo, hi)), start,
+                                           method="lm", max_nfev=400)
+        if not np.all(np.isfinite(sol.x)):
             raise IdentificationError(f"{path}: the Allan fit did not converge")
         dof = max(1, pts.tau_s.size - 4)
         return np.clip(sol.x, lo, hi), float(2.0 * sol.cost / dof)

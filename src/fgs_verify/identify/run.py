@@ -34,6 +34,7 @@ class FileReport:
     seconds: dict[str, float] = field(default_factory=dict)
     notes: list[str] = field(default_factory=list)
     repairs: list[str] = field(default_factory=list)
+    held_out: bool = False
 
 
 def _check_values(path, tel: Telemetry) -> None:
@@ -51,6 +52,11 @@ def identify_file(path: str | Path, base: LoadedModel) -> FileReport:
     load = read_telemetry(p)
     tel = load.telemetry
     rep = FileReport(p, Source.of(p, tel.synthetic), repairs=list(load.repairs))
+    if tel.metadata.get("use", "").strip().lower() == "validation":
+        rep.held_out = True
+        rep.notes.append(f"{p}: 'meta use: validation': held out for validation (model "
+                         "validate --data), not used for identification")
+        return rep
     _check_values(p, tel)
     spec = base.spec
     cmd, ang = tel.of_kind("fsm_command"), tel.of_kind("fsm_angle")
@@ -117,9 +123,15 @@ def identify_file(path: str | Path, base: LoadedModel) -> FileReport:
 
 
 def identify_files(paths, base: LoadedModel) -> list[FileReport]:
-    """:func:`identify_file` for each path; a parameter identified by two files is an
-    error (which record should win is the user's choice)."""
-    reports = [identify_file(p, base) for p in paths]
+    """:func:`identify_file` for each path (held-out validation records included, with
+    ``held_out`` set and no parameters); a parameter identified by two files is an error
+    (which record should win is the user's choice)."""
+    every = [identify_file(p, base) for p in paths]
+    reports = [r for r in every if not r.held_out]
+    if not reports:
+        raise IdentificationError(f"{every[0].path}: every record given is held out for "
+                                  "validation ('meta use: validation'); give a record to "
+                                  "identify from")
     seen: dict[str, Path] = {}
     for r in reports:
         for q in r.parameters:
@@ -132,7 +144,7 @@ def identify_files(paths, base: LoadedModel) -> list[FileReport]:
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:
         raise IdentificationError(f"two data files share the name {dup[0]}; rename one")
-    return reports
+    return every
 
 
 __all__ = ["FileReport", "identify_file", "identify_files"]
