@@ -23,8 +23,8 @@ clusters, neighbouring tau), so the covariance of the least-squares fit is far t
 for sigma_b and T. They come instead from a parametric bootstrap (:mod:`.gyro_boot`): the
 fitted model's block-mean record is simulated exactly (white + Ornstein-Uhlenbeck + random
 walk, aggregated over each block in closed form) :data:`~.gyro_boot.REPLICATES` times with
-a fixed seed, the same estimator is applied, and the interval is the basic bootstrap
-interval on the log scale. A static record taken on the ground also senses the Earth's
+a fixed seed, the same estimator is applied, and the interval is the union of the basic
+and the percentile bootstrap intervals on the log scale (:mod:`.gyro_boot`). A static record taken on the ground also senses the Earth's
 rotation: a constant, which the Allan variance does not see.
 """
 
@@ -282,8 +282,9 @@ def gyro_parameters(fit: AllanFit, record_s: float) -> list[Identified]:
          "rate_random_walk_fitted": "yes" if fit.rrw_free else "no"}
     m = ("overlapping Allan variance (allantools.oadev) of block means (h = tau_min_s), "
          "weighted fit "
-         "of N, sigma_b, T (K when it lowers chi^2 significantly); 95 % intervals: basic "
-         f"parametric bootstrap on the log scale ({fit.replicates} simulated records)")
+         "of N, sigma_b, T (K when it lowers chi^2 significantly); 95 % intervals: union of "
+         "the basic and percentile parametric-bootstrap intervals on the log scale "
+         f"({fit.replicates} simulated records; widened for coverage)")
     n, sb, tc, k = fit.values
     (n_lo, n_hi), (b_lo, b_hi), (t_lo, t_hi), (k_lo, k_hi) = fit.intervals
     tq = dict(q, determined="yes" if tc < record_s / 3.0 and t_hi < 100 * max(t_lo, 1e-300)

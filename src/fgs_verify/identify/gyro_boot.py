@@ -13,10 +13,12 @@ continuous model the closed-form Allan variance describes), per axis and block k
 
 Each replicate's Allan points are the overlapping Allan variance of its block means (the
 formula of ``allantools.oadev``, vectorised over replicates: the tests check it against
-allantools), fitted like the record from the record's estimate. Interval: the basic
+allantools), fitted like the record from the record's estimate. Interval: the union of the basic
 bootstrap interval on the log scale, exp(2 log v - q_0.975*, 2 log v - q_0.025*) (it
-corrects the estimator's bias, which the percentile interval doubles), for K on the linear
-scale clipped at 0. Fixed seed: the same record gives the same intervals.
+corrects the estimator's bias) and the percentile interval exp(q_0.025*, q_0.975*) (right
+where the estimate sits at a bound of T and the basic one is reflected off it): a widening
+chosen for coverage, measured over seeds in ``tests/test_identify_coverage.py``; for K on
+the linear scale, clipped at 0. Fixed seed: the same record gives the same intervals.
 """
 
 from __future__ import annotations
