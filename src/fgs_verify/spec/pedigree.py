@@ -15,7 +15,7 @@ from typing import Any, Literal
 
 from pydantic import Field
 
-from .base import StrictModel
+from .base import StrictModel, ranged
 
 PedigreeKind = Literal["paper", "datasheet", "assumption", "identified"]
 
@@ -30,7 +30,9 @@ class ParameterPedigree(StrictModel):
                                description="sha256 of the source file (identified)")
     synthetic: bool | None = Field(None, description="the source file says synthetic: true")
     method: str = ""
-    interval_95: list[float] | None = Field(None, min_length=2, max_length=2)
+    interval_95: list[ranged(-1.0e15, 1.0e15, "the parameter's unit (field unit)",
+                             "bound of the 95 % interval")] | None = Field(
+        None, min_length=2, max_length=2)
     unit: str = ""
     quality: dict[str, Any] = Field(default_factory=dict)
     date: str | None = None
