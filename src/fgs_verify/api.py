@@ -86,6 +86,10 @@ def run_verification(project: Project, registry=None, *, only: Sequence[str] | N
                    "overrides": [ov.to_json() for ov in project.overrides]}
         doc = build_results(project, outcomes, scenarios, requirement_ids=req_ids,
                             options=options, consistency=consistency.result())
+    from .credibility.attach import attach_credibility
+    from .trace.document import check_results
+
+    check_results(attach_credibility(doc, project, cache))   # validation cases, credibility
     if log.corrupt:
         doc["provenance"]["cache_notes"] = [f"corrupt cache entry recomputed: {line}"
                                             for line in log.corrupt]

@@ -14,7 +14,7 @@ from importlib import resources
 from pathlib import Path
 
 #: The folders of a project, in the order ``init`` writes them.
-PROJECT_FOLDERS = ("models", "requirements", "verification", "trades")
+PROJECT_FOLDERS = ("models", "requirements", "verification", "trades", "validation")
 
 
 def example_project_dir() -> Path:

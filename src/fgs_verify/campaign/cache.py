@@ -197,8 +197,9 @@ class ResultCache:
         return CacheInfo(self.root, len(entries), size, len(figures))
 
     def clear(self) -> int:
-        """Remove every run record and figure; returns how many run records there were."""
+        """Remove every run record, figure and validation result (the ``validation/`` entries
+        of :mod:`fgs_verify.validation.cache`); returns how many run records there were."""
         n = len(self._entries())
-        shutil.rmtree(self.root / "runs", ignore_errors=True)
-        shutil.rmtree(self.figures_dir, ignore_errors=True)
+        for sub in (self.root / "runs", self.figures_dir, self.root / "validation"):
+            shutil.rmtree(sub, ignore_errors=True)
         return n

@@ -25,9 +25,10 @@ from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
-#: Top-level model fields that cannot change a nominal simulation or verdict (free text; the
-#: uncertainty section, which only robust cases read, through overrides of the nominal values).
-MODEL_INFORMATIVE = frozenset({"description", "uncertainty"})
+#: Top-level model fields that cannot change a nominal simulation or verdict: free text, the
+#: pedigree (where each value comes from) and the uncertainty section (only robust cases read
+#: it, through overrides of the nominal values).
+MODEL_INFORMATIVE = frozenset({"description", "pedigree", "uncertainty"})
 
 #: Source folders / files of ``fgs_verify`` that cannot change a run's record (CLI, reports,
 #: verdict logic, interchange, trades, the campaign machinery itself). Everything else —

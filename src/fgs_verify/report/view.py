@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from . import plots
+from ..credibility.rows import credibility_rows
 from .sections import cross_check_lines, pointing_figures, statistics_rows, trades_view
 from .figures import FigureBook, FigureRequest
 
@@ -193,6 +194,8 @@ class ReportView:
     run_id: str = ""
     #: "Design guidance": one line per trade spec with its freshness (:mod:`.sections`)
     guidance: list = field(default_factory=list)
+    #: the credibility table (issue 21, :mod:`fgs_verify.credibility.rows`)
+    credibility: list = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -434,4 +437,4 @@ def build_view(results: dict, stale: list[str] | None = None,
         models=_models_view(results), consistency=_consistency_view(results),
         render_notes=list(prov.get("render_notes", [])), figures=book.requests,
         trades=trades, document=doc.model_dump(mode="json"), run_id=run_id(results),
-        guidance=guidance_view(results))
+        guidance=guidance_view(results), credibility=credibility_rows(results))

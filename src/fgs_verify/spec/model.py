@@ -13,6 +13,7 @@ from .base import StrictModel
 from .control import ControlSpec
 from .disturbance import DisturbanceSpec
 from .los import LosSpec
+from .pedigree import PedigreeSpec
 from .plant import FsmSpec
 from .sensors import SensorsSpec
 from .telescope import TelescopeSpec
@@ -32,6 +33,9 @@ class ModelSpec(StrictModel):
     sensors: SensorsSpec
     control: ControlSpec
     telescope: TelescopeSpec
+    pedigree: PedigreeSpec = Field(default_factory=PedigreeSpec,
+                                   description="where each parameter comes from (paper, "
+                                               "datasheet, assumption, identified)")
     uncertainty: UncertaintySpec | None = Field(
         default=None, description="uncertain fields (by --set path) and their distributions; "
                                   "not part of a nominal run")

@@ -230,6 +230,12 @@ class ResultsDocument(_Closed):
     consistency: list[dict[str, Json]] = Field(description="the jitter budget per model")
     inputs: dict[str, InputRecord] = Field(description="project-relative path -> validated "
                                                        "content and its digest")
+    validation_cases: list[dict[str, Json]] | None = Field(
+        None, description="model validation cases (method: validation): each metric's "
+                          "simulated and measured values, E = S - D, u_val, tolerance, verdict")
+    credibility: dict[str, Json] | None = Field(
+        None, description="per requirement: the model it rests on, its parameters' pedigree, "
+                          "the validation covering it, NASA-STD-7009A-style factors")
 
     model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
 

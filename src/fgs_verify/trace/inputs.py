@@ -86,7 +86,11 @@ def input_files(project: ProjectFiles) -> list[InputFile]:
         out[rel] = _file(rel, "case", c.sha256, c.spec.model_dump(mode="json"))
     for path, model in project.models.items():
         rel = relative_path(path, root)
-        out[rel] = _file(rel, "model", project.model_hashes[path], model_content(model))
+        content = model_content(model)
+        ident = identification_data(path, getattr(model, "spec", model))
+        if ident:   # the identified parameters' source files, re-hashed: status sees changes
+            content = {**content, "identification_data": ident}
+        out[rel] = _file(rel, "model", project.model_hashes[path], content)
     for c in project.cases.values():
         tele = getattr(c, "disturbance_path", None)   # resolved by the loader
         if tele is not None and Path(tele).is_file():
@@ -94,6 +98,22 @@ def input_files(project: ProjectFiles) -> list[InputFile]:
             sha = file_sha256(tele)
             out[rel] = InputFile(rel, "telemetry", sha, None, "sha256:" + sha)
     return [out[k] for k in sorted(out)]
+
+
+def identification_data(model_path: str | Path, spec) -> dict[str, str]:
+    """``{recorded source path: current sha256 | "missing"}`` of the files the model's
+    identified parameters came from (issue 21; relative paths from the model file; empty:
+    nothing identified). Added to the model's input record, so that a changed or removed
+    source file makes the verdicts resting on that model stale."""
+    from ..spec.pedigree import identified_sources
+
+    out = {}
+    base = Path(model_path).parent
+    for s in identified_sources(spec):
+        p = Path(s["file"])
+        p = p if p.is_absolute() else base / p
+        out[s["file"]] = file_sha256(p) if p.is_file() else "missing"
+    return out
 
 
 def provenance_files(files: Iterable[InputFile]) -> dict[str, str]:
