@@ -266,6 +266,26 @@
   ]
 ]
 
+// --- credibility (issue 21) --------------------------------------------------------------
+#if d.credibility.len() > 0 [
+  = Credibility of the verdicts <credibility>
+  Per requirement: the model its verdict rests on and the pedigree of the parameters its
+  result depends on, the validation cases covering that model, and a NASA-STD-7009A-style
+  score (0–4) per factor, computed by #mono("fgs_verify.credibility"). Use history, M&S
+  management and people qualifications are statements by people and are not assessed.
+  #{
+    show table: set text(size: 7pt)
+    let labels = d.credibility.at(0).scores.map(s => s.at(0))
+    table(columns: (auto, auto, 1fr, 1fr, ..labels.map(_ => auto)),
+      inset: (x: 2.5pt, y: 2pt),
+      table.header(..([Requirement], [Status], [Model (parameter pedigree)], [Validation]),
+                   ..labels.map(l => [#l])),
+      ..d.credibility.map(r => (mono(r.requirement), r.status, r.models,
+        [#r.validation#if r.note != "" [ \ *#r.note*]],
+        ..r.scores.map(s => s.at(1)))).flatten())
+  }
+]
+
 // --- provenance ------------------------------------------------------------------------
 = Scenarios and provenance <provenance>
 #table(columns: (auto, 1fr, auto),
