@@ -19,7 +19,7 @@ def register(sub) -> None:
                     "noise from FSC1-FSC2, latency from the lag to the gyro) and the "
                     "disturbance spectrum (FGS-off FSC record: Whittle fit). Writes the base "
                     "model with the identified values and their pedigree (source file, sha256, "
-                    "method, 95 %% interval, fit quality, date) to --out. A record that cannot "
+                    "method, 95 % interval, fit quality, date) to --out. A record that cannot "
                     "inform its parameters: exit 2, nothing written.")
     p.add_argument("data", nargs="*", metavar="DATA", help="telemetry files (.csv or .npz)")
     p.add_argument("--base", default="superbit", metavar="MODEL",
