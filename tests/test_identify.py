@@ -273,3 +273,23 @@ def test_a_record_marked_for_validation_is_held_out_of_identification(tmp_path, 
     err = capsys.readouterr().err
     assert code == 2 and "held out for validation" in err and str(p) in err
     assert not out.exists()
+
+
+def test_without_the_identify_extra_identify_names_the_install_command(tmp_path, monkeypatch,
+                                                                       capsys):
+    """allantools / statsmodels are the optional ``identify`` extra: missing, the command
+    exits 2 with the one-line install hint and writes nothing."""
+    import sys
+
+    from fgs_verify.identify.result import INSTALL_HINT
+
+    data = tmp_path / "data"
+    assert main(["identify", "--base", "superbit", "--example-data", str(data)]) == 0
+    monkeypatch.setitem(sys.modules, "allantools", None)   # import allantools -> ImportError
+    out = tmp_path / "m.yaml"
+    capsys.readouterr()
+    code = main(["identify", "--base", "superbit", "--out", str(out),
+                 str(data / "gyro_static.npz")])
+    err = capsys.readouterr().err
+    assert code == 2 and INSTALL_HINT in err and "allantools" in err
+    assert "Traceback" not in err and not out.exists()

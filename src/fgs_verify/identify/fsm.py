@@ -203,7 +203,9 @@ def fit_fsm(path, t_cmd: np.ndarray, u: np.ndarray, t_ang: np.ndarray, y_ang: np
     fit = tuple(float(100.0 * (1.0 - np.linalg.norm(test_y[:, i] - test_hat[:, i])
                                / max(np.linalg.norm(test_y[:, i] - test_y[:, i].mean()), 1e-300)))
                 for i in range(2))
-    from statsmodels.stats.diagnostic import acorr_ljungbox
+    from .result import optional_module
+
+    acorr_ljungbox = optional_module("statsmodels.stats.diagnostic").acorr_ljungbox
 
     res = test_y - test_hat
     lb = min(float(acorr_ljungbox(res[:, i], lags=[10])["lb_pvalue"].iloc[0]) for i in range(2))

@@ -131,7 +131,9 @@ def cluster_sizes(blocks: int) -> np.ndarray:
 
 def points_of(h_s: float, y: np.ndarray) -> AllanPoints:
     """Allan points of block means ``y`` (B, 2) by ``allantools.oadev`` (module docstring)."""
-    import allantools
+    from .result import optional_module
+
+    allantools = optional_module("allantools")
 
     nb = y.shape[0]
     ms = cluster_sizes(nb)

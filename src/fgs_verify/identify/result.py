@@ -18,6 +18,22 @@ class IdentificationError(BuildError):
     The message names the file and the reason; the CLI exits 2 and writes nothing."""
 
 
+#: The optional libraries identification uses (the ``identify`` extra).
+INSTALL_HINT = "pip install 'fgs-verify[identify]'"
+
+
+def optional_module(name: str):
+    """``importlib.import_module(name)``, or :class:`IdentificationError` naming the install
+    command (exit 2, nothing written) when the ``identify`` extra is not installed."""
+    import importlib
+
+    try:
+        return importlib.import_module(name)
+    except ImportError:
+        raise IdentificationError(f"identification needs {name.split('.')[0]}, which is not "
+                                  f"installed: {INSTALL_HINT}") from None
+
+
 @dataclass(frozen=True)
 class Source:
     """A telemetry file an identification used: its name, sha256 and whether it is synthetic."""
