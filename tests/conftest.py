@@ -49,6 +49,10 @@ SLOW = (
     "test_trade_analysis.py::test_results_document_and_figure_kind",
     # figures drawn with matplotlib (a few seconds each)
     "test_report_figures.py::test_html_of_a_shipped_like_project_is_small_and_self_contained",
+    # the shipped project run for real (two seeds a case) behind these
+    "test_report_figures.py::test_every_figure_of_a_shipped_like_report_fits_its_design_canvas",
+    "test_report_figures.py::test_every_requirement_still_shows_verdict_value_threshold_margin_assumptions",
+    "test_identify.py::test_without_the_identify_extra_identify_names_the_install_command",
     "test_report_figures.py::test_figure_cache_returns_identical_bytes_without_drawing",
     "test_report_outputs.py::test_failed_render_leaves_the_old_report_untouched",
     "test_flight_analysis.py::test_figures_png_and_svg",
