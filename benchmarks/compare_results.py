@@ -4,12 +4,19 @@
 
     python benchmarks/compare_results.py BASE/results.json NEW/results.json
     python benchmarks/compare_results.py --run BASE_SRC NEW_SRC PROJECT   # run both, compare
+    python benchmarks/compare_results.py --digest-format BASE/results.json NEW/results.json
 
 Ignored: ``generated_at``, ``provenance.git`` (commit, dirty flag), ``provenance.simulation_code``
 (a digest of the source files: different code by construction), ``provenance.render_notes``
 and ``provenance.cache_notes``. Everything else — every value, every float's bits (JSON
 floats are written by ``repr``, which round-trips), key order included — must be equal.
 Exit 0 when equal, 1 with the differing paths otherwise.
+
+``--digest-format``: BASE is a schema-1 document (before the one digest format, 320f10e)
+and NEW a schema-2 one; BASE is first given exactly the format change
+(:func:`digest_format_change`: ``schema_version`` 2, the bare hex file digests of
+``provenance.files``, ``requirements[].sha256``, ``cases[].sha256`` and
+``cases[].model_sha256`` prefixed ``sha256:``), so any other difference is reported.
 
 ``--run`` runs ``fgs-verify run --no-cache --format json`` of PROJECT with each source tree
 first on ``PYTHONPATH`` on every executor (serial, processes x2, dask x2 when installed)
@@ -36,6 +43,23 @@ def comparable(doc: dict) -> dict:
     return out
 
 
+def digest_format_change(old: dict) -> dict:
+    """A schema-1 document with exactly the schema-2 digest-format change applied (module
+    docstring), written out field by field rather than by fgs-verify's own upgrade."""
+    new = json.loads(json.dumps(old))
+    assert new["schema_version"] == 1, "BASE is not a schema-1 document"
+    new["schema_version"] = 2
+    prov = new["provenance"]
+    prov["files"] = {k: "sha256:" + v for k, v in prov["files"].items()}
+    for r in new["requirements"]:
+        r["sha256"] = "sha256:" + r["sha256"]
+    for c in new["cases"]:
+        c["sha256"] = "sha256:" + c["sha256"]
+        if c["model_sha256"] is not None:
+            c["model_sha256"] = "sha256:" + c["model_sha256"]
+    return new
+
+
 def differences(a, b, path: str = "") -> list[str]:
     """Paths where ``a`` and ``b`` differ (type, keys and key order, values)."""
     if type(a) is not type(b):
@@ -53,11 +77,14 @@ def differences(a, b, path: str = "") -> list[str]:
     return [] if a == b else [f"{path}: {a!r} vs {b!r}"]
 
 
-def compare_files(base: Path, new: Path) -> list[str]:
+def compare_files(base: Path, new: Path, digest_format: bool = False) -> list[str]:
     def load(p: Path) -> dict:
         return json.loads(p.read_text(encoding="utf-8"))
 
-    return differences(comparable(load(base)), comparable(load(new)))
+    old = load(base)
+    if digest_format:
+        old = digest_format_change(old)
+    return differences(comparable(old), comparable(load(new)))
 
 
 def _run(src: str, project: str, out: Path, executor: str, jobs: int) -> Path:
@@ -92,7 +119,10 @@ def main(argv: list[str]) -> int:
                         print(f"    {d}")
                     bad += bool(diffs)
         return 1 if bad else 0
-    diffs = compare_files(Path(argv[0]), Path(argv[1]))
+    digest_format = argv[:1] == ["--digest-format"]
+    if digest_format:
+        argv = argv[1:]
+    diffs = compare_files(Path(argv[0]), Path(argv[1]), digest_format)
     for d in diffs[:50]:
         print(d)
     print("identical" if not diffs else f"{len(diffs)} differences")

@@ -42,6 +42,7 @@ SLOW = (
     "test_bad_inputs.py::test_step_figures_at_the_damping_extremes_match_python_control",
     "test_report_outputs.py::test_report_command_rerenders_and_flags_stale_inputs",
     "test_spec_fuzz.py::test_loader_raises_only_spec_errors",
+    "test_results_reading.py::test_fuzzed_documents_exit_0_1_or_2_and_never_pass_an_invalid_one",
     "test_interchange_roundtrip.py::test_random_requirement_sets_round_trip",
     "test_pointing_simrun.py::test_other_windows_need_the_signals",
     "test_flight_cli.py::test_analyze_text_and_plots",

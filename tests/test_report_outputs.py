@@ -224,12 +224,12 @@ def test_report_elsewhere_without_the_inputs_is_not_stamped_stale(results, tmp_p
 
 
 def test_stale_check_never_reads_the_current_directory(tmp_path, monkeypatch):
-    from fgs_verify.verify.project import sha256_file
+    from fgs_verify.campaign.fingerprint import file_digest
     from fgs_verify.trace.provenance import stale_files
 
     here = tmp_path / "cwd"
     write(here / "requirements" / "GB-X-01.yaml", "id: GB-X-01\n")
-    files = {"requirements/GB-X-01.yaml": sha256_file(here / "requirements" / "GB-X-01.yaml")}
+    files = {"requirements/GB-X-01.yaml": file_digest(here / "requirements" / "GB-X-01.yaml")}
     monkeypatch.chdir(here)
     project = tmp_path / "project"
     project.mkdir()

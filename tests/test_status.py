@@ -12,6 +12,7 @@ import pytest
 from fgs_verify.cli import main
 
 from campaign_builders import edit, short_case, small_project
+from results_docs import as_schema_1
 from verify_builders import requirement, write
 
 
@@ -176,13 +177,20 @@ def test_a_run_with_overrides_is_not_evidence_of_the_projects_models(tmp_path, c
 
 
 def test_old_or_missing_results(project, capsys, tmp_path):
+    """A schema-1 document from before fgs-verify recorded input contents: everything
+    stale, run again; a schema-2 document must have them (its loader names the field)."""
     root, results = project
-    doc = json.loads(results.read_text())
+    doc = as_schema_1(json.loads(results.read_text()))
     del doc["inputs"]
     old = tmp_path / "old.json"
     old.write_text(json.dumps(doc))
     code, out = status(root, old, capsys)
     assert code == 1 and all(r["state"] == "stale" for r in out["requirements"])
     assert "older fgs-verify" in out["cases"][0]["reasons"][0]["reason"]
+    new = json.loads(results.read_text())
+    del new["inputs"]
+    old.write_text(json.dumps(new))
+    assert main(["--project", str(root), "status", str(old)]) == 2
+    assert "old.json: error: inputs: Field required" in capsys.readouterr().err
     assert main(["--project", str(root), "status", str(tmp_path / "none.json")]) == 2
     assert "none.json: error: file not found" in capsys.readouterr().err

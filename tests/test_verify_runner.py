@@ -229,7 +229,7 @@ def test_progress_bar_reports_simulations(proj, capsys):
 
 
 def test_replayed_telemetry_must_exist_and_is_stamped(proj):
-    from fgs_verify.verify.project import sha256_file
+    from fgs_verify.campaign.fingerprint import file_digest
 
     write(proj / "verification" / "VC-FGS-010-01.yaml",
           sim_case("VC-FGS-010-01", "[GB-FGS-010]").replace(
@@ -240,4 +240,4 @@ def test_replayed_telemetry_must_exist_and_is_stamped(proj):
     sim = FakeSimulator()
     res = run_verification(load_project(proj), executor=sim.executor())
     assert {c["disturbance"] for c in sim.calls} >= {str(proj / "flights" / "night1.csv")}
-    assert res["provenance"]["files"]["flights/night1.csv"] == sha256_file(tele)
+    assert res["provenance"]["files"]["flights/night1.csv"] == file_digest(tele)

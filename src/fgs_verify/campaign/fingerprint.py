@@ -31,14 +31,17 @@ from typing import Any
 MODEL_INFORMATIVE = frozenset({"description", "pedigree", "uncertainty"})
 
 #: Source folders / files of ``fgs_verify`` that cannot change a run's record (CLI, reports,
-#: verdict logic, interchange, trades, the campaign machinery itself). Everything else —
-#: including any package added later — counts, so a new dependency of the simulation can
-#: never be forgotten (at worst a harmless re-simulation).
-_NOT_SIMULATION = frozenset({"commands", "report", "verify", "campaign", "interchange",
+#: verdict logic, the record of a run, interchange, trades, the campaign machinery itself).
+#: Everything else — including any package added later — counts, so a new dependency of the
+#: simulation can never be forgotten (at worst a harmless re-simulation).
+_NOT_SIMULATION = frozenset({"commands", "report", "verify", "campaign", "trace", "interchange",
                              "trade", "templates", "cli.py", "__main__.py",
                              "model_summary.py", "model_assumptions.py"})
 #: ... except these, which shape what a record holds.
 _ALSO_SIMULATION = frozenset({"verify/evidence.py", "campaign/tasks.py", "campaign/record.py"})
+
+#: How every digest is written: ``sha256:`` and 64 lowercase hex digits.
+DIGEST_PREFIX = "sha256:"
 
 #: Environment variables that change numba's generated code.
 _NUMBA_ENV = ("NUMBA_CPU_NAME", "NUMBA_CPU_FEATURES", "NUMBA_OPT", "NUMBA_FASTMATH",
@@ -53,21 +56,32 @@ def canonical_json(value: Any) -> bytes:
 
 def digest(value: Any) -> str:
     """``sha256:<hex>`` of the canonical JSON of ``value``."""
-    return "sha256:" + hashlib.sha256(canonical_json(value)).hexdigest()
+    return DIGEST_PREFIX + hashlib.sha256(canonical_json(value)).hexdigest()
 
 
-def file_sha256(path: str | Path) -> str:
-    """Hex SHA-256 of a file's bytes (read in 1 MiB blocks)."""
+def file_digest(path: str | Path) -> str:
+    """``sha256:<hex>`` of a file's bytes (read in 1 MiB blocks): the one way a file's
+    digest is made (input files, telemetry, identification sources)."""
     h = hashlib.sha256()
     with open(path, "rb") as fh:
         for block in iter(lambda: fh.read(1 << 20), b""):
             h.update(block)
-    return h.hexdigest()
+    return DIGEST_PREFIX + h.hexdigest()
 
 
-def file_digest(path: str | Path) -> str:
-    """``sha256:<hex>`` of a file's bytes (data files such as telemetry)."""
-    return "sha256:" + file_sha256(path)
+def bytes_digest(data: bytes) -> str:
+    """``sha256:<hex>`` of bytes already in memory (the same digest :func:`file_digest`
+    gives for a file holding them)."""
+    return DIGEST_PREFIX + hashlib.sha256(data).hexdigest()
+
+
+def as_digest(value: str) -> str:
+    """``value`` in the one digest format: a bare 64-digit hex SHA-256 (results.json schema
+    1, a model's ``pedigree`` written by an older ``identify``) gains the ``sha256:``
+    prefix; anything else is returned unchanged (already prefixed, or not a digest)."""
+    if len(value) == 64 and all(c in "0123456789abcdef" for c in value):
+        return DIGEST_PREFIX + value
+    return value
 
 
 def model_content(model: Any) -> dict:
@@ -105,7 +119,7 @@ def source_digest() -> str:
     for path in _simulation_sources(root):
         h.update(path.relative_to(root).as_posix().encode() + b"\0")
         h.update(hashlib.sha256(path.read_bytes()).digest())
-    return "sha256:" + h.hexdigest()
+    return DIGEST_PREFIX + h.hexdigest()
 
 
 def _version(dist: str) -> str | None:
@@ -142,7 +156,8 @@ def code_identity() -> dict:
 
 def _short(value: Any) -> str:
     text = str(value)
-    return text[7:19] if text.startswith("sha256:") else text
+    return (text[len(DIGEST_PREFIX):len(DIGEST_PREFIX) + 12] if text.startswith(DIGEST_PREFIX)
+            else text)
 
 
 def identity_mismatch(a: Mapping, b: Mapping) -> str:

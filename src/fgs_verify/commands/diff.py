@@ -16,7 +16,8 @@ def register(sub) -> None:
                     "removed, and the inputs that changed between the two runs (file and "
                     "field, from the contents both runs recorded).",
         epilog="Exit codes: 0 no requirement regressed, 1 a requirement regressed, 2 an "
-               "unreadable file. The markdown form (a heading and tables) is meant for a CI "
+               "unreadable or invalid results file (the broken field is named; nothing is "
+               "compared). The markdown form (a heading and tables) is meant for a CI "
                "job summary or a pull-request comment.")
     p.add_argument("base", metavar="BASE.json", help="the earlier results (e.g. main)")
     p.add_argument("new", metavar="NEW.json", help="the later results (e.g. the branch)")
@@ -28,9 +29,9 @@ def register(sub) -> None:
 def _diff(args: argparse.Namespace) -> int:
     from ..trace.diff import diff_results, format_markdown, format_text
     from .common import print_json
-    from .report import load_results
+    from .report import read_results
 
-    d = diff_results(load_results(args.base), load_results(args.new))
+    d = diff_results(*read_results(args.base, args.new))
     if args.format == "json":
         print_json(d)
     elif args.format == "markdown":

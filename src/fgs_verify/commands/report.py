@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -28,27 +27,17 @@ def register(sub) -> None:
     p.set_defaults(func=_report)
 
 
-def load_results(path: str | Path) -> dict:
-    """Read a results document; a broken file is a located :class:`SpecError`."""
-    from ..errors import NO_PLACE, Issue, SpecError
-    from ..verify.results import SCHEMA
+def read_results(*paths: str | Path) -> list:
+    """The validated :class:`~fgs_verify.trace.document.ResultsDocument` of each path
+    (:func:`fgs_verify.trace.reading.load_results`: a broken file is a located
+    :class:`SpecError`, exit 2); one line on stderr when any of them was an older schema."""
+    from ..trace.reading import load_results
 
-    p = Path(path)
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise SpecError(Issue(str(p), *NO_PLACE, "file not found")) from None
-    except json.JSONDecodeError as exc:
-        raise SpecError(Issue(str(p), exc.lineno, exc.colno, f"invalid JSON: {exc.msg}")) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(Issue(str(p), *NO_PLACE, f"cannot read file: {exc}")) from None
-    if not isinstance(data, dict) or data.get("schema") != SCHEMA:
-        raise SpecError(Issue(str(p), *NO_PLACE, f"not a fgs-verify results file (expected "
-                                            f"\"schema\": \"{SCHEMA}\")"))
-    missing = [k for k in ("requirements", "cases", "matrix", "summary") if k not in data]
-    if missing:
-        raise SpecError(Issue(str(p), *NO_PLACE, f"results file lacks {', '.join(missing)}"))
-    return data
+    notes: list[str] = []
+    docs = [load_results(p, notes) for p in paths]
+    if notes:
+        print("fgs-verify: note: " + "; ".join(notes), file=sys.stderr)
+    return docs
 
 
 def _report(args: argparse.Namespace) -> int:
@@ -58,13 +47,14 @@ def _report(args: argparse.Namespace) -> int:
     from ..trace.provenance import stale_files
     from .run import project_trades, report_rendering
 
-    results = load_results(args.results)
+    (doc,) = read_results(args.results)
+    results = doc.as_json()
     document = load_document_settings(args.project)
     out = args.out if args.out is not None else str(Path(args.results).parent)
     check_out_dir(out, args.formats)
     for line in prepare_out_dir(out):
         print(f"fgs-verify: {out}: {line}", file=sys.stderr)
-    files = results.get("provenance", {}).get("files", {})
+    files = doc.provenance.files
     stale = stale_files(args.project, files)
     if files and len(stale) == len(files) and all(s.endswith("(missing)") for s in stale):
         # None of the inputs is here (e.g. re-rendering a CI artifact elsewhere): that says

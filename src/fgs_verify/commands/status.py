@@ -29,14 +29,20 @@ def register(sub) -> None:
     p.set_defaults(func=_status)
 
 
-def _overrides(results: dict) -> tuple:
+def _overrides(results, where: str) -> tuple:
     """The ``--set`` overrides the run used (so its models are compared like for like)."""
-    recorded = results.get("provenance", {}).get("options", {}).get("overrides") or []
+    recorded = results.provenance.options.get("overrides") or []
     if not recorded:
         return ()
+    from ..errors import NO_PLACE, Issue, SpecError
     from ..spec.overrides import Override, parse_path
 
-    return tuple(Override(parse_path(o["path"]), o["value"]) for o in recorded)
+    try:
+        return tuple(Override(parse_path(o["path"]), o["value"]) for o in recorded)
+    except (TypeError, KeyError, ValueError, SpecError):
+        raise SpecError(Issue(where, *NO_PLACE, "provenance.options.overrides: expected a "
+                                                "list of {path, value} as 'run --set' "
+                                                "records them")) from None
 
 
 def _status(args: argparse.Namespace) -> int:
@@ -45,21 +51,21 @@ def _status(args: argparse.Namespace) -> int:
     from ..trace.status import format_text, freshness, summary
     from ..verify import load_project
     from .common import print_json
-    from .report import load_results
+    from .report import read_results
 
     if args.results is None:
         args.results = in_project(args, "reports", "results.json")
-    results = load_results(args.results)
-    project = load_project(args.project, overrides=_overrides(results))
+    (results,) = read_results(args.results)
+    project = load_project(args.project, overrides=_overrides(results, args.results))
     project.raise_for_errors()
     rows = freshness(results, project, project_inputs(project), code_identity())
     s = summary(rows)
     if args.json:
-        print_json({"results": args.results, "generated_at": results.get("generated_at"),
+        print_json({"results": args.results, "generated_at": results.generated_at,
                     "requirements": [r.as_json() for r in rows if r.kind == "requirement"],
                     "cases": [r.as_json() for r in rows if r.kind == "case"],
                     "summary": {k: v for k, v in s.items() if k != "exit_code"},
                     "exit_code": s["exit_code"]})
     else:
-        print(format_text(rows, f"{args.results} ({results.get('generated_at', '?')})"))
+        print(format_text(rows, f"{args.results} ({results.generated_at})"))
     return s["exit_code"]

@@ -27,9 +27,10 @@ def _trace(args: argparse.Namespace) -> int:
     if args.results:
         from ..report.tables import one_unit_row
         from ..report.view import fmt, fmt_signed
-        from .report import load_results
+        from .report import read_results
 
-        rows = load_results(args.results)["matrix"]
+        (doc,) = read_results(args.results)
+        rows = doc.as_json()["matrix"]
         if args.json:
             print_json(rows)
             return 0

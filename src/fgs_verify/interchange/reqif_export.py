@@ -29,12 +29,9 @@ byte-identical file.
 from __future__ import annotations
 
 import datetime as _dt
-import hashlib
-import json
 import os
 import zipfile
 from io import BytesIO
-from pathlib import Path
 
 from reqif.models.reqif_core_content import ReqIFCoreContent
 from reqif.models.reqif_namespace_info import ReqIFNamespaceInfo
@@ -51,7 +48,7 @@ from reqif.reqif_bundle import ReqIFBundle
 from reqif.unparser import ReqIFUnparser
 
 from .. import __version__
-from ..errors import NO_PLACE, Issue, SpecError
+from ..errors import SpecError
 from ..verify.schema import split_link
 from .reqif_build import TypeBuilder, enum_datatype, enum_value_ident, ident, plain_datatypes
 from .reqif_hierarchy import build_hierarchy
@@ -274,25 +271,17 @@ def reqifz_bytes(member: str, text: str) -> bytes:
 
 
 def results_record(path) -> tuple[dict, str]:
-    """Read a results document; return it and its ``sha256:<hex>`` digest.
+    """Read a results document through the one validated loader
+    (:func:`fgs_verify.trace.reading.load_results`); return it as JSON values and the
+    ``sha256:<hex>`` digest of the file.
 
-    Raises :class:`SpecError` (located at the file) when it is not a results document."""
-    p = Path(path)
-    try:
-        data = p.read_bytes()
-    except OSError as exc:
-        raise SpecError(Issue(str(p), *NO_PLACE, f"cannot read results: {exc}")) from None
-    try:
-        doc = json.loads(data.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
-        line, col = getattr(exc, "lineno", 0), getattr(exc, "colno", 0)
-        raise SpecError(Issue(str(p), line, col, f"not JSON: {exc}")) from None
-    if not isinstance(doc, dict) or doc.get("schema") != "fgs-verify/results":
-        raise SpecError(Issue(str(p), *NO_PLACE, "not an fgs-verify results document "
-                                                 "(expected \"schema\": "
-                                                 "\"fgs-verify/results\"; write one with "
-                                                 "'fgs-verify run')"))
-    return doc, "sha256:" + hashlib.sha256(data).hexdigest()
+    Raises :class:`SpecError` (located at the file and field) when it is not a valid
+    results document."""
+    from ..campaign.fingerprint import bytes_digest
+    from ..trace.reading import parse_results, read_bounded
+
+    data = read_bounded(path)
+    return parse_results(data, str(path)).as_json(), bytes_digest(data)
 
 
 def export_project(project, results: dict | None = None, results_digest: str | None = None,

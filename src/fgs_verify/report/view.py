@@ -429,7 +429,7 @@ def build_view(results: dict, stale: list[str] | None = None,
         matrix=_matrix_view(results), requirements=reqs,
         scenarios=[(s["id"], s["label"], f"{s['simulations']} simulation(s), status "
                                          f"{s['status']}") for s in results.get("scenarios", [])],
-        files=[(p, sha[:12]) for p, sha in prov.get("files", {}).items()],
+        files=[(p, sha.removeprefix("sha256:")[:12]) for p, sha in prov.get("files", {}).items()],
         objectives=[(o["id"], o["title"], o.get("statement", "")) for o in
                     results.get("objectives", [])],
         problems=[(r["id"], r["status"], _why(r, cases)) for r in results["requirements"]

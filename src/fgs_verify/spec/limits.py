@@ -39,6 +39,11 @@ MAX_YAML_DEPTH = 64
 #: list item counts as one); bounds "billion laughs" alias files and the schema check's work.
 MAX_YAML_NODES = 100_000
 
+#: Largest results.json that ``status``, ``diff``, ``report``, ``trace`` and ``export`` read,
+#: bytes; checked before the file is read. The shipped project writes 1.6 MB and 673 cases
+#: 7.5 MB; validating 32 MiB takes ~0.2 s and a few hundred MB.
+MAX_RESULTS_BYTES = 32 * 1024 * 1024
+
 
 def size_text(n_bytes: int) -> str:
     """``1048576`` -> ``'1 MiB'``, ``56623104`` -> ``'54 MiB'``, ``900`` -> ``'900 bytes'``."""
@@ -49,5 +54,6 @@ def size_text(n_bytes: int) -> str:
     return f"{n_bytes} bytes"
 
 
-__all__ = ["MAX_DURATION_S", "MAX_SIM_TICKS", "MAX_SPEC_BYTES", "MAX_STRING_CHARS",
-           "MAX_YAML_DEPTH", "MAX_YAML_NODES", "run_length_problem", "size_text"]
+__all__ = ["MAX_DURATION_S", "MAX_RESULTS_BYTES", "MAX_SIM_TICKS", "MAX_SPEC_BYTES",
+           "MAX_STRING_CHARS", "MAX_YAML_DEPTH", "MAX_YAML_NODES", "run_length_problem",
+           "size_text"]

@@ -26,8 +26,10 @@ class ParameterPedigree(StrictModel):
     pedigree: PedigreeKind
     source: str = Field("", description="paper section / table, datasheet, or the telemetry "
                                         "file (path relative to the model file)")
-    sha256: str | None = Field(None, pattern=r"^[0-9a-f]{64}$",
-                               description="sha256 of the source file (identified)")
+    sha256: str | None = Field(None, pattern=r"^(sha256:)?[0-9a-f]{64}$",
+                               description="digest of the source file (identified): "
+                                           "sha256:<hex>, or the bare hex an older "
+                                           "identify wrote")
     synthetic: bool | None = Field(None, description="the source file says synthetic: true")
     method: str = ""
     interval_95: list[ranged(-1.0e15, 1.0e15, "the parameter's unit (field unit)",

@@ -20,98 +20,94 @@ pipe tables) fits a CI job summary or a pull-request comment.
 from __future__ import annotations
 
 from ..campaign.fingerprint import identity_mismatch
+from .document import ResultsDocument
 from .status import input_changes
 
 
-def _by_id(items) -> dict[str, dict]:
-    return {i["id"]: i for i in items or []}
+def _by_id(items) -> dict:
+    return {i.id: i for i in items}
 
 
-def _num(x) -> float | None:
-    return float(x) if isinstance(x, (int, float)) and not isinstance(x, bool) else None
-
-
-def project_ids(doc: dict, kind: str) -> set[str] | None:
+def project_ids(doc: ResultsDocument, kind: str) -> set[str] | None:
     """Ids of the ``kind`` ("requirement" | "case") files the project held when ``doc`` was
     made (its ``inputs``; else its ``provenance.files``, file name = id); None when the
     document records neither."""
-    inputs = doc.get("inputs")
-    if isinstance(inputs, dict) and inputs:
-        return {e["content"]["id"] for e in inputs.values()
-                if isinstance(e, dict) and e.get("kind") == kind
-                and isinstance(e.get("content"), dict) and "id" in e["content"]}
+    if doc.inputs:
+        return {e.content["id"] for e in doc.inputs.values()
+                if e.kind == kind and isinstance(e.content, dict)
+                and isinstance(e.content.get("id"), str)}
     folder = {"requirement": "requirements/", "case": "verification/"}[kind]
-    files = doc.get("provenance", {}).get("files") or {}
+    files = doc.provenance.files
     if not files:
         return None
     return {p[len(folder):-len(".yaml")] for p in files
             if p.startswith(folder) and p.endswith(".yaml") and "/_" not in "/" + p[len(folder):]}
 
 
-def _missing(base_items: dict, new: dict, kind: str) -> tuple[list[str], list[str]]:
+def _missing(base_items: dict, new: ResultsDocument, kind: str
+             ) -> tuple[list[str], list[str]]:
     """Ids in BASE but not in NEW, split into (not run: the project still has them,
     removed: it no longer does, or NEW does not say)."""
-    gone = sorted(set(base_items) - set(_by_id(new.get(kind + "s"))))
+    gone = sorted(set(base_items) - set(_by_id(getattr(new, kind + "s"))))
     held = project_ids(new, kind)
     if held is None:
         return [], gone
     return [i for i in gone if i in held], [i for i in gone if i not in held]
 
 
-def not_run_reason(new: dict) -> str:
+def not_run_reason(new: ResultsDocument) -> str:
     """How the diff names what NEW did not run although its project has it."""
-    only = new.get("provenance", {}).get("options", {}).get("only")
-    return "not run (--only)" if only else "not run"
+    return "not run (--only)" if new.provenance.options.get("only") else "not run"
 
 
-def _requirements(base: dict, new: dict) -> dict:
-    b, n = _by_id(base.get("requirements")), _by_id(new.get("requirements"))
+def _requirements(base: ResultsDocument, new: ResultsDocument) -> dict:
+    b, n = _by_id(base.requirements), _by_id(new.requirements)
     changed = []
     for rid in sorted(set(b) & set(n)):
-        if b[rid]["status"] != n[rid]["status"]:
-            changed.append({"id": rid, "title": n[rid].get("title", ""),
-                            "base": b[rid]["status"], "new": n[rid]["status"],
-                            "regressed": b[rid]["status"] == "verified"})
+        if b[rid].status != n[rid].status:
+            changed.append({"id": rid, "title": n[rid].title,
+                            "base": b[rid].status, "new": n[rid].status,
+                            "regressed": b[rid].status == "verified"})
     not_run, removed = _missing(b, new, "requirement")
     # a verified requirement the project still has but NEW did not run is not shown
     # verified any more: a regression (a removed one is not)
     return {"changed": changed,
-            "added": [{"id": i, "status": n[i]["status"]} for i in sorted(set(n) - set(b))],
-            "removed": [{"id": i, "status": b[i]["status"]} for i in removed],
-            "not_run": [{"id": i, "status": b[i]["status"], "why": not_run_reason(new),
-                         "regressed": b[i]["status"] == "verified"} for i in not_run]}
+            "added": [{"id": i, "status": n[i].status} for i in sorted(set(n) - set(b))],
+            "removed": [{"id": i, "status": b[i].status} for i in removed],
+            "not_run": [{"id": i, "status": b[i].status, "why": not_run_reason(new),
+                         "regressed": b[i].status == "verified"} for i in not_run]}
 
 
-def _cases(base: dict, new: dict) -> dict:
-    b, n = _by_id(base.get("cases")), _by_id(new.get("cases"))
+def _delta(new: float | None, base: float | None) -> float | None:
+    return new - base if new is not None and base is not None else None
+
+
+def _cases(base: ResultsDocument, new: ResultsDocument) -> dict:
+    b, n = _by_id(base.cases), _by_id(new.cases)
     changed = []
     for cid in sorted(set(b) & set(n)):
         x, y = b[cid], n[cid]
-        keys = ("verdict", "value", "margin", "margin_pct")
-        if all(x.get(k) == y.get(k) for k in keys):
+        if (x.verdict, x.value, x.margin, x.margin_pct) == (y.verdict, y.value, y.margin,
+                                                             y.margin_pct):
             continue
-        mb, mn = _num(x.get("margin")), _num(y.get("margin"))
-        pb, pn = _num(x.get("margin_pct")), _num(y.get("margin_pct"))
-        changed.append({"id": cid, "unit": y.get("unit", ""), "base_verdict": x["verdict"],
-                        "new_verdict": y["verdict"], "base_value": x.get("value"),
-                        "new_value": y.get("value"), "base_margin": mb, "new_margin": mn,
-                        "margin_delta": mn - mb if mb is not None and mn is not None else None,
-                        "margin_pct_delta": pn - pb if pb is not None and pn is not None
-                        else None})
+        changed.append({"id": cid, "unit": y.unit, "base_verdict": x.verdict,
+                        "new_verdict": y.verdict, "base_value": x.value,
+                        "new_value": y.value, "base_margin": x.margin, "new_margin": y.margin,
+                        "margin_delta": _delta(y.margin, x.margin),
+                        "margin_pct_delta": _delta(y.margin_pct, x.margin_pct)})
     not_run, removed = _missing(b, new, "case")
     return {"changed": changed,
-            "added": [{"id": i, "verdict": n[i]["verdict"]} for i in sorted(set(n) - set(b))],
-            "removed": [{"id": i, "verdict": b[i]["verdict"]} for i in removed],
-            "not_run": [{"id": i, "verdict": b[i]["verdict"], "why": not_run_reason(new)}
+            "added": [{"id": i, "verdict": n[i].verdict} for i in sorted(set(n) - set(b))],
+            "removed": [{"id": i, "verdict": b[i].verdict} for i in removed],
+            "not_run": [{"id": i, "verdict": b[i].verdict, "why": not_run_reason(new)}
                         for i in not_run]}
 
 
-def _inputs(base: dict, new: dict) -> list[dict]:
-    if "inputs" in base and "inputs" in new:
+def _inputs(base: ResultsDocument, new: ResultsDocument) -> list[dict]:
+    if base.inputs and new.inputs:
         return [{"path": path, "fields": [c.field for c in cs]}
-                for path, cs in input_changes(base["inputs"], new["inputs"]).items()]
-    fb = base.get("provenance", {}).get("files", {})
-    fn = new.get("provenance", {}).get("files", {})
+                for path, cs in input_changes(base.inputs, new.inputs).items()]
+    fb, fn = base.provenance.files, new.provenance.files
     out = []
     for path in sorted(set(fb) | set(fn)):
         if fb.get(path) != fn.get(path):
@@ -120,20 +116,19 @@ def _inputs(base: dict, new: dict) -> list[dict]:
     return out
 
 
-def diff_results(base: dict, new: dict) -> dict:
-    """See the module docstring."""
+def diff_results(base: ResultsDocument, new: ResultsDocument) -> dict:
+    """See the module docstring. Both documents come validated
+    (:func:`fgs_verify.trace.reading.load_results`), so nothing here guesses at a shape."""
     reqs = _requirements(base, new)
-    pb, pn = base.get("provenance", {}), new.get("provenance", {})
-    cb, cn = pb.get("simulation_code"), pn.get("simulation_code")
-    ob, on = pb.get("options", {}), pn.get("options", {})
+    pb, pn = base.provenance, new.provenance
+    cb, cn = pb.simulation_code.model_dump(), pn.simulation_code.model_dump()
+    ob, on = pb.options, pn.options
     regressions = sorted(r["id"] for r in reqs["changed"] + reqs["not_run"] if r["regressed"])
     return {
-        "base": {"generated_at": base.get("generated_at"), "commit": pb.get("git", {}).get(
-            "commit")},
-        "new": {"generated_at": new.get("generated_at"), "commit": pn.get("git", {}).get(
-            "commit")},
+        "base": {"generated_at": base.generated_at, "commit": pb.git.commit},
+        "new": {"generated_at": new.generated_at, "commit": pn.git.commit},
         "requirements": reqs, "cases": _cases(base, new), "inputs": _inputs(base, new),
-        "code": identity_mismatch(cb, cn) if cb and cn else "",
+        "code": identity_mismatch(cb, cn),
         "options": {k: {"base": ob.get(k), "new": on.get(k)}
                     for k in sorted(set(ob) | set(on)) if ob.get(k) != on.get(k)},
         "regressions": regressions, "exit_code": 1 if regressions else 0,

@@ -4,7 +4,11 @@
 
     doc = ResultsDocument.model_validate(results)      # typed access: doc.cases[0].verdict
     check_results(results)                              # validate, return the same dict
+    doc.as_json()                                       # back to the JSON values (a dict)
     results_schema()                                    # JSON Schema (``fgs-verify schema``)
+
+A ``results.json`` on disk is read through :func:`fgs_verify.trace.reading.load_results`
+(size bound, UTF-8, strict JSON types, finite numbers, schema 1 upgraded) and nowhere else.
 
 ``verify.results.build_results`` assembles the document as plain JSON values and checks it
 here before anything is written, so a field added without being declared, or a value of the
@@ -15,31 +19,49 @@ the inputs' validated contents — is an open JSON value here.
 
 Validation never rewrites the document: readers get the dict they were given (so
 ``results.json`` stays byte-for-byte what the builder made); :class:`ResultsDocument`
-instances are for typed reading (``status``, ``diff``).
+instances are for typed reading (``status``, ``diff``, ``report``), and
+:meth:`ResultsDocument.as_json` gives back the same JSON values.
+
+Schema 2 (this one) writes every digest as ``sha256:<hex>`` (:data:`Digest`); schema 1
+wrote the file digests (``provenance.files``, ``requirements[].sha256``, ``cases[].sha256``
+and ``model_sha256``) as bare hex and is upgraded on read. Every number this project
+types must be finite (``NaN`` / ``inf`` are refused; the writer puts ``null`` for them,
+and only the fields typed ``... | None`` may be null).
 """
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
 SCHEMA = "fgs-verify/results"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 Verdict = Literal["pass", "fail", "inconclusive", "error", "not_run"]
 Status = Literal["verified", "failed", "partial", "not_verified"]
 RunStatus = Literal["ok", "not_run", "inconclusive", "error"]
 Json = Any
+#: A file or content digest, the one format: ``sha256:`` and 64 lowercase hex digits.
+Digest = Annotated[str, Field(pattern=r"^sha256:[0-9a-f]{64}$")]
 
 
 class _Closed(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Git(_Closed):
     commit: str = Field(description="commit of the repository holding the project, or 'unknown'")
     dirty: bool | None = Field(description="uncommitted changes (None: not a git checkout)")
+
+
+class SimulationCode(_Closed):
+    """The code identity of the simulations (``campaign.fingerprint.code_identity``)."""
+
+    version: str
+    source_digest: Digest
+    environment: dict[str, Json] = Field(description="python, numpy, scipy, numba, llvmlite "
+                                                     "versions, machine, CPU target")
 
 
 class Provenance(_Closed):
@@ -50,11 +72,11 @@ class Provenance(_Closed):
     python: str
     numpy: str
     options: dict[str, Json] = Field(description="run options: only, max_runs, overrides")
-    files: dict[str, str] = Field(description="project-relative path -> hex SHA-256 of the "
-                                              "file's bytes")
-    simulation_code: dict[str, Json] = Field(description="code identity of the simulations "
-                                                         "(version, source digest, numeric "
-                                                         "environment)")
+    files: dict[str, Digest] = Field(description="project-relative path -> sha256:<hex> of "
+                                                 "the file's bytes")
+    simulation_code: SimulationCode = Field(description="code identity of the simulations "
+                                                        "(version, source digest, numeric "
+                                                        "environment)")
     cache_notes: list[str] | None = None
     render_notes: list[str] | None = None
 
@@ -82,7 +104,7 @@ class Criterion(_Closed):
     operator: str
     threshold: str = Field(description="the threshold as the requirement wrote it, with unit")
     conditions: dict[str, Json]
-    status: str
+    status: Status
     terms: dict[str, Json] = Field(description="stated pointing index / statistical fields")
     cases: list[str]
 
@@ -102,7 +124,7 @@ class Requirement(_Closed):
     criteria: list[Criterion]
     cases: list[str]
     file: str
-    sha256: str
+    sha256: Digest
 
 
 class MarginInUnit(_Closed):
@@ -167,9 +189,9 @@ class Case(_Closed):
     tags: list[str]
     evidence: dict[str, Json] | None
     file: str
-    sha256: str
+    sha256: Digest
     model_file: str | None
-    model_sha256: str | None
+    model_sha256: Digest | None
 
 
 class Scenario(_Closed):
@@ -196,7 +218,7 @@ class MatrixRow(_Closed):
     criterion: str
     case: str | None
     role: str | None
-    verdict: str | None
+    verdict: Verdict | None
     value: float | None
     unit: str | None
     operator: str
@@ -207,8 +229,8 @@ class MatrixRow(_Closed):
 
 class InputRecord(_Closed):
     kind: Literal["requirement", "objectives", "case", "model", "telemetry"]
-    digest: str = Field(description="sha256: of the validated canonical content (telemetry: "
-                                    "of the bytes)")
+    digest: Digest = Field(description="sha256: of the validated canonical content "
+                                       "(telemetry: of the bytes)")
     content: Json = Field(description="the validated content (None for telemetry)")
 
 
@@ -216,7 +238,7 @@ class ResultsDocument(_Closed):
     """``results.json``: the one document every report, ``status`` and ``diff`` read."""
 
     schema_: Literal["fgs-verify/results"] = Field(alias="schema")
-    schema_version: Literal[1]
+    schema_version: Literal[2]
     generated_at: str = Field(description="UTC, ISO 8601 to the second (the only timestamp)")
     provenance: Provenance
     summary: Summary
@@ -237,7 +259,12 @@ class ResultsDocument(_Closed):
         None, description="per requirement: the model it rests on, its parameters' pedigree, "
                           "the validation covering it, NASA-STD-7009A-style factors")
 
-    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, populate_by_name=True,
+                              allow_inf_nan=False)
+
+    def as_json(self) -> dict:
+        """The document as JSON values again (what was read: fields left out stay out)."""
+        return self.model_dump(mode="json", by_alias=True, exclude_unset=True)
 
 
 def check_results(doc: dict) -> dict:

@@ -4,15 +4,16 @@ field-level changes between two contents.
 ::
 
     files = input_files(project)          # [InputFile(path, kind, sha256, content, digest)]
-    provenance_files(files)               # {path: hex sha256 of the bytes} (provenance.files)
+    provenance_files(files)               # {path: sha256:<hex> of the bytes} (provenance.files)
     inputs_record(files)                  # {path: {"kind", "digest", "content"}} (inputs)
     field_changes(old, new)               # ["sensors.gyro.arw_deg_per_sqrt_h", ...]
 
 Two inputs are "the same" when their *validated* content is equal: a YAML comment, key
 order, quoting or ``1`` vs ``1.0`` never changes a content digest (``sha256:`` of the
-canonical JSON, :func:`fgs_verify.campaign.fingerprint.digest`). The bytes' hex SHA-256
-(``provenance.files``, what ``report`` checks for staleness) is the loader's, computed once
-when the file was read; replayed telemetry is a data file, compared by its bytes alone.
+canonical JSON, :func:`fgs_verify.campaign.fingerprint.digest`). The bytes' digest
+(``provenance.files``, what ``report`` checks for staleness; also ``sha256:<hex>``, made by
+:func:`~fgs_verify.campaign.fingerprint.file_digest`) is the loader's, computed once when
+the file was read; replayed telemetry is a data file, compared by its bytes alone.
 
 The project is anything with the :class:`ProjectFiles` attributes (verify's ``Project``),
 so this room does not import :mod:`fgs_verify.verify`, which sits above it.
@@ -25,7 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
 
-from ..campaign.fingerprint import digest, file_sha256, model_content
+from ..campaign.fingerprint import digest, file_digest, model_content
 
 
 class ProjectFiles(Protocol):
@@ -42,9 +43,9 @@ class ProjectFiles(Protocol):
 @dataclass(frozen=True)
 class InputFile:
     """One input file: project-relative ``path``, ``kind`` (requirement | objectives | case |
-    model | telemetry), the bytes' hex ``sha256``, the validated ``content`` (None for
-    telemetry) and its ``digest`` (``sha256:`` of the canonical content; of the bytes for
-    telemetry)."""
+    model | telemetry), the bytes' digest ``sha256`` (``sha256:<hex>``), the validated
+    ``content`` (None for telemetry) and its ``digest`` (``sha256:`` of the canonical
+    content; of the bytes for telemetry)."""
 
     path: str
     kind: str
@@ -95,13 +96,13 @@ def input_files(project: ProjectFiles) -> list[InputFile]:
         tele = getattr(c, "disturbance_path", None)   # resolved by the loader
         if tele is not None and Path(tele).is_file():
             rel = relative_path(tele, root)
-            sha = file_sha256(tele)
-            out[rel] = InputFile(rel, "telemetry", sha, None, "sha256:" + sha)
+            sha = file_digest(tele)
+            out[rel] = InputFile(rel, "telemetry", sha, None, sha)
     return [out[k] for k in sorted(out)]
 
 
 def identification_data(model_path: str | Path, spec) -> dict[str, str]:
-    """``{recorded source path: current sha256 | "missing"}`` of the files the model's
+    """``{recorded source path: current file digest | "missing"}`` of the files the model's
     identified parameters came from (issue 21; relative paths from the model file; empty:
     nothing identified). Added to the model's input record, so that a changed or removed
     source file makes the verdicts resting on that model stale."""
@@ -112,12 +113,12 @@ def identification_data(model_path: str | Path, spec) -> dict[str, str]:
     for s in identified_sources(spec):
         p = Path(s["file"])
         p = p if p.is_absolute() else base / p
-        out[s["file"]] = file_sha256(p) if p.is_file() else "missing"
+        out[s["file"]] = file_digest(p) if p.is_file() else "missing"
     return out
 
 
 def provenance_files(files: Iterable[InputFile]) -> dict[str, str]:
-    """``{path: hex sha256 of the bytes}`` (``provenance.files``; ``report`` and
+    """``{path: sha256:<hex> of the bytes}`` (``provenance.files``; ``report`` and
     :func:`~.provenance.stale_files` compare it with the files on disk)."""
     return {f.path: f.sha256 for f in files}
 

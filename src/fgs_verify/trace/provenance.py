@@ -13,7 +13,7 @@ import subprocess
 from pathlib import Path
 
 from .. import __version__
-from ..campaign.fingerprint import file_sha256
+from ..campaign.fingerprint import as_digest, file_digest
 
 
 def git_state(root: str | Path) -> dict[str, object]:
@@ -40,7 +40,7 @@ def utc_timestamp() -> str:
 
 
 def stamp(root: str | Path, files: dict[str, str], options: dict[str, object]) -> dict:
-    """The provenance record of a run. ``files``: project-relative path -> sha256."""
+    """The provenance record of a run. ``files``: project-relative path -> file digest."""
     import numpy
 
     return {
@@ -54,7 +54,9 @@ def stamp(root: str | Path, files: dict[str, str], options: dict[str, object]) -
 
 
 def stale_files(root: str | Path, files: dict[str, str]) -> list[str]:
-    """Files of a stamp whose sha256 differs from (or that are missing on) disk now."""
+    """Files of a stamp whose digest differs from (or that are missing on) disk now (a
+    recorded bare hex SHA-256, as schema-1 results wrote it, compares equal to its
+    ``sha256:`` form)."""
     out = []
     for rel, sha in sorted(files.items()):
         # Project-relative paths are looked up under root only (never in the current
@@ -63,6 +65,6 @@ def stale_files(root: str | Path, files: dict[str, str]) -> list[str]:
         p = Path(rel) if Path(rel).is_absolute() else Path(root) / rel
         if not p.is_file():
             out.append(f"{rel} (missing)")
-        elif file_sha256(p) != sha:
+        elif file_digest(p) != as_digest(sha):
             out.append(f"{rel} (changed)")
     return out

@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from ..campaign.fingerprint import identity_mismatch
+from .document import Case, InputRecord, Requirement, ResultsDocument
 from .inputs import field_changes, relative_path, top_field
 
 STATES = ("current", "stale", "suspect", "never run")
@@ -96,22 +97,21 @@ def _effect(kind: str, fld: str) -> str:
     return "verdict"
 
 
-def input_changes(recorded: Mapping[str, dict], current: Mapping[str, dict]
+def input_changes(recorded: Mapping[str, InputRecord], current: Mapping[str, InputRecord]
                   ) -> dict[str, list[Change]]:
     """Changed fields per input path between two ``inputs`` sections."""
     out: dict[str, list[Change]] = {}
     for path in sorted(set(recorded) | set(current)):
         old, new = recorded.get(path), current.get(path)
-        if old is not None and new is not None and old.get("digest") == new.get("digest"):
+        if old is not None and new is not None and old.digest == new.digest:
             continue
-        kind = (new or old).get("kind", "")
         if old is None or new is None:
             out[path] = [Change(path, "added" if old is None else "removed", "verdict")]
-        elif old.get("content") is None or new.get("content") is None:
+        elif old.content is None or new.content is None:
             out[path] = [Change(path, "content", "verdict")]
         else:
-            out[path] = [Change(path, f, _effect(kind, f))
-                         for f in field_changes(old["content"], new["content"])]
+            out[path] = [Change(path, f, _effect(new.kind, f))
+                         for f in field_changes(old.content, new.content)]
     return out
 
 
@@ -132,32 +132,31 @@ def _objective_changes(changes: dict[str, list[Change]], oid: str) -> list[Chang
 
 @dataclass
 class _Context:
-    results: dict
+    results: ResultsDocument
     project: Any
     changes: dict[str, list[Change]]
     code_change: str
     req_files: dict[str, str]
 
 
-def _check_case(ctx: _Context, rec: dict) -> Freshness:
-    f = Freshness("case", rec["id"])
-    if rec["id"] not in ctx.project.cases:
+def _check_case(ctx: _Context, rec: Case) -> Freshness:
+    f = Freshness("case", rec.id)
+    if rec.id not in ctx.project.cases:
         f.mark("stale", "removed from the project")
         return f
-    for path in (rec.get("file"), rec.get("model_file")):
-        for c in ctx.changes.get(path, []):
+    for path in (rec.file, rec.model_file):
+        for c in ctx.changes.get(path, []) if path is not None else []:
             if c.effect == "informative":
                 f.notes.append(_file_text(c))
             else:
                 f.mark("stale", _file_text(c))
-    overrides = (ctx.results.get("provenance", {}).get("options", {}) or {}).get("overrides")
-    if overrides and rec.get("model_file"):
+    overrides = ctx.results.provenance.options.get("overrides")
+    if overrides and rec.model_file:
         sets = ", ".join(f"{o.get('path')}={o.get('value')}" if isinstance(o, dict) else str(o)
                          for o in overrides)
-        f.mark("stale", f"run with --set {sets}: evidence of a changed {rec['model_file']}, "
+        f.mark("stale", f"run with --set {sets}: evidence of a changed {rec.model_file}, "
                         "not of the model in the project")
-    sims = bool(rec.get("seeds"))
-    if sims:
+    if rec.seeds:
         tele = _telemetry_of(ctx, rec)
         for path in tele:
             for c in ctx.changes.get(path, []):
@@ -165,7 +164,7 @@ def _check_case(ctx: _Context, rec: dict) -> Freshness:
         if ctx.code_change:
             f.mark("stale", f"simulation code or environment changed since the run: "
                             f"{ctx.code_change}")
-    for rid in rec.get("verifies", []):
+    for rid in rec.verifies:
         if rid not in ctx.project.requirements:
             f.mark("stale", f"requirement {rid} removed from the project")
             continue
@@ -178,19 +177,28 @@ def _check_case(ctx: _Context, rec: dict) -> Freshness:
     return f
 
 
-def _telemetry_of(ctx: _Context, rec: dict) -> list[str]:
+def _telemetry_of(ctx: _Context, rec: Case) -> list[str]:
     """Input paths of the telemetry files a case's scenarios replayed."""
-    ids = set(rec.get("scenario_ids", []))
-    used = {str(Path(s["disturbance"]).resolve()) for s in ctx.results.get("scenarios", [])
-            if s.get("id") in ids and s.get("disturbance") not in (None, "synthetic")}
+    ids = set(rec.scenario_ids)
+    used = {_resolved(Path(s.disturbance)) for s in ctx.results.scenarios
+            if s.id in ids and s.disturbance != "synthetic"} - {None}
     root = Path(ctx.project.root)
-    return [p for p, entry in ctx.results.get("inputs", {}).items()
-            if entry.get("kind") == "telemetry"
-            and str((Path(p) if Path(p).is_absolute() else root / p).resolve()) in used]
+    return [p for p, entry in ctx.results.inputs.items()
+            if entry.kind == "telemetry"
+            and _resolved(Path(p) if Path(p).is_absolute() else root / p) in used]
 
 
-def _check_requirement(ctx: _Context, rec: dict, cases: dict[str, Freshness]) -> Freshness:
-    rid = rec["id"]
+def _resolved(path: Path) -> str | None:
+    """``path`` resolved, None when it cannot name a file (a NUL byte, a loop)."""
+    try:
+        return str(path.resolve())
+    except (OSError, ValueError, RuntimeError):
+        return None
+
+
+def _check_requirement(ctx: _Context, rec: Requirement, cases: dict[str, Freshness]
+                       ) -> Freshness:
+    rid = rec.id
     f = Freshness("requirement", rid)
     req = ctx.project.requirements.get(rid)
     if req is None:
@@ -204,7 +212,7 @@ def _check_requirement(ctx: _Context, rec: dict, cases: dict[str, Freshness]) ->
         else:
             f.notes.append(_file_text(c))
     now = {c.spec.id for c in ctx.project.cases_for(rid)}
-    then = set(rec.get("cases", []))
+    then = set(rec.cases)
     for cid in sorted(now - then):
         f.mark("stale", f"case {cid} now verifies it (not in the results)")
     for cid in sorted(then - now):
@@ -229,33 +237,35 @@ def _check_requirement(ctx: _Context, rec: dict, cases: dict[str, Freshness]) ->
     return f
 
 
-def freshness(results: dict, project: Any, current_inputs: Mapping[str, dict],
+def freshness(results: ResultsDocument, project: Any,
+              current_inputs: Mapping[str, InputRecord | dict],
               current_code: Mapping | None = None) -> list[Freshness]:
     """Requirements then cases (id order) of ``results`` and of ``project``, each with its
     state (see the module docstring). ``current_inputs``: ``project_inputs(project)``;
     ``current_code``: ``code_identity()`` (None: not compared)."""
-    recorded = results.get("inputs")
-    reqs = sorted(results.get("requirements", []), key=lambda r: r["id"])
-    case_recs = sorted(results.get("cases", []), key=lambda c: c["id"])
+    recorded = results.inputs
+    reqs = sorted(results.requirements, key=lambda r: r.id)
+    case_recs = sorted(results.cases, key=lambda c: c.id)
     out_cases: dict[str, Freshness] = {}
-    if recorded is None:   # an older results.json: nothing to compare field by field
+    if not recorded:   # an older results.json: nothing to compare field by field
         why = "the results record no input contents (made by an older fgs-verify); run again"
-        rows = [Freshness("requirement", r["id"]) for r in reqs]
-        rows += [Freshness("case", c["id"]) for c in case_recs]
+        rows = [Freshness("requirement", r.id) for r in reqs]
+        rows += [Freshness("case", c.id) for c in case_recs]
         for row in rows:
             row.mark("stale", why)
     else:
-        then_code = results.get("provenance", {}).get("simulation_code")
-        code_change = (identity_mismatch(then_code, current_code)
-                       if then_code and current_code else "")
+        then_code = results.provenance.simulation_code.model_dump()
+        code_change = identity_mismatch(then_code, current_code) if current_code else ""
         root = project.root
-        req_files = {r["id"]: r.get("file") for r in reqs}
+        req_files = {r.id: r.file for r in reqs}
         for rid, r in project.requirements.items():
             req_files.setdefault(rid, relative_path(r.path, root))
-        ctx = _Context(results, project, input_changes(recorded, current_inputs), code_change,
+        current = {p: e if isinstance(e, InputRecord) else InputRecord.model_validate(e)
+                   for p, e in current_inputs.items()}
+        ctx = _Context(results, project, input_changes(recorded, current), code_change,
                        req_files)
         for c in case_recs:
-            out_cases[c["id"]] = _check_case(ctx, c)
+            out_cases[c.id] = _check_case(ctx, c)
         rows = [_check_requirement(ctx, r, out_cases) for r in reqs] + list(out_cases.values())
     seen = {(f.kind, f.id) for f in rows}
     for rid in sorted(project.requirements):

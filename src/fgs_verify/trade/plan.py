@@ -16,11 +16,12 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from ..campaign.fingerprint import file_digest
 from ..errors import NO_PLACE, Issue, SpecError
 from ..spec.loader import LoadedModel
 from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
-from ..verify.project import LoadedCase, Project, load_project, sha256_file
+from ..verify.project import LoadedCase, Project, load_project
 from ..trace.inputs import relative_path
 from .factors import (Setting, Target, checked_values, design_points, factor_targets, merge,
                       setting_of, value_locations)
@@ -158,7 +159,7 @@ def _base_case(spec: TradeSpec, doc: YamlDocument, project: Project, registry
                             issues, models, hashes)
     if any(i.severity == "error" for i in issues):
         raise SpecError(issues)
-    case = LoadedCase(spec=case_spec, document=view, sha256=sha256_file(doc.path),
+    case = LoadedCase(spec=case_spec, document=view, sha256=file_digest(doc.path),
                       claimed=(), **resolved)
     return case, models[case.model_path]
 
@@ -251,7 +252,7 @@ def _criterion_setting(project: Project, case: LoadedCase, name: str) -> float |
 def _digests(spec: TradeSpec, project: Project, case: LoadedCase, model: LoadedModel
              ) -> tuple[dict[str, Any], dict[str, str]]:
     """Canonical content digests of what the result depends on (a comment or a key order
-    never changes them) and the sha256 of the files behind them."""
+    never changes them) and the digests (``sha256:<hex>``) of the files behind them."""
     from ..campaign.fingerprint import digest
 
     def of(m) -> str:
@@ -264,7 +265,7 @@ def _digests(spec: TradeSpec, project: Project, case: LoadedCase, model: LoadedM
     root = project.root
     paths = [case.document.path if spec.base.case is None else
              project.cases[spec.base.case].path, model.path, *(r.path for r in reqs.values())]
-    files = {relative_path(p, root): sha256_file(p) for p in dict.fromkeys(paths)}
+    files = {relative_path(p, root): file_digest(p) for p in dict.fromkeys(paths)}
     return digests, files
 
 
@@ -311,7 +312,7 @@ def load_trade(name_or_path: str | Path, project_dir: str | Path = ".", *, regis
     first = mc.seed if mc.seed is not None else case.spec.scenario.monte_carlo.seed
     seeds = tuple(range(first, first + n_runs)) if needs_sim else ()
     digests, files = _digests(spec, project, case, model)
-    files[relative_path(path, project.root)] = sha256_file(path)
+    files[relative_path(path, project.root)] = file_digest(path)
     return TradePlan(spec=spec, document=doc, project=project, registry=registry, case=case,
                      model=model, points=tuple(points), targets=tuple(map(tuple, targets)),
                      seeds=seeds, runs_needed=needed, probability=probability,

@@ -12,7 +12,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from .. import units
-from ..campaign.fingerprint import file_sha256
+from ..campaign.fingerprint import file_digest
 from ..errors import Issue, SpecError
 from ..spec.loader import is_model_path, load_model, resolve_model_path
 from ..spec.validation import _describe
@@ -326,7 +326,7 @@ def _load_case_model(root: Path, spec: CaseSpec, doc: YamlDocument, issues: list
             models[key] = load_model(path, root, overrides=overrides)
         except SpecError as exc:
             issues.extend(exc.issues)
-        model_hashes[key] = file_sha256(path)
+        model_hashes[key] = file_digest(path)
     return key if key in models else None
 
 

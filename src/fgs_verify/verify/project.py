@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..campaign.fingerprint import file_sha256 as sha256_file
+from ..campaign.fingerprint import file_digest
 from ..errors import NO_PLACE, Issue, SpecError
 from ..spec.yaml_source import YamlDocument, load_yaml
 from ..spec.validation import validate_document
@@ -25,7 +25,7 @@ from .schema import POINTING_METRIC, CaseSpec, ObjectivesFile, RequirementSpec
 
 @dataclass(frozen=True)
 class LoadedRequirement:
-    """A validated requirement, its document and the sha256 of its file."""
+    """A validated requirement, its document and its file's digest (``sha256:<hex>``)."""
 
     spec: RequirementSpec
     document: YamlDocument
@@ -99,7 +99,7 @@ class Project:
     objectives: dict[str, LoadedObjective]
     cases: dict[str, LoadedCase]
     models: dict[str, Any]          # resolved model path -> LoadedModel
-    model_hashes: dict[str, str]    # resolved model path -> sha256
+    model_hashes: dict[str, str]    # resolved model path -> file digest (sha256:<hex>)
     issues: tuple[Issue, ...] = field(default_factory=tuple)
     overrides: tuple = ()           # the --set overrides applied to every model (Override)
 
@@ -165,7 +165,7 @@ def _load_requirements(root: Path, issues: list[Issue]):
         if doc is None:
             broken.add(path.stem)  # unreadable (reported): links to its id are not re-reported
             continue
-        sha = sha256_file(path)
+        sha = file_digest(path)
         if path.name.startswith("_"):
             spec = _validate(doc, ObjectivesFile, issues)
             for i, obj in enumerate(spec.objectives if spec else []):
@@ -305,7 +305,7 @@ def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
             continue
         resolved = resolve_case(root, spec, doc, reqs, registry, issues, models, model_hashes,
                                 broken, overrides=overrides)
-        cases[spec.id] = LoadedCase(spec=spec, document=doc, sha256=sha256_file(path),
+        cases[spec.id] = LoadedCase(spec=spec, document=doc, sha256=file_digest(path),
                                     claimed=claimed_links(spec, reqs), **resolved)
     return cases
 
