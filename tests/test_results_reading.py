@@ -15,7 +15,7 @@ from pathlib import Path
 
 import jsonschema
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from fgs_verify.cli import main
@@ -126,7 +126,7 @@ BAD = [
      "summary.verdict: Extra inputs are not permitted"),
     ("another schema version", _text(_set(("schema_version",), 7)),
      "schema_version 7 is not one this fgs-verify reads"),
-    ("a JSON array", lambda d: b"[]", "not a fgs-verify results file"),
+    ("a JSON array", lambda d: b"[]", "not an fgs-verify results document"),
 ]
 
 
@@ -299,6 +299,7 @@ def test_fuzzed_documents_exit_0_1_or_2_and_never_pass_an_invalid_one(run_dir, g
     if isinstance(doc, dict) and doc.get("schema_version") == 1:
         invalid = False       # read as schema 1 and upgraded: the schema-2 oracle does not apply
     code, out, err = _diff(results, bad, capsys)
+    event(f"diff exit {code}, {'invalid' if invalid else 'valid'} by jsonschema")
     assert code in (0, 1, 2) and "Traceback" not in err, err
     if invalid:
         assert code == 2 and "no regression" not in out, (out, err)

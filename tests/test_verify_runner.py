@@ -212,7 +212,7 @@ def test_results_identical_apart_from_timestamp(proj):
     assert set(files) == {"requirements/GB-FGS-010.yaml", "requirements/GB-FGS-020.yaml",
                           "requirements/_science_objectives.yaml", "models/superbit.yaml",
                           "verification/VC-FGS-010-01.yaml", "verification/VC-FGS-020-01.yaml"}
-    assert all(len(s) == 64 for s in files.values())
+    assert all(s.startswith("sha256:") and len(s) == 7 + 64 for s in files.values())
 
 
 def test_progress_bar_reports_simulations(proj, capsys):

@@ -116,8 +116,9 @@ def _other_version(text: str, where: str, exc: ValidationError,
         raise SpecError(_json_issue(where, first["ctx"]["error"])) from None
     head = _head(text)
     if head is None:
-        raise SpecError(Issue(where, *NO_PLACE, f"not a fgs-verify results file (expected "
-                                                f"\"schema\": \"{SCHEMA}\")")) from None
+        raise SpecError(Issue(where, *NO_PLACE, f"not an fgs-verify results document "
+                                                f"(expected \"schema\": \"{SCHEMA}\"; "
+                                                "write one with 'fgs-verify run')")) from None
     version = head.get("schema_version")
     if type(version) is not int or version not in READABLE_VERSIONS:
         raise SpecError(Issue(where, *NO_PLACE, f"schema_version {json.dumps(version)} is not "
