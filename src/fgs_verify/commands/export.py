@@ -53,7 +53,10 @@ def _export(args: argparse.Namespace) -> int:
     from ..interchange.reqif_export import export_project, results_record
     from ..verify import load_project
 
-    results, digest = results_record(args.results) if args.results else (None, None)
+    notes: list[str] = []
+    results, digest = results_record(args.results, notes) if args.results else (None, None)
+    for line in notes:
+        print(f"fgs-verify: note: {line}", file=sys.stderr)
     project = load_project(args.project)
     project.raise_for_errors()
     for issue in project.warnings:

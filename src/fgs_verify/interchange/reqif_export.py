@@ -270,10 +270,10 @@ def reqifz_bytes(member: str, text: str) -> bytes:
     return buf.getvalue()
 
 
-def results_record(path) -> tuple[dict, str]:
+def results_record(path, notes: list[str] | None = None) -> tuple[dict, str]:
     """Read a results document through the one validated loader
     (:func:`fgs_verify.trace.reading.load_results`); return it as JSON values and the
-    ``sha256:<hex>`` digest of the file.
+    ``sha256:<hex>`` digest of the file (``notes``: as ``load_results``'s).
 
     Raises :class:`SpecError` (located at the file and field) when it is not a valid
     results document."""
@@ -281,7 +281,7 @@ def results_record(path) -> tuple[dict, str]:
     from ..trace.reading import parse_results, read_bounded
 
     data = read_bounded(path)
-    return parse_results(data, str(path)).as_json(), bytes_digest(data)
+    return parse_results(data, str(path), notes).as_json(), bytes_digest(data)
 
 
 def export_project(project, results: dict | None = None, results_digest: str | None = None,
