@@ -312,3 +312,18 @@ def test_fuzzed_documents_exit_0_1_or_2_and_never_pass_an_invalid_one(run_dir, g
         assert code in (0, 1, 2) and "Traceback" not in err, err
         if invalid:
             assert code == 2
+
+
+def test_report_rerenders_a_schema_1_document_as_schema_2(run_dir, good, tmp_path, capsys):
+    root, _ = run_dir
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps(as_schema_1(good)), encoding="utf-8")
+    capsys.readouterr()
+    assert main(["--project", str(root), "report", str(old), "--out", str(tmp_path / "out"),
+                 "--format", "json", "csv", "--no-cache"]) == 0
+    err = capsys.readouterr().err
+    assert err.count("an older results.json (schema 1) was read") == 1
+    assert "stale result" not in err                        # bare hex digests still match
+    new = json.loads((tmp_path / "out" / "results.json").read_text(encoding="utf-8"))
+    new["provenance"].pop("render_notes", None)
+    assert new == good

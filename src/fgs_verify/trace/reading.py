@@ -119,7 +119,7 @@ def _other_version(text: str, where: str, exc: ValidationError,
         raise SpecError(Issue(where, *NO_PLACE, f"not an fgs-verify results document "
                                                 f"(expected \"schema\": \"{SCHEMA}\"; "
                                                 "write one with 'fgs-verify run')")) from None
-    version = head.get("schema_version")
+    version = head.get("schema_version", SCHEMA_VERSION)   # missing: the model says so
     if type(version) is not int or version not in READABLE_VERSIONS:
         raise SpecError(Issue(where, *NO_PLACE, f"schema_version {json.dumps(version)} is not "
                                                 f"one this fgs-verify reads "
