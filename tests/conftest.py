@@ -61,6 +61,38 @@ SLOW = (
 )
 
 
+#: The longest test files, longest first (CPU seconds of a whole-suite run, 2-CPU machine, with
+#: longeron's DFA and numba's kernels cached): xdist (``--dist loadfile
+#: --no-loadscope-reorder``, pyproject addopts) hands files to the workers in collection order, so
+#: these start first and the short files fill the end (longest-first scheduling). Otherwise xdist
+#: orders files by their number of tests and a long file of four tests (the wheel) starts last
+#: and runs alone at the end. The other files follow, most tests first.
+LONG_FIRST = (
+    "test_interchange_sysml.py",           # ~180 s with a cold parser (a fresh home), ~10 s warm
+    "test_wheel.py",                       # pip wheel + numba compile, installs, a second build
+    "test_identify_coverage.py",           # interval coverage over many identifications
+    "test_sim_oracle.py",
+    "test_readme_commands.py",             # the README's runnable blocks (a whole shipped run)
+    "test_identify.py",
+    "test_report_figures.py",
+    "test_bad_inputs.py",
+    "test_executors_dask.py",
+    "test_render_worker.py",
+    "test_report_pdf.py",
+)
+
+
+def _schedule_order(items) -> list:
+    """``items`` grouped by file: the :data:`LONG_FIRST` files first, in that order, then the
+    others by descending number of tests (each file's own order kept)."""
+    files: dict[str, list] = {}
+    for item in items:
+        files.setdefault(Path(str(item.fspath)).name, []).append(item)
+    rank = {name: k for k, name in enumerate(LONG_FIRST)}
+    order = sorted(files, key=lambda f: (rank.get(f, len(rank)), -len(files[f])))
+    return [item for f in order for item in files[f]]
+
+
 def _slow_keys(item) -> tuple[str, str]:
     path = Path(str(item.fspath)).name
     return path, f"{path}::{getattr(item, 'originalname', None) or item.name}"
@@ -79,6 +111,10 @@ def pytest_collection_modifyitems(config, items):
     stale = sorted(set(SLOW) - used)
     if whole and stale:
         raise pytest.UsageError(f"tests/conftest.py SLOW names no test: {', '.join(stale)}")
+    stale = sorted(set(LONG_FIRST) - {Path(str(item.fspath)).name for item in items})
+    if whole and stale:
+        raise pytest.UsageError(f"tests/conftest.py LONG_FIRST names no file: {', '.join(stale)}")
+    items[:] = _schedule_order(items)
 
 
 @pytest.fixture(scope="session")

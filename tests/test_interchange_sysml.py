@@ -5,6 +5,8 @@ release's requirements examples (tests/fixtures/sysml/omg/, sources in their hea
 
 from __future__ import annotations
 
+import os
+import pickle
 import re
 import shutil
 import sys
@@ -23,17 +25,47 @@ from fgs_verify.interchange.sysml_text import UNITS, typed_threshold
 from fgs_verify.verify import load_project
 from fgs_verify.verify.schema import Criterion
 
+import longeron_dfa
 from test_interchange_roundtrip import _expected, random_project, requirement_sets
 from verify_builders import REPO
 
 longeron = pytest.importorskip("longeron")
 from longeron import builder, validation  # noqa: E402
 
-pytestmark = pytest.mark.slow        # longeron's first parse in a process takes 10-120 s
+#: longeron's first parses in a process take ~180 s of CPU (ANTLR's prediction warm-up), a few
+#: seconds with the DFA an earlier session kept (tests/longeron_dfa.py)
+pytestmark = pytest.mark.slow
 FIX = Path(__file__).parent / "fixtures" / "sysml"
 OMG = FIX / "omg"
 #: Quantity types of the OMG ISQSpaceTime package (not vendored by longeron 0.11).
 NOT_VENDORED = {q for _, q, lib, _ in UNITS.values() if lib == "ISQSpaceTime"}
+
+
+def _test_cache() -> Path | None:
+    """``$FGS_VERIFY_TEST_CACHE`` (``0``: none), else ``$XDG_CACHE_HOME/fgs-verify/tests``
+    (``~/.cache/...``): beside the build's kernel cache, outside the checkout."""
+    env = os.environ.get("FGS_VERIFY_TEST_CACHE")
+    if env == "0":
+        return None
+    if env:
+        return Path(env)
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "fgs-verify" / "tests"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _warm_parser():
+    """The parser starts with the prediction DFA of the last session and leaves it what this
+    one added (the parses themselves are unchanged: see tests/longeron_dfa.py)."""
+    cache = _test_cache()
+    if cache is not None:
+        longeron_dfa.load(cache)
+    before = longeron_dfa.state_count()
+    yield
+    if cache is not None and longeron_dfa.state_count() != before:
+        try:
+            longeron_dfa.save(cache)
+        except (OSError, pickle.PicklingError, RecursionError):
+            pass                           # e.g. a read-only home: the next session is cold
 
 
 @pytest.fixture(scope="module")
