@@ -71,8 +71,11 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return EXIT_INVALID
+    from .campaign.scratch import session
+
     try:
-        return int(args.func(args) or 0)
+        with session():   # this process's temporary folder (removed at exit / next start)
+            return int(args.func(args) or 0)
     except SpecError as exc:
         for issue in exc.issues:
             print(issue.format(), file=sys.stderr)

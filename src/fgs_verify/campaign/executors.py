@@ -94,15 +94,40 @@ def mp_context(preload: Sequence[str] | None = SIMULATION_PRELOAD):
     there is one (workers start in milliseconds from a clean single-threaded process, never
     a fork of this possibly threaded one), else spawn. ``preload``: modules the fork server
     imports before its first fork (None: leave its list as it is; the server is one per
-    process, started by the first pool that needs it)."""
+    process, started by the first pool that needs it). Its list always starts with
+    :data:`.lifeline.FORKSERVER_MODULE`: the server and its children end with this process
+    (:mod:`.lifeline`)."""
     import multiprocessing
 
+    from . import lifeline
+
+    os.environ[lifeline.ENV] = lifeline.token()   # inherited by the fork server
     if "forkserver" in multiprocessing.get_all_start_methods():
         ctx = multiprocessing.get_context("forkserver")
-        if preload is not None:
-            ctx.set_forkserver_preload(list(preload))
+        if preload is None:
+            from multiprocessing import forkserver
+
+            preload = getattr(forkserver._forkserver, "_preload_modules", None) or []
+        ctx.set_forkserver_preload(with_lifeline(preload))
         return ctx
     return multiprocessing.get_context("spawn")
+
+
+def with_lifeline(preload: Sequence[str]) -> list[str]:
+    """``preload`` with :data:`.lifeline.FORKSERVER_MODULE` first."""
+    from .lifeline import FORKSERVER_MODULE
+
+    return [FORKSERVER_MODULE, *(m for m in preload if m != FORKSERVER_MODULE)]
+
+
+def _start_child(parent: str, initializer: Callable | None, initargs: tuple) -> None:
+    """Every pool worker's initializer: end with the process that made the pool
+    (``parent``, a :func:`.lifeline.token`), then the pool's own initializer."""
+    from .lifeline import watch
+
+    watch(parent)
+    if initializer is not None:
+        initializer(*initargs)
 
 
 def process_pool(workers: int, *, initializer: Callable | None = None, initargs: tuple = (),
@@ -110,11 +135,15 @@ def process_pool(workers: int, *, initializer: Callable | None = None, initargs:
     """A ``concurrent.futures.ProcessPoolExecutor`` of ``workers`` processes on
     :func:`mp_context` (the one process-pool implementation: the campaign's
     :class:`ProcessExecutor` uses it, and so can any other room that needs a worker, e.g. the
-    report's drawing process with ``preload=None``)."""
+    report's drawing process with ``preload=None``). Its workers end with this process,
+    even when it is killed (:mod:`.lifeline`)."""
     from concurrent.futures import ProcessPoolExecutor
 
+    from .lifeline import token
+
     return ProcessPoolExecutor(max_workers=workers, mp_context=mp_context(preload),
-                               initializer=initializer, initargs=initargs)
+                               initializer=_start_child,
+                               initargs=(token(), initializer, initargs))
 
 
 class Executor:
@@ -358,7 +387,11 @@ def _dask_mp_context():
     with dask.config.set(DASK_FORKSERVER):
         ctx = get_mp_context()
     if ctx.get_start_method() == "forkserver":
-        ctx.set_forkserver_preload(["distributed", "fgs_verify.campaign._preload"])
+        from . import lifeline
+
+        os.environ[lifeline.ENV] = lifeline.token()
+        ctx.set_forkserver_preload(with_lifeline(["distributed",
+                                                  "fgs_verify.campaign._preload"]))
     return ctx
 
 
