@@ -58,6 +58,9 @@ SLOW = (
     "test_flight_analysis.py::test_figures_png_and_svg",
     "test_pointing_cli.py::test_text_table_and_figures",
     "test_plant_fsm.py::test_step_figures_match_python_control",
+    # real runs SIGKILLed at three moments; two processes sharing a TMPDIR
+    "test_kill_run.py",
+    "test_scratch.py::test_the_sweep_keeps_a_running_process_s_folder_and_removes_a_killed_one",
 )
 
 
