@@ -6,12 +6,13 @@ temporary folder of the dead run.
 Each test starts a real run on a copy of the shipped project (one requirement, two runs a
 case, two worker processes, an empty cache so the pool is busy) in a new session — its
 process group names its whole tree, whoever forked what — and kills it at one moment:
-while the fork server imports the simulation, while the workers simulate, while the
-report's figures are drawn.
+while the fork server imports the simulation, while the workers simulate (a process pool;
+a Dask local cluster), while the report's figures are drawn.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shutil
 import signal
@@ -57,27 +58,32 @@ def _moment_reached(moment: str, pgid: int, err: PipeEnd) -> bool:
     servers = _forkservers(pgid)
     if moment == "fork server importing":
         return bool(servers)
-    if moment == "simulating":   # pool workers forked, the campaign not finished
-        return (err.has("to simulate on processes") and not err.has("simulated ")
+    if moment in ("simulating", "simulating on Dask"):   # workers forked, campaign running
+        return (err.has("to simulate on ") and not err.has("simulated ")
                 and any(len(children(s)) >= 2 for s in servers))
     return err.has("simulated ")   # then the verdicts and the report's figures
 
 
-def _start(project, tmp_dir, work):
+def _start(project, tmp_dir, work, executor=("--jobs", "2")):
     env = {**os.environ, "TMPDIR": str(tmp_dir), "PYTHONWARNINGS": "ignore",
            "FGS_VERIFY_CACHE_DIR": str(work / "cache")}
     env.pop("FGS_VERIFY_RENDER_WORKER", None)   # the report's worker process too
     return subprocess.Popen(
         [sys.executable, "-m", "fgs_verify", "--project", str(project), "run",
-         "--only", "GB-FGS-020", "--max-runs", "2", "--jobs", "2",
+         "--only", "GB-FGS-020", "--max-runs", "2", *executor,
          "--out", str(work / "out")],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env, start_new_session=True)
 
 
-@pytest.mark.parametrize("moment", ["fork server importing", "simulating", "figures"])
+DASK = pytest.param("simulating on Dask", marks=pytest.mark.skipif(
+    importlib.util.find_spec("distributed") is None, reason="needs the dask extra"))
+
+
+@pytest.mark.parametrize("moment", ["fork server importing", "simulating", "figures", DASK])
 def test_a_killed_run_leaves_no_process_no_open_pipe_and_no_temp_folder(project, tmp_path,
                                                                         tmp_dir, moment):
-    proc = _start(project, tmp_dir, tmp_path)
+    executor = ("--executor", "dask", "--jobs", "2") if "Dask" in moment else ("--jobs", "2")
+    proc = _start(project, tmp_dir, tmp_path, executor)
     pgid = proc.pid
     out, err = PipeEnd(proc.stdout), PipeEnd(proc.stderr)
     try:

@@ -68,7 +68,7 @@ def test_the_folder_holds_the_tree_s_temp_files_and_is_gone_after_exit(tmp_dir, 
     assert done.returncode == 0 and done.stderr == "", done.stderr
     folder, child_tmp = done.stdout.split()
     assert Path(folder).parent == tmp_dir
-    assert Path(folder).name.startswith(f"fgs-verify-")
+    assert Path(folder).name.startswith("fgs-verify-")
     assert child_tmp == folder                           # inherited by the pool's workers
     assert list(tmp_dir.iterdir()) == []                 # pymp-*, left-behind-* and all
 

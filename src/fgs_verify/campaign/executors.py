@@ -10,16 +10,18 @@
 * ``processes`` — a ``ProcessPoolExecutor`` of ``jobs`` workers forked from a fork server
   that imported the simulation once (``spawn`` where there is no fork server): never a
   fork of this possibly threaded process, thread limits set before numpy loads
-  (:func:`process_pool`, the one process-pool implementation, public for other rooms).
-  A worker that dies takes the pool with it: the unfinished tasks are resubmitted to a new
-  pool (up to :data:`RESUBMITS` times);
+  (:func:`.pools.process_pool`, the one process-pool implementation, public for other
+  rooms; the pool's whole tree ends with this process, even a killed one). A worker that
+  dies takes the pool with it: the unfinished tasks are resubmitted to a new pool (up to
+  :data:`RESUBMITS` times);
 * ``dask`` — ``distributed.Client(scheduler)`` for an existing cluster (``--scheduler`` or
   ``$DASK_SCHEDULER_ADDRESS``), else a ``LocalCluster(n_workers=jobs, threads_per_worker=1,
   processes=True)`` started and stopped here. Tasks are submitted with explicit keys and
   ``pure=False`` (identical arguments are never silently merged, a rerun is never a stale
   scheduler-side hit); a lost worker's tasks are rescheduled by the scheduler on the
   others, and a task is retried :data:`RETRIES` times. Warm-up runs as a ``WorkerPlugin``,
-  so workers that join later warm up too.
+  so workers that join later warm up too. A local cluster's worker processes come from the
+  same fork server, so they end with this process too (:mod:`.lifeline`).
 
 ``fn`` must be a module-level function and tasks picklable; ``on_done(index, result)`` is
 called in this process as each task finishes (progress). Results never depend on the
@@ -38,6 +40,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import BuildError, FgsVerifyError
+from .pools import (SIMULATION_PRELOAD, THREAD_VARS, limit_threads,  # noqa: F401 (public here)
+                    mp_context, process_pool, with_lifeline)
 
 EXECUTORS = ("serial", "processes", "dask")
 INSTALL_HINT = 'pip install "fgs-verify[dask]"'
@@ -50,9 +54,6 @@ RESUBMITS = 2
 #: The default executor (no --executor / --jobs) simulates at least this many runs on
 #: processes, fewer serially: a pool's start and warm-up (~0.3 s) outweigh a few 20 ms runs.
 AUTO_MIN_RUNS = 24
-#: Thread-count variables set to 1 in workers (one process per core; no oversubscription).
-THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
-               "NUMBA_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
 
 
 class ExecutorUnavailable(BuildError):
@@ -63,19 +64,6 @@ class ExecutorFailed(FgsVerifyError):
     """Tasks could not be completed (workers kept dying); exit 3."""
 
 
-def limit_threads() -> None:
-    """One thread per worker process for BLAS / OpenMP / numba (environment first, so a
-    numpy loaded afterwards obeys; numba's pool is also capped at run time)."""
-    for var in THREAD_VARS:
-        os.environ[var] = "1"
-    try:
-        import numba
-
-        numba.set_num_threads(1)
-    except Exception:  # numba missing or its pool already fixed: nothing to cap
-        pass
-
-
 def _init_worker(payload: bytes | None) -> None:
     """Process-pool initializer: thread limits, then the pickled warm-up ``(fn, args)``
     (unpickled only now, after the limits, since unpickling imports numpy)."""
@@ -83,67 +71,6 @@ def _init_worker(payload: bytes | None) -> None:
     if payload:
         fn, args = pickle.loads(payload)
         fn(*args)
-
-
-#: What the fork server imports before it forks a worker: the simulation and its kernels.
-SIMULATION_PRELOAD = ("fgs_verify.campaign._preload",)
-
-
-def mp_context(preload: Sequence[str] | None = SIMULATION_PRELOAD):
-    """The multiprocessing context of every fgs-verify process pool: the fork server where
-    there is one (workers start in milliseconds from a clean single-threaded process, never
-    a fork of this possibly threaded one), else spawn. ``preload``: modules the fork server
-    imports before its first fork (None: leave its list as it is; the server is one per
-    process, started by the first pool that needs it). Its list always starts with
-    :data:`.lifeline.FORKSERVER_MODULE`: the server and its children end with this process
-    (:mod:`.lifeline`)."""
-    import multiprocessing
-
-    from . import lifeline
-
-    os.environ[lifeline.ENV] = lifeline.token()   # inherited by the fork server
-    if "forkserver" in multiprocessing.get_all_start_methods():
-        ctx = multiprocessing.get_context("forkserver")
-        if preload is None:
-            from multiprocessing import forkserver
-
-            preload = getattr(forkserver._forkserver, "_preload_modules", None) or []
-        ctx.set_forkserver_preload(with_lifeline(preload))
-        return ctx
-    return multiprocessing.get_context("spawn")
-
-
-def with_lifeline(preload: Sequence[str]) -> list[str]:
-    """``preload`` with :data:`.lifeline.FORKSERVER_MODULE` first."""
-    from .lifeline import FORKSERVER_MODULE
-
-    return [FORKSERVER_MODULE, *(m for m in preload if m != FORKSERVER_MODULE)]
-
-
-def _start_child(parent: str, initializer: Callable | None, initargs: tuple) -> None:
-    """Every pool worker's initializer: end with the process that made the pool
-    (``parent``, a :func:`.lifeline.token`), then the pool's own initializer."""
-    from .lifeline import watch
-
-    watch(parent)
-    if initializer is not None:
-        initializer(*initargs)
-
-
-def process_pool(workers: int, *, initializer: Callable | None = None, initargs: tuple = (),
-                 preload: Sequence[str] | None = SIMULATION_PRELOAD):
-    """A ``concurrent.futures.ProcessPoolExecutor`` of ``workers`` processes on
-    :func:`mp_context` (the one process-pool implementation: the campaign's
-    :class:`ProcessExecutor` uses it, and so can any other room that needs a worker, e.g. the
-    report's drawing process with ``preload=None``). Its workers end with this process,
-    even when it is killed (:mod:`.lifeline`)."""
-    from concurrent.futures import ProcessPoolExecutor
-
-    from .lifeline import token
-
-    return ProcessPoolExecutor(max_workers=workers, mp_context=mp_context(preload),
-                               initializer=_start_child,
-                               initargs=(token(), initializer, initargs))
 
 
 class Executor:

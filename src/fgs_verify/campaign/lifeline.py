@@ -12,7 +12,7 @@ F waits for its "alive" pipe, of which every W holds a copy, and T for W's copie
 pipe: all three outlive a killed M and keep M's stdout / stderr open (a CI wrapper reading
 them waits for ever). Here:
 
-* F imports :data:`FORKSERVER_MODULE` first (``executors.mp_context`` puts it at the head
+* F imports :data:`FORKSERVER_MODULE` first (``pools.mp_context`` puts it at the head
   of the fork server's preload list): a :func:`watch` thread ends F when M ends (also while
   F still imports the simulation), and an at-fork hook gives every child F forks
   ``PR_SET_PDEATHSIG(SIGKILL)``, so W is killed by the kernel the moment F ends (whatever W
@@ -20,7 +20,7 @@ them waits for ever). Here:
   that forked the child ends, not the process: F forks on its main thread, which lives as
   long as F; M's children are started from whichever thread needs a pool first (the report
   worker's start thread ends at once), so M's children are watched, never PDEATHSIG'ed.
-* every pool worker also :func:`watch`\\ es M itself (``executors.process_pool``'s
+* every pool worker also :func:`watch`\\ es M itself (``pools.process_pool``'s
   initializer): the guard where there is no fork server (spawn) or no PDEATHSIG.
 * T then sees its pipe close and exits, as it does after a normal run.
 

@@ -35,7 +35,8 @@ _NAME = re.compile(r"(\.?)fgs-verify-(\d+)-[0-9a-f]{4}")
 #: multiprocessing puts its sockets at ``<TMPDIR>/pymp-XXXXXXXX/listener-XXXXXXXX`` (3.11),
 #: and a socket path has at most 107 bytes on Linux (103 on macOS): a ``$TMPDIR`` deeper
 #: than this is left as it is (the run works as before; a killed run's ``pymp-*`` stays).
-MAX_BASE_BYTES = (107 if sys.platform.startswith("linux") else 103) - len("/fgs-verify-4194304-abcd/pymp-XXXXXXXX/listener-XXXXXXXX")
+MAX_BASE_BYTES = ((107 if sys.platform.startswith("linux") else 103)
+                  - len("/fgs-verify-4194304-abcd/pymp-XXXXXXXX/listener-XXXXXXXX"))
 
 _lock = threading.Lock()
 _mine: dict = {"path": None, "fd": None, "pid": None, "finaliser": None}
