@@ -61,6 +61,7 @@ SLOW = (
     # real runs SIGKILLed at three moments; two processes sharing a TMPDIR
     "test_kill_run.py",
     "test_scratch.py::test_the_sweep_keeps_a_running_process_s_folder_and_removes_a_killed_one",
+    "test_scratch.py::test_two_concurrent_runs_share_a_tmpdir_and_leave_it_empty",
 )
 
 

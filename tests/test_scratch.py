@@ -161,3 +161,23 @@ def test_a_tmpdir_too_deep_for_sockets_is_left_as_it_is(tmp_dir):
     done = _run(USE_POOL.format(first="").replace("assert tempfile", "pass  # "), deep)
     assert done.returncode == 0, done.stderr
     assert done.stdout.split()[0] == "None"                # no folder: a pool still works
+
+
+def test_two_concurrent_runs_share_a_tmpdir_and_leave_it_empty(tmp_dir, tmp_path):
+    from campaign_builders import small_project
+
+    root = small_project(tmp_path / "p", runs=4)
+    procs = [subprocess.Popen([sys.executable, "-m", "fgs_verify", "--project", str(root),
+                               "run", "--jobs", "2", "--format", "json", "--no-progress",
+                               "--out", str(tmp_path / name),
+                               "--cache-dir", str(tmp_path / f"cache-{name}")],
+                              env={**_env(tmp_dir), "PYTHONWARNINGS": "ignore"},
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for name in ("one", "two")]
+    for p in procs:
+        _, err = p.communicate(timeout=600)
+        assert p.returncode == 0, err
+        assert "Traceback" not in err, err
+    assert (tmp_path / "one" / "results.json").is_file()
+    assert (tmp_path / "two" / "results.json").is_file()
+    assert list(tmp_dir.iterdir()) == []
