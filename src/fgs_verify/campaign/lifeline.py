@@ -153,6 +153,12 @@ def install_in_forkserver() -> None:
             end_this_process()
         tok = ""   # inherited from further up: the parent started this server
     _state["server"] = os.getpid()
+    import warnings
+
+    # Python >= 3.12 warns at each fork of a process with threads; the one thread here waits
+    # in select / sleep and holds nothing a forked child could need.
+    warnings.filterwarnings("ignore", category=DeprecationWarning,
+                            message=r"This process \(pid=\d+\) is multi-threaded")
     if hasattr(os, "register_at_fork"):
         os.register_at_fork(before=_before_fork, after_in_child=_after_fork_in_child)
     watch(tok or token(parent))
