@@ -134,3 +134,13 @@ def test_a_killed_parent_takes_its_pool_along_even_a_worker_holding_the_gil(tmp_
     finally:
         kill_group(parent.pid)
         parent.communicate()
+
+
+def test_the_fork_server_module_does_nothing_outside_a_fork_server():
+    done = subprocess.run([sys.executable, "-c", textwrap.dedent("""
+        import os
+        import fgs_verify.campaign._forkserver_lifeline
+        from fgs_verify.campaign import lifeline
+        print(lifeline._state["server"], os.fork.__name__)
+        """)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and done.stdout.split() == ["None", "fork"], done.stderr
