@@ -58,9 +58,8 @@ def _moment_reached(moment: str, pgid: int, err: PipeEnd) -> bool:
     servers = _forkservers(pgid)
     if moment == "fork server importing":
         return bool(servers)
-    if moment in ("simulating", "simulating on Dask"):   # workers forked, campaign running
-        return (err.has("to simulate on ") and not err.has("simulated ")
-                and any(len(children(s)) >= 2 for s in servers))
+    if moment in ("simulating", "simulating on Dask"):   # the campaign's workers forked
+        return err.has("to simulate on ") and any(len(children(s)) >= 2 for s in servers)
     return err.has("simulated ")   # then the verdicts and the report's figures
 
 

@@ -121,7 +121,11 @@ def remove() -> None:
         if path is None or _mine["pid"] != os.getpid():
             return
         _mine.update(path=None, fd=None)
-        _rmtree(path)
+        try:   # a quick command leaves only the lock: no shutil to import
+            os.remove(os.path.join(path, LOCK_NAME))
+            os.rmdir(path)
+        except OSError:
+            _rmtree(path)
         if fd is not None:
             os.close(fd)
 
