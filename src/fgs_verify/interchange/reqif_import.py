@@ -35,6 +35,7 @@ import re
 from pydantic import ValidationError
 
 from ..errors import Issue, SpecError
+from ..spec.limits import MAX_SPEC_BYTES, MAX_STRING_CHARS
 from ..verify.schema import Criterion, ObjectivesFile, RequirementSpec
 from .mapping import MappingProfile
 from .reqif_ids import fallback_id, sanitize_id, unique_id
@@ -276,6 +277,7 @@ def _collect(doc: ReqIFDocument, mapping: MappingProfile, result: ImportResult,
         rec = _record(doc, obj, o, statement, result)
         if rec is None:
             continue
+        _check_sizes(doc, rec, values, mapping)
         first = taken.get(rec.id)
         if first is not None:
             new = unique_id(rec.id, obj.identifier, set(taken))
@@ -287,6 +289,27 @@ def _collect(doc: ReqIFDocument, mapping: MappingProfile, result: ImportResult,
             rec.id = rec.data["id"] = new
         taken[rec.id] = rec
         records[(doc.label, obj.identifier)] = rec
+
+
+def _check_sizes(doc: ReqIFDocument, rec: Record, values: list[Value],
+                 mapping: MappingProfile) -> None:
+    """Refuse a value longer than a spec file may hold, or a record larger than a spec file
+    (``validate`` would reject the file this import writes), naming the requirement."""
+    drop = {d.casefold() for d in mapping.drop}
+    for v in values:
+        if v.chars and v.name.casefold() not in drop:
+            raise SpecError(doc.issue(v.element, f"{rec.kind} {rec.id}: attribute {v.name!r} "
+                                                 f"is {v.chars} characters long, more than "
+                                                 f"the limit of {MAX_STRING_CHARS} per value "
+                                                 "(MAX_STRING_CHARS, the longest string a "
+                                                 "spec file may hold)"))
+    size = len(json.dumps(rec.data, ensure_ascii=False).encode())
+    if size > MAX_SPEC_BYTES:
+        w = rec.where
+        raise SpecError(Issue(w.path, w.line, w.col, f"{rec.kind} {rec.id} is {size} bytes of "
+                                                     "values, more than a spec file's limit "
+                                                     f"of {MAX_SPEC_BYTES} bytes "
+                                                     "(MAX_SPEC_BYTES)"))
 
 
 def _invalid(rec: Record) -> list[str]:

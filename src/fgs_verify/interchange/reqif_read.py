@@ -11,7 +11,6 @@ document) is a :class:`SpecError` naming the file (``ARCHIVE!MEMBER`` for a memb
 from __future__ import annotations
 
 import re
-import zipfile
 from dataclasses import dataclass, field
 from io import BytesIO
 from pathlib import Path
@@ -19,7 +18,9 @@ from pathlib import Path
 from lxml import etree
 
 from ..errors import NO_PLACE, Issue, SpecError
+from .reqif_archive import is_zip, read_archive_documents, read_document_file
 from .reqif_repair import Repairs, local, repair
+from .reqif_xml import check_root, check_tree
 
 @dataclass
 class ReqIFDocument:
@@ -77,11 +78,11 @@ def parse_reqif_bytes(data: bytes, label: str) -> ReqIFDocument:
     text = data.decode(tree.docinfo.encoding or "utf-8", errors="replace")
     doc = ReqIFDocument(label=label, text_lines=text.splitlines(), bundle=None)
     root = tree.getroot()
-    if local(root) != "REQ-IF":
-        raise SpecError(doc.issue(root, f"not a ReqIF document: the root element is "
-                                        f"<{local(root)}>, expected <REQ-IF>"))
+    check_tree(tree, doc)                         # entities: refused before anything reads
+    found = check_root(root, doc)                 # namespace: a warning, or refused
     doc.header = _header(root)
     doc.repairs = repair(root, doc.issue)
+    doc.repairs.warnings[:0] = found
     try:
         doc.bundle = ReqIFParser._parse_reqif(tree)   # the tree parsed safely above
     except Exception as exc:   # the library is a tolerant first-stage parser; say where
@@ -95,29 +96,15 @@ def parse_reqif_bytes(data: bytes, label: str) -> ReqIFDocument:
 
 
 def read_reqif(path: str | Path) -> list[ReqIFDocument]:
-    """The ReqIF documents of a ``.reqif`` file or of every ``*.reqif`` in a ``.reqifz``."""
+    """The ReqIF documents of a ``.reqif`` file or of every ``*.reqif`` in a ``.reqifz``,
+    read within the bounds of :mod:`.reqif_archive`."""
     p = Path(path)
-    try:
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise SpecError(Issue(str(p), *NO_PLACE, "file not found")) from None
-    except OSError as exc:
-        raise SpecError(Issue(str(p), *NO_PLACE, f"cannot read file: {exc}")) from None
-    if not zipfile.is_zipfile(BytesIO(data)):
-        if p.suffix.lower() == ".reqifz":
+    if not is_zip(p):
+        if p.suffix.lower() == ".reqifz" and p.exists():
             raise SpecError(Issue(str(p), *NO_PLACE, "not a .reqifz archive (a zip file "
                                                      "holding .reqif documents)"))
-        return [parse_reqif_bytes(data, str(p))]
-    try:
-        with zipfile.ZipFile(BytesIO(data)) as zf:
-            members = sorted(n for n in zf.namelist() if n.lower().endswith(".reqif"))
-            if not members:
-                raise SpecError(Issue(str(p), *NO_PLACE, "the archive holds no .reqif "
-                                                         f"document (members: "
-                                                         f"{', '.join(zf.namelist()) or 'none'})"))
-            return [parse_reqif_bytes(zf.read(m), f"{p}!{m}") for m in members]
-    except zipfile.BadZipFile as exc:
-        raise SpecError(Issue(str(p), *NO_PLACE, f"broken .reqifz archive: {exc}")) from None
+        return [parse_reqif_bytes(read_document_file(p), str(p))]
+    return [parse_reqif_bytes(data, label) for label, data in read_archive_documents(p)]
 
 
 def attribute_names(docs: list[ReqIFDocument]) -> set[str]:

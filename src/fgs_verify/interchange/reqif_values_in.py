@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 from reqif.models.reqif_types import SpecObjectAttributeType as T
 
+from ..spec.limits import MAX_STRING_CHARS
 from .reqif_read import ReqIFDocument
 from .reqif_repair import child
 from .xhtml import normalize_text, xhtml_to_text
@@ -25,6 +26,29 @@ class Value:
     value: object
     element: object
     kind: str = ""       # the ReqIF value kind: "XHTML", "STRING", "ENUMERATION" ...
+    chars: int = 0       # > 0: the text was this long, over MAX_STRING_CHARS, and is cut
+
+
+#: Longest XHTML text content converted to plain text, characters: a longer value cannot
+#: collapse under :data:`MAX_STRING_CHARS` in practice and is refused without rendering it.
+MAX_XHTML_SOURCE_CHARS = 16 * MAX_STRING_CHARS
+
+
+def _xhtml_source_chars(attr) -> int:
+    if attr.attribute_type != T.XHTML or attr.xml_node is None:
+        return 0
+    node = child(attr.xml_node, "THE-VALUE")
+    return sum(len(t) for t in node.itertext()) if node is not None else 0
+
+
+def _bounded(value) -> tuple[object, int]:
+    """``value`` cut to :data:`MAX_STRING_CHARS` (so what follows costs bounded time) and its
+    length when it was longer, else 0."""
+    if isinstance(value, str) and len(value) > MAX_STRING_CHARS:
+        return value[:MAX_STRING_CHARS], len(value)
+    if isinstance(value, list) and sum(len(str(x)) for x in value) > MAX_STRING_CHARS:
+        return [str(x)[:MAX_STRING_CHARS] for x in value[:1]], sum(len(str(x)) for x in value)
+    return value, 0
 
 
 def _enum_names(attr, definition, datatypes) -> list[str]:
@@ -81,8 +105,10 @@ def object_values(doc: ReqIFDocument, obj, spec_type, datatypes, issues: list) -
         if name in seen:   # two definitions with one LONG-NAME: keep both
             name = f"{name} ({definition.identifier})"
         seen.add(name)
-        out.append(Value(name, convert(attr, definition, datatypes), attr.xml_node,
-                         attr.attribute_type.name))
+        raw = _xhtml_source_chars(attr)
+        value, chars = ("", raw) if raw > MAX_XHTML_SOURCE_CHARS else \
+            _bounded(convert(attr, definition, datatypes))
+        out.append(Value(name, value, attr.xml_node, attr.attribute_type.name, chars))
     return out
 
 

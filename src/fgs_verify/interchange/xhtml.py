@@ -24,6 +24,10 @@ from pathlib import PurePosixPath
 XHTML_NS = "http://www.w3.org/1999/xhtml"
 
 _WS = re.compile(r"[ \t\r\n]+")          # XML white space (not NBSP, which is content)
+#: The runs of white space that collapsing changes (a lone space stays): ``_WS_RUN.sub(" ",
+#: s) == _WS.sub(" ", s)``, without one substitution per word of a long text.
+_WS_RUN = re.compile(r"[ \t\r\n]{2,}|[\t\r\n]")
+_XML_WS = " \t\r\n"
 _BR = "\x00"                             # a <br/> in the inline buffer (never in XML text)
 _INDENT = (" ", "\t")
 #: Characters XML 1.0 cannot carry (C0 controls other than tab, LF, CR; surrogates; FFFE/F).
@@ -46,7 +50,7 @@ def _is_indented(lines: list[str]) -> bool:
 def _paragraph(lines: list[str]) -> str:
     if _is_indented(lines):   # a list, a table or code: keep the indentation
         return "\n".join(line.rstrip(" \t") for line in lines)
-    return "\n".join(_WS.sub(" ", line).strip(" ") for line in lines)
+    return "\n".join(_WS_RUN.sub(" ", line).strip(" ") for line in lines)
 
 
 def normalize_text(text: str) -> str:
@@ -60,7 +64,7 @@ def normalize_text(text: str) -> str:
     paragraphs: list[str] = []
     current: list[str] = []
     for line in text.replace("\r\n", "\n").replace("\r", "\n").split("\n"):
-        if _WS.sub("", line):
+        if line.strip(_XML_WS):
             current.append(line)
         elif current:
             paragraphs.append(_paragraph(current))
@@ -72,7 +76,7 @@ def normalize_text(text: str) -> str:
 
 def normalize_line(text: str) -> str:
     """A one-line value (a title, a STRING attribute): white space runs collapsed."""
-    return _WS.sub(" ", text).strip(" ")
+    return _WS_RUN.sub(" ", text).strip(" ")
 
 
 def text_to_xhtml(text: str, prefix: str = "xhtml") -> str:
@@ -115,7 +119,7 @@ class _Renderer:
     def flush(self) -> None:
         text = "".join(self.inline)
         self.inline = []
-        lines = [_WS.sub(" ", part).strip(" ") for part in text.split(_BR)]
+        lines = [_WS_RUN.sub(" ", part).strip(" ") for part in text.split(_BR)]
         while lines and not lines[0]:
             lines.pop(0)
         while lines and not lines[-1]:
