@@ -16,7 +16,12 @@ Safety:
   the same key write the same bytes (records are deterministic), so concurrent runs
   sharing a cache never corrupt it;
 * every read checks the record's digest and key: a corrupt entry is reported
-  (:attr:`ResultCache.corrupt`), removed and treated as a miss — never trusted.
+  (:attr:`ResultCache.corrupt`), removed and treated as a miss — never trusted;
+* a cache costs speed only: when it cannot be used (its path is a file, its folder is
+  read-only, an entry is a folder that cannot be removed, ``runs/`` vanished under a
+  concurrent ``cache clear`` and cannot be made again), the run goes on without it and says
+  so once — ``cache not writable: running without it (REASON)`` — through ``warn``
+  (:attr:`ResultCache.unusable` keeps the reason).
 
 A run key holds the code identity, so records of other simulation code are never read;
 ``<dir>/code-identity.json`` keeps the identity that last stored runs, and
@@ -29,7 +34,9 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import sys
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -45,6 +52,18 @@ DEFAULT_RELATIVE = Path(".fgs-verify") / "cache"
 _TAG = ("Signature: 8a477f597d28d172789f06886806bc55\n"
         "# This file is a cache directory tag created by fgs-verify (run results).\n"
         "# For information about cache directory tags see https://bford.info/cachedir/\n")
+
+
+def _stderr(line: str) -> None:
+    print(f"fgs-verify: {line}", file=sys.stderr, flush=True)
+
+
+def _reason(exc: OSError, path: Path) -> str:
+    name = getattr(exc, "filename2", None) or exc.filename   # os.replace: the target
+    where = Path(name) if name else path
+    if where.name.startswith(".tmp-"):       # the temporary file: name its folder
+        where = where.parent
+    return f"{exc.strerror or type(exc).__name__}: {where}"
 
 
 def resolve_cache_dir(cli_value: str | os.PathLike | None, project_root: str | Path) -> Path:
@@ -68,11 +87,24 @@ class CacheInfo:
 class ResultCache:
     """Run records by key (a ``sha256:`` digest or its hex)."""
 
-    def __init__(self, root: str | Path):
+    def __init__(self, root: str | Path, warn: Callable[[str], None] | None = None):
         self.root = Path(root)
         self.corrupt: list[str] = []    # one line per corrupt entry met (path: reason)
+        self.unusable: str | None = None   # why nothing more is stored (said once)
+        self._warn = warn or _stderr
         self._identity: dict | None = None
         self._identity_stored = False
+
+    def _give_up(self, reason: str) -> None:
+        """Store nothing more in this run; say why, once."""
+        if self.unusable is None:
+            self.unusable = reason
+            self._warn(f"cache not writable: running without it ({reason})")
+
+    def _not_a_folder(self) -> str | None:
+        if self.root.exists() and not self.root.is_dir():
+            return f"the cache path {self.root} is a file, not a folder"
+        return None
 
     @staticmethod
     def _hex(key: str) -> str:
@@ -95,6 +127,14 @@ class ResultCache:
             data = path.read_bytes()
         except FileNotFoundError:
             return None
+        except NotADirectoryError:          # the cache path (or runs/, or a shard) is a file
+            self._give_up(self._not_a_folder() or f"a file stands where {path.parent} "
+                                                  "should be a folder")
+            return None
+        except IsADirectoryError:
+            self.corrupt.append(f"{path}: a folder, not a run record")
+            shutil.rmtree(path, ignore_errors=True)
+            return None
         except OSError as exc:
             self.corrupt.append(f"{path}: unreadable ({exc.strerror or exc})")
             return None
@@ -110,11 +150,23 @@ class ResultCache:
 
     def put(self, key: str, record: RunRecord) -> None:
         """Store ``record`` under ``key`` atomically (temp file + ``os.replace``)."""
+        if self.unusable is not None:
+            return
         path = self.path_for(key)
-        self._ensure_root()
-        self._store_identity()
-        path.parent.mkdir(parents=True, exist_ok=True)
-        self._write(path, encode(key, record))
+        data = encode(key, record)
+        for attempt in (1, 2):   # runs/ may vanish under a concurrent `cache clear`: redo once
+            try:
+                self._ensure_root()
+                self._store_identity()
+                path.parent.mkdir(parents=True, exist_ok=True)
+                self._write(path, data)
+                return
+            except FileNotFoundError as exc:
+                if attempt == 2:
+                    self._give_up(_reason(exc, path))
+            except OSError as exc:
+                self._give_up(self._not_a_folder() or _reason(exc, path))
+                return
 
     def identity_change(self, identity: dict) -> str | None:
         """Why this cache's runs do not serve ``identity`` (``code_identity()``): one line
@@ -131,7 +183,10 @@ class ResultCache:
             return None
         if not self._entries():
             return None
-        self._store_identity()
+        try:
+            self._store_identity()
+        except OSError as exc:
+            self._give_up(self._not_a_folder() or _reason(exc, self._identity_path))
         why = (identity_mismatch(old, identity) if isinstance(old, dict) else
                "runs of an earlier fgs-verify, which recorded no code identity")
         return (f"{self.root}: the simulation code changed since these runs were cached "
