@@ -37,11 +37,18 @@ def add_executor_arguments(p, *, what: str = "simulations") -> None:
 
 
 def executor_from_args(args):
-    """The :class:`~fgs_verify.campaign.executors.ExecutorSpec` the options ask for."""
+    """The :class:`~fgs_verify.campaign.executors.ExecutorSpec` the options ask for; a
+    ``--scheduler`` (or ``$DASK_SCHEDULER_ADDRESS``) that is no Dask scheduler is refused
+    here (:func:`~fgs_verify.campaign.dask_probe.probe_scheduler`), before anything is
+    written."""
     from ..campaign.executors import resolve_executor
 
     spec = resolve_executor(getattr(args, "executor", None), getattr(args, "jobs", None),
                             getattr(args, "scheduler", None))
+    if spec.kind == "dask" and spec.scheduler:   # before any output exists: fail within 5 s
+        from ..campaign.dask_probe import probe_scheduler
+
+        probe_scheduler(spec.scheduler)
     spec.prestart()   # a process pool's server imports the simulation while we load
     return spec
 
