@@ -256,7 +256,8 @@ def test_a_damaged_cache_file_is_drawn_again(results, tmp_path):
     path = cache / f"{key}.print.svg"
     path.write_bytes(path.read_bytes()[:100])          # a write cut short
     again = figures.render_figures(book.requests, ["print"], cache)
-    assert again[key].print_svg == good[key].print_svg == path.read_bytes()
+    stored = figures.unseal(path, key, "print", path.read_bytes())     # replaced, sealed
+    assert again[key].print_svg == good[key].print_svg == stored
 
 
 def test_a_cache_folder_that_cannot_be_written_costs_speed_only(results, tmp_path):
@@ -370,3 +371,31 @@ def test_every_requirement_still_shows_verdict_value_threshold_margin_assumption
             if len(runs) >= 2 or (c.get("evidence") or {}).get("x"):
                 assert re.search(r'<image id="|<use href="#', block), \
                     f"{cid} under {r['id']} lost its evidence figure"
+
+
+def test_swapped_cached_figures_are_detected_redrawn_and_said_once(results, tmp_path, capsys):
+    """Issue 25 fault 7: the figure cache is digest-checked, not trusted by file name."""
+    book = _book(results)
+    cache = tmp_path / "cache"
+    first = figures.render_figures(book.requests, cache_dir=cache)
+    a, b = sorted(first)[:2]
+    for medium, suffix in (("screen", "png"), ("print", "svg")):      # swap both uses
+        pa, pb = cache / f"{a}.{medium}.{suffix}", cache / f"{b}.{medium}.{suffix}"
+        da, db = pa.read_bytes(), pb.read_bytes()
+        pa.write_bytes(db)
+        pb.write_bytes(da)
+    capsys.readouterr()
+    again = figures.render_figures(book.requests, cache_dir=cache)
+    assert again[a] == first[a] and again[b] == first[b]       # the right pictures
+    assert again[a].screen_png != first[b].screen_png
+    err = capsys.readouterr().err
+    assert err.count("figure cache") == 1
+    assert f"figure cache {cache}: 4 cached figure file(s) not trusted" in err
+    assert "its digest does not match (swapped or corrupted)" in err
+    for key in (a, b):                                         # the files are right again
+        raw = (cache / f"{key}.screen.png").read_bytes()
+        assert figures.unseal(cache / "x", key, "screen", raw) == first[key].screen_png
+    figures.render_figures(book.requests, cache_dir=cache)
+    assert capsys.readouterr().err == ""                      # said once, not again
+    html = render_all(results, ["html"], figure_cache_dir=cache)
+    assert html == render_all(results, ["html"])               # embeds the right pictures

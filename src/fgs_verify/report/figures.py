@@ -18,9 +18,11 @@ One drawing per figure (a matplotlib ``Figure`` at its design size) serves both 
 
 Cache: the key is the sha256 of the kind, the payload (canonical JSON), the style version of
 :mod:`.plots`, the matplotlib and Pillow versions and the raster settings (:data:`RASTER`);
-one file per key and use, ``<key>.print.svg`` / ``<key>.screen.png``, written atomically. A
-file that is not a complete SVG / PNG is ignored (the figure is drawn again and the file
-replaced); a cache folder that cannot be written only costs speed, never the report.
+one file per key and use, ``<key>.print.svg`` / ``<key>.screen.png``, written atomically, each
+behind a digest of its key, use and bytes (:mod:`.figure_seal`: a swapped or damaged file is
+said once and drawn again). A file that is not a complete SVG / PNG is ignored (the figure is
+drawn again and the file replaced); a cache folder that cannot be written only costs speed,
+never the report.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ from pathlib import Path
 
 from ..file_modes import follow_umask
 from . import plots
+from .figure_seal import say_untrusted, seal, unseal
 
 #: Screen raster resolution, dots per inch of the design size.
 DPI = 150
@@ -281,11 +284,13 @@ def _cache_path(cache_dir: Path, key: str, medium: str) -> Path:
 def _load(cache_dir: Path | None, key: str, medium: str) -> bytes | None:
     if cache_dir is None:
         return None
+    path = _cache_path(cache_dir, key, medium)
     try:
-        data = _cache_path(cache_dir, key, medium).read_bytes()
+        raw = path.read_bytes()
     except OSError:
         return None
-    return data if _complete(data, medium) else None
+    data = unseal(path, key, medium, raw)       # digest-checked, like the run records
+    return data if data is not None and _complete(data, medium) else None
 
 
 def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
@@ -297,7 +302,7 @@ def _store(cache_dir: Path | None, key: str, medium: str, data: bytes) -> None:
         follow_umask(fd)
         try:
             with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
+                fh.write(seal(key, medium, data))
             os.replace(tmp, _cache_path(cache_dir, key, medium))
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
@@ -337,6 +342,7 @@ def render_figures(requests: Iterable[FigureRequest], media: Sequence[str] = MED
             for m in media:
                 _store(folder, fig.key, m, fig.print_svg if m == "print" else fig.screen_png)
         out.update(drawn)
+    say_untrusted(folder)
     return out
 
 
