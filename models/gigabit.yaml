@@ -98,6 +98,26 @@ disturbance:
   broadband:                                 # white floor up to 5 Hz (assumption)
     bandwidth_hz: 5.0
     weight: {yaw: 0.08, pitch: 0.1, roll: 0.05}
+  # Varied disturbances (issue 22), INACTIVE here: scale 1 and every amplitude 0 are the
+  # nominal model bit for bit (and its run keys); robust cases sample them through the
+  # uncertainty section below (ASSUMPTION A-DIST-01: "present with amplitude 0").
+  amplitude_scale: 1.0                       # x the calibrated source (the target std)
+  extra_lines:                               # added on top of the calibrated spectrum
+    - name: unmodelled
+      frequency_hz: 0.15                     # between the load-train and pendulation modes
+      quality_factor: 20.0
+      rms_arcsec: {yaw: 0.0, pitch: 0.0, roll: 0.0}
+  transients:
+    - kind: pendulation_kick                 # rings at the pendulation line, tau = Q/(pi f)
+      name: kick
+      line: pendulation
+      start_s: 100.0
+      amplitude_arcsec: {yaw: 0.0, pitch: 0.0, roll: 0.0}
+    - kind: gust                             # 1-cosine displacement pulse
+      name: gust
+      start_s: 150.0
+      duration_s: 10.0
+      amplitude_arcsec: {yaw: 0.0, pitch: 0.0, roll: 0.0}
 
 # --- FGS sensors ------------------------------------------------------------------------
 # ASSUMPTION (Phase A): SuperBIT's FSC and gyro are kept until the GigaBIT FGS exists.
@@ -337,3 +357,61 @@ uncertainty:
     - path: disturbance.target_rms_arcsec.y
       log_normal: {sd_factor: 1.4}
       source: "paper: 400 mas (y) in one 300 s case; other nights and elevations differ"
+    # --- the disturbance scenario set (issue 22): every entry under the prefix `disturbance.`
+    # Line frequencies and Q (the lines' -3 dB widths f/Q); the pendulation's share of y.
+    - path: disturbance.lines.0.quality_factor
+      uniform: {min: 15.0, max: 100.0}
+      source: "assumption: Q = 50 chosen for the paper's sharp 0.4108 Hz peak; domain-notes §7.2 gives Q 10-30"
+    - path: disturbance.lines.0.weight.yaw
+      uniform: {relative: 0.5}
+      source: "assumption: the pendulation's share of the y (yaw) jitter, not measured (weights are relative)"
+    - path: disturbance.lines.1.frequency_hz
+      uniform: {min: 0.28, max: 0.34}
+      source: "paper: a smaller peak 'around 0.31 Hz' in y"
+    - path: disturbance.lines.1.quality_factor
+      uniform: {min: 10.0, max: 40.0}
+      source: "assumption: side-line Q 20; domain-notes §7.2 gives Q 10-30"
+    - path: disturbance.lines.2.frequency_hz
+      uniform: {min: 0.55, max: 0.65}
+      source: "paper: a smaller peak 'around 0.6 Hz' in y"
+    - path: disturbance.lines.2.quality_factor
+      uniform: {min: 10.0, max: 40.0}
+      source: "assumption: side-line Q 20; domain-notes §7.2 gives Q 10-30"
+    # Amplitude scale: the whole calibrated source (common to both axes; target_rms_arcsec.*
+    # above spread each axis: a case sampling both counts the level's spread twice).
+    - path: disturbance.amplitude_scale
+      uniform: {min: 0.5, max: 2.0}
+      source: "issue 22: 'the jitter twice as strong'; half to twice the one 2023 flight case"
+    # An extra, unmodelled line (nominal amplitude 0: absent).
+    - path: disturbance.extra_lines.0.frequency_hz
+      uniform: {min: 0.05, max: 1.0}
+      source: "assumption: anywhere from the load-train mode (~0.056 Hz, 79 m) to the paper's 1 Hz limit"
+    - path: disturbance.extra_lines.0.quality_factor
+      uniform: {min: 5.0, max: 50.0}
+      source: "assumption: as broad or as sharp as the modelled lines"
+    - path: disturbance.extra_lines.0.rms_arcsec.yaw
+      uniform: {min: 0.0, max: 0.15}
+      source: "assumption: up to the RMS of the smaller side lines on yaw (0.15-0.2 arcsec), which the paper's FFT shows"
+    - path: disturbance.extra_lines.0.rms_arcsec.pitch
+      uniform: {min: 0.0, max: 0.1}
+      source: "assumption: up to half the pendulation's RMS on pitch (0.19 arcsec)"
+    # A pendulation kick (nominal amplitude 0): rings at lines.0's frequency, decays with its Q.
+    - path: disturbance.transients.0.amplitude_arcsec.yaw
+      uniform: {min: 0.0, max: 1.0}
+      source: "assumption: up to ~1.6x the steady pendulation amplitude on yaw (RMS 0.43 arcsec -> 0.61 arcsec)"
+    - path: disturbance.transients.0.start_s
+      uniform: {min: 10.0, max: 300.0}
+      source: "assumption: any time in a 310 s exposure after the 10 s settling"
+    # A gust (nominal amplitude 0): a 1-cosine displacement of the gondola.
+    - path: disturbance.transients.1.amplitude_arcsec.yaw
+      uniform: {min: 0.0, max: 1.0}
+      source: "assumption: a displacement up to 2.5x the y jitter RMS (0.4 arcsec)"
+    - path: disturbance.transients.1.amplitude_arcsec.pitch
+      uniform: {min: 0.0, max: 0.5}
+      source: "assumption: up to 2.5x the x jitter RMS (0.2 arcsec)"
+    - path: disturbance.transients.1.start_s
+      uniform: {min: 10.0, max: 300.0}
+      source: "assumption: any time in a 310 s exposure after the 10 s settling"
+    - path: disturbance.transients.1.duration_s
+      uniform: {min: 2.0, max: 30.0}
+      source: "assumption: from a pendulation period (2.4 s) to a load-train period scale (18 s) and beyond"

@@ -22,6 +22,13 @@ common yaw/roll gain scale the source so that the focal-plane standard deviation
   calibration elevation equals the target exactly (reproduces the paper's single
   0.200"/0.400" case, but hides realisation-to-realisation spread).
 
+Varied disturbances (``amplitude_scale``, ``extra_lines``, ``transients``; see
+:mod:`fgs_verify.spec.disturbance`) are applied to the source after the calibration: the
+scale multiplies both gains (both targets in ``exact`` mode); extra lines draw their noise
+from the ``jitter`` stream *after* every calibrated component (so the calibrated part of a
+realisation is unchanged) and add their absolute RMS; transients are deterministic
+(:mod:`.transients`) and draw nothing. Inactive ones are skipped: same bits.
+
 The source is then projected at the requested elevation (:mod:`projection`), so another
 elevation gives a different focal-plane RMS. ``rate_arcsec_per_s`` is the time derivative
 (exact derivative of the cubic spline that carries the base-rate series to ``rate_hz``).
@@ -59,6 +66,7 @@ from .processes import (
 )
 from .projection import AXIS_MAPS, projection_matrix
 from .spline import Spline
+from .transients import transient_source
 
 
 @dataclass(frozen=True)
@@ -193,6 +201,13 @@ def base_rate_hz(spec: DisturbanceSpec, rate_hz: float) -> tuple[float, int]:
         f_min = max(f_min, 20.0 * max(ln.frequency_hz for ln in spec.lines))
     if spec.broadband is not None:
         f_min = max(f_min, 10.0 * spec.broadband.bandwidth_hz)
+    # active varied disturbances only (an inactive one must not move the base rate)
+    for ln in spec.extra_lines:
+        if ln.active:
+            f_min = max(f_min, 20.0 * ln.frequency_hz)
+    for t in spec.transients:
+        if t.active and t.duration_s is not None:   # a gust: >= 20 base samples per pulse
+            f_min = max(f_min, 20.0 / t.duration_s)
     m = max(1, int(rate_hz // f_min))
     return rate_hz / m, m
 
@@ -218,6 +233,11 @@ class JitterModel:
     calibration_elevation_deg: float
     default_elevation_deg: float
     focal_plane_axes: str
+    #: active extra lines: ``(b, a, sqrt_P, rms (3,) arcsec)`` of each unit-variance filter
+    extras: tuple[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray], ...] = ()
+    #: active transients: ``(kind, start_s, amplitude (3,) arcsec, frequency_hz, decay_s,
+    #: duration_s)`` (see :func:`.transients.transient_source`)
+    transients: tuple[tuple, ...] = ()
 
     def n_base(self, n: int) -> int:
         """Base-rate samples covering ``n`` output samples."""
@@ -235,10 +255,55 @@ def _jitter_model_cached(spec_json: str, rate_hz: float) -> JitterModel:
     base_hz, m = base_rate_hz(spec, rate_hz)
     comps = tuple((f.b, f.a, f.sqrt_P, np.asarray(w.as_tuple(), dtype=float))
                   for _, f, w in component_filters(spec, base_hz))
+    scale = float(spec.amplitude_scale)
     gains = None if spec.rms_normalisation == "exact" else expected_gains(spec, base_hz)
-    return JitterModel(rate_hz, base_hz, m, comps, gains, _targets_el_xel(spec),
+    targets = _targets_el_xel(spec)
+    if scale != 1.0:
+        targets = (targets[0] * scale, targets[1] * scale)
+        gains = None if gains is None else (gains[0] * scale, gains[1] * scale)
+    extras = []
+    for ln in spec.extra_lines:
+        if ln.active:
+            f = resonator(ln.frequency_hz, ln.quality_factor, base_hz)
+            extras.append((f.b, f.a, f.sqrt_P, np.asarray(ln.rms_arcsec.as_tuple(),
+                                                           dtype=float)))
+    events = []
+    for t in spec.transients:
+        if not t.active:
+            continue
+        freq = decay = None
+        if t.kind == "pendulation_kick":
+            line = spec.line_named(t.line)
+            freq = float(line.frequency_hz)
+            decay = (float(t.decay_s) if t.decay_s is not None
+                     else float(line.quality_factor) / (math.pi * freq))
+        events.append((t.kind, float(t.start_s),
+                       np.asarray(t.amplitude_arcsec.as_tuple(), dtype=float), freq, decay,
+                       None if t.duration_s is None else float(t.duration_s)))
+    return JitterModel(rate_hz, base_hz, m, comps, gains, targets,
                        float(spec.calibration_elevation), float(spec.default_elevation_deg),
-                       spec.focal_plane_axes)
+                       spec.focal_plane_axes, tuple(extras), tuple(events))
+
+
+def _add_varied(model: JitterModel, raw: np.ndarray, rng: np.random.Generator,
+                channel_gain: np.ndarray | None) -> bool:
+    """Add the active extra lines (noise drawn from ``rng`` now, after the calibrated
+    components) and transients to ``raw`` (n_base, 3) in place, arcsec; divided by
+    ``channel_gain`` (3,) when ``raw`` is still unscaled (exact mode). False: none."""
+    if not model.extras and not model.transients:
+        return False
+    n_base = raw.shape[0]
+    div = np.ones(3) if channel_gain is None else channel_gain
+    for b, a, sqrt_p, rms in model.extras:
+        draws = NormalDraws(rng, 3 * (sqrt_p.shape[0] + n_base))
+        z0 = np.empty((3, sqrt_p.shape[0]))
+        fill_normals(draws.state, draws.buf, z0.reshape(-1))
+        add_filtered_drawn_noise(draws.state, draws.buf, b, a, z0 @ sqrt_p.T, rms / div, raw)
+        draws.finish()
+    if model.transients:
+        t_s = np.arange(n_base, dtype=float) / model.base_hz
+        raw += transient_source(model.transients, t_s) / div
+    return True
 
 
 def _draw_source(model: JitterModel, n: int, rng: np.random.Generator
@@ -267,9 +332,13 @@ def _draw_source(model: JitterModel, n: int, rng: np.random.Generator
         s_el, s_xel = fit.window_std(n, cal)   # np.std of the series, never stored
         t_el, t_xel = model.targets
         gains = (t_el / s_el, t_xel / s_xel)
-        return fit, np.diag([gains[1], gains[0], gains[1]]), gains
+        channel = np.array([gains[1], gains[0], gains[1]])
+        if _add_varied(model, raw, rng, channel):   # calibrated on the model's spectrum only
+            fit = Spline.fit(raw, model.base_hz, model.m)
+        return fit, np.diag(channel), gains
     gains = model.gains
     raw *= np.array([gains[1], gains[0], gains[1]])
+    _add_varied(model, raw, rng, None)
     return Spline.fit(raw, model.base_hz, model.m), None, gains
 
 
