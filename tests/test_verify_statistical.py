@@ -138,7 +138,10 @@ def test_runs_auto_takes_the_zero_failure_count_and_passes(proj):
           pointing_case("VC-FGS-010-01", "[GB-FGS-010]", runs="auto"))
     sim = ExposureSimulator(lambda s: 10.0)
     res = _run(proj, sim)
-    assert sorted(sim.seeds) == list(range(1, 46))
+    from fgs_verify.verify.statistical import PSD_SEED_OFFSET
+
+    # the 45 Monte Carlo seeds, plus the PSD cross-check's two fresh ones (issue 22)
+    assert sorted(sim.seeds) == [*range(1, 46), 1 + PSD_SEED_OFFSET, 2 + PSD_SEED_OFFSET]
     assert res["cases"][0]["verdict"] == "pass"
     assert res["requirements"][0]["status"] == "verified"
 

@@ -14,18 +14,21 @@ matches ``sinc²`` with a span of ``L / f_s`` (not ``(L - 1) / f_s``) up to near
 frequency: against the exact discrete values of an AR(1) process the integrals agree to
 1e-4 that way. :func:`cross_check` takes ``rate_hz`` to use that span.
 
-The PSD comes from the simulated runs (:func:`welch_psd`, Welch per run, then averaged over
+The PSD comes from simulated runs (:func:`welch_psd`, Welch per run, then averaged over
 runs); :func:`cross_check` compares the prediction with the Monte Carlo ``sqrt(mean σ²)``.
 
 What the estimate can resolve: a Welch segment of ``T_seg`` seconds resolves ``1/T_seg``.
-The RPE weight rises from 0 to ~1 over ``f ≈ 0 .. 1/Δt``, so segments of several window
-lengths resolve it well, and that is what :func:`welch_psd` picks when the run is long
-enough. When the window is as long as the run (the 310 s exposure), the only segment is the
-whole run: the bins are ``k/T`` with ``T ≈ Δt``, where ``1 - sinc²`` is ~1 for k >= 1 and 0
-at DC, so the prediction becomes the run's variance about its mean re-expressed in the
-frequency domain (with the Hann window's leakage of the lowest frequencies). It is then a
-consistency check of the Monte Carlo statistic, not an independent prediction of content
-below ``1/Δt``; for ``Δt`` much shorter than the run it is an independent prediction.
+The RPE weight rises from 0 to ~1 over ``f ≈ 0 .. 1/Δt``. A segment as long as the run (the
+310 s exposure of GB-FGS-010 is the whole run) would make the prediction the run's variance
+about its mean re-expressed in the frequency domain (Parseval, up to the Hann taper): that
+run's own Monte Carlo statistic, so it could not disagree with it. The verification's
+cross-check therefore uses :func:`segment_samples`: segments of at most a quarter of the
+run (at least 7 half-overlapping ones per run), from runs that are not the Monte Carlo's
+(fresh seeds: ``fgs_verify.verify.statistical.PSD_RUNS``). The prediction is then the
+variance the spectrum above ``~1/T_seg`` gives a ``Δt`` window: it agrees with the Monte
+Carlo only when the error is stationary and has no significant power between ``1/Δt`` and
+``1/T_seg`` (a drift, a trend, a transient, or another spectrum in the Monte Carlo runs
+makes them disagree), which is the claim the cross-check tests.
 """
 
 from __future__ import annotations
@@ -36,6 +39,8 @@ from .windows import PointingError, window_length
 
 #: Welch segments span at least this many window lengths when the run allows.
 SEGMENT_WINDOWS = 8
+#: The cross-check's segments are at most 1/this of the run (so never the whole run).
+MIN_SEGMENTS_PER_RUN = 4
 
 
 def default_nperseg(n_samples: int, rate_hz: float, window_s: float | None) -> int:
@@ -45,6 +50,14 @@ def default_nperseg(n_samples: int, rate_hz: float, window_s: float | None) -> i
         return int(n_samples)
     want = max(256, SEGMENT_WINDOWS * window_length(rate_hz, window_s))
     return int(min(n_samples, want))
+
+
+def segment_samples(n_samples: int, rate_hz: float, window_s: float | None) -> int:
+    """The cross-check's Welch segment: :func:`default_nperseg`, but at most
+    ``n_samples // MIN_SEGMENTS_PER_RUN`` (at least 8 samples), i.e. always shorter than
+    the run."""
+    return max(8, min(default_nperseg(n_samples, rate_hz, window_s),
+                      int(n_samples) // MIN_SEGMENTS_PER_RUN))
 
 
 def welch_psd(series: list[np.ndarray], rate_hz: float, nperseg: int | None = None, *,
@@ -72,29 +85,40 @@ def welch_psd(series: list[np.ndarray], rate_hz: float, nperseg: int | None = No
 
     nfft = next_fast_len(seg, real=True)   # a run's length is rarely FFT-friendly (2x)
     for a in arrs:
-        if a.shape[0] == seg:   # one segment (the window spans the run): no scipy.signal
-            fr, s = one_segment_psd(a, rate_hz, nfft)
-        else:
-            from scipy.signal import welch
-
-            fr, s = welch(a, fs=rate_hz, nperseg=seg, nfft=nfft, axis=0,
-                          detrend="constant", scaling="density")
+        fr, s = segments_psd(a, rate_hz, seg, nfft)
         f = fr
         total = s if total is None else total + s
     return f, total / len(arrs)
 
 
-def one_segment_psd(a: np.ndarray, rate_hz: float, nfft: int) -> tuple[np.ndarray, np.ndarray]:
-    """What ``scipy.signal.welch(a, fs, nperseg=len(a), nfft=nfft, axis=0)`` gives (periodic
-    Hann window, mean removed, one-sided density), with numpy's FFT: importing
-    scipy.signal costs about a second in each worker process, this costs milliseconds."""
-    n = a.shape[0]
-    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)     # periodic ("DFT-even") Hann
-    x = (a - a.mean(axis=0)) * w[:, None]
-    spec = np.fft.rfft(x, n=nfft, axis=0)
-    p = (spec.real ** 2 + spec.imag ** 2) / (rate_hz * float(np.sum(w * w)))
+def segments_psd(a: np.ndarray, rate_hz: float, nperseg: int, nfft: int | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """What ``scipy.signal.welch(a, fs, nperseg=nperseg, nfft=nfft, axis=0)`` gives
+    (periodic Hann window, 50 % overlap, mean removed per segment, one-sided density, mean
+    over the segments), with numpy's FFT: importing scipy.signal costs about a second in
+    each worker process, this costs milliseconds. ``a`` (n, C), n >= nperseg."""
+    n, seg = a.shape[0], int(nperseg)
+    nfft = seg if nfft is None else int(nfft)
+    if not 0 < seg <= n or nfft < seg:
+        raise PointingError(f"Welch segment of {seg} samples for a run of {n} (nfft {nfft})")
+    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(seg) / seg)  # periodic ("DFT-even") Hann
+    step = seg - seg // 2
+    starts = range(0, n - seg + 1, step)
+    total = None
+    for k in starts:
+        x = a[k:k + seg]
+        x = (x - x.mean(axis=0)) * w[:, None]
+        spec = np.fft.rfft(x, n=nfft, axis=0)
+        p = spec.real ** 2 + spec.imag ** 2
+        total = p if total is None else total + p
+    p = total / (len(starts) * rate_hz * float(np.sum(w * w)))
     p[1:(nfft + 1) // 2] *= 2.0          # one-sided: double all but DC (and Nyquist)
     return np.fft.rfftfreq(nfft, 1.0 / rate_hz), p
+
+
+def one_segment_psd(a: np.ndarray, rate_hz: float, nfft: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`segments_psd` with one segment spanning ``a``."""
+    return segments_psd(a, rate_hz, a.shape[0], nfft)
 
 
 def _integrate(f: np.ndarray, y: np.ndarray, *, periodogram: bool) -> np.ndarray:

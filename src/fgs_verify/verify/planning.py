@@ -80,39 +80,83 @@ class ScenarioProducts:
     seed_products: dict[int, tuple]
 
 
+#: The PSD runs of each case by id: (fresh seed, scenario) pairs.
+PsdPlans = dict[str, list[tuple[int, Scenario]]]
+
+
+def _rpe_windows(case: LoadedCase) -> tuple[float, ...]:
+    from .statistical import request_of
+
+    return tuple(r.window_s for link in case.links
+                 if (r := request_of(link.criterion)) is not None and link.is_statistical
+                 and r.index == "RPE")
+
+
+def psd_plans(cases: Sequence[LoadedCase], plans: dict[str, list[PlannedRun]],
+              max_runs: int | None) -> PsdPlans:
+    """The PSD cross-check's runs of each case with statistical RPE criteria: per scenario
+    of the case, :data:`~.statistical.PSD_RUNS` (at most ``max_runs``) fresh seeds that no
+    Monte Carlo run of that scenario uses (:func:`~.statistical.psd_seeds`)."""
+    from .statistical import PSD_RUNS, psd_seeds
+
+    taken: dict[Scenario, set[int]] = {}
+    for case in cases:
+        for seed, _, key in plans[case.spec.id]:
+            if key is not None:
+                taken.setdefault(key, set()).add(seed)
+    count = PSD_RUNS if max_runs is None else min(PSD_RUNS, max_runs)
+    out: PsdPlans = {}
+    for case in cases:
+        if not _rpe_windows(case):
+            continue
+        keys = dict.fromkeys(k for _, _, k in plans[case.spec.id] if k is not None)
+        first = case.spec.scenario.monte_carlo.seed
+        out[case.spec.id] = [(s, k) for k in keys for s in psd_seeds(first, taken[k], count)]
+    return out
+
+
+def with_psd_runs(needs: dict[Scenario, list[int]], psd: PsdPlans) -> dict[Scenario, list[int]]:
+    """``needs`` with the PSD runs' seeds added (sorted; the Monte Carlo's first seed stays
+    the first: the fresh seeds lie above it)."""
+    out = {k: set(v) for k, v in needs.items()}
+    for pairs in psd.values():
+        for seed, key in pairs:
+            out.setdefault(key, set()).add(seed)
+    return {k: sorted(out[k]) for k in needs}
+
+
 def scenario_products(project: Project, cases: Sequence[LoadedCase],
-                      plans: dict[str, list[PlannedRun]]) -> dict[Scenario, ScenarioProducts]:
+                      plans: dict[str, list[PlannedRun]],
+                      psd: PsdPlans | None = None) -> dict[Scenario, ScenarioProducts]:
     """The pointing products each scenario's runs make (see :mod:`.statistical`): one per
     distinct index request of the cases using the scenario, computed in the worker (from the
     kernel's exposure statistics when they answer it, else from the run's stored signals),
-    and the PSD cross-check for the first :data:`~.statistical.PSD_RUNS` seeds of a case
-    with statistical RPE criteria."""
-    from .statistical import (PSD_RUNS, pointing_product, psd_product, request_of,
-                              uses_exposure_statistics)
+    and the PSD cross-check for the PSD runs (``psd``: :func:`psd_plans`) of a case with
+    statistical RPE criteria."""
+    from .statistical import pointing_product, psd_product, request_of, uses_exposure_statistics
 
     out: dict[Scenario, ScenarioProducts] = {}
     for case in cases:
-        pairs = [(link, request_of(link.criterion)) for link in case.links]
-        reqs = [r for _, r in pairs if r is not None]
+        reqs = [r for link in case.links if (r := request_of(link.criterion)) is not None]
         if not reqs:
             continue
-        rpe_windows = tuple(r.window_s for link, r in pairs
-                            if r is not None and link.is_statistical and r.index == "RPE")
-        psd = psd_product(rpe_windows) if rpe_windows else None
+        rpe_windows = _rpe_windows(case)
+        product = psd_product(rpe_windows) if rpe_windows else None
         seeds_by_key: dict[Scenario, list[int]] = {}
         for seed, _, key in plans[case.spec.id]:
             if key is not None:
                 seeds_by_key.setdefault(key, []).append(seed)
-        for key, seeds in seeds_by_key.items():
+        for key in seeds_by_key:
             rate = project.models[key.model].spec.control.base_rate_hz
             sp = out.setdefault(key, ScenarioProducts({}, {}))
             for r in reqs:
                 fast = uses_exposure_statistics(r, key.duration_s, key.settle_s, rate)
                 sp.products.setdefault(r.name, pointing_product(r, needs_signals=not fast))
-            if psd is None:
-                continue
-            for seed in sorted(set(seeds))[:PSD_RUNS]:
-                have = sp.seed_products.get(seed, ())
-                if psd.name not in {p.name for p in have}:
-                    sp.seed_products[seed] = (*have, psd)
+        if product is None:
+            continue
+        for seed, key in (psd or {}).get(case.spec.id, ()):
+            sp = out[key]
+            have = sp.seed_products.get(seed, ())
+            if product.name not in {p.name for p in have}:
+                sp.seed_products[seed] = (*have, product)
     return out

@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 from .metrics import MetricInconclusive, MetricInput, MetricRegistry, MetricUnavailable
 from ..sim.scenario import Scenario
-from .planning import SIM_SECTIONS, PlannedRun, plan_cases, scenario_products, select_cases
+from .planning import (SIM_SECTIONS, PlannedRun, plan_cases, psd_plans, scenario_products,
+                       select_cases, with_psd_runs)
 from .project import LoadedCase, Project
 from .sim_runs import CampaignLog, engine_records
 from ..campaign.montecarlo import run_statistic
@@ -44,8 +45,6 @@ class RunOutcome:
     #: per linked criterion ``(requirement, criterion)``: the run's per-window values in the
     #: metric's unit (pointing criteria), for the statistical verdicts
     windows: dict | None = None
-    #: the run's PSD cross-check products (first runs of statistical RPE cases only)
-    psd: list[dict] | None = None
 
 
 @dataclass(frozen=True)
@@ -113,7 +112,8 @@ def _case_evidence(metric, inp: MetricInput, store: dict, case_id: str) -> None:
 
 
 def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
-               keys: tuple[Scenario, ...], max_runs: int | None = None) -> CaseOutcome:
+               keys: tuple[Scenario, ...], max_runs: int | None = None,
+               psd_products=()) -> CaseOutcome:
     spec = case.spec
     for status in ("error", "not_run", "inconclusive"):
         bad = [r for r in runs if r.status == status]
@@ -122,7 +122,7 @@ def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
             return CaseOutcome(case, unit, None, status, bad[0].reason + more, (), tuple(runs),
                                keys)
     if case.is_statistical:
-        return _aggregate_statistical(case, unit, runs, keys, max_runs)
+        return _aggregate_statistical(case, unit, runs, keys, max_runs, psd_products)
     value = run_statistic([r.value for r in runs], spec.statistic)
     checks = []
     for link in case.links:
@@ -147,8 +147,10 @@ def _aggregate(case: LoadedCase, unit: str, runs: list[RunOutcome],
 
 
 def _aggregate_statistical(case: LoadedCase, unit: str, runs: list[RunOutcome],
-                           keys: tuple[Scenario, ...], max_runs: int | None) -> CaseOutcome:
-    """Confidence-bounded verdicts, one per linked criterion (see :mod:`.statistical`)."""
+                           keys: tuple[Scenario, ...], max_runs: int | None,
+                           psd_products=()) -> CaseOutcome:
+    """Confidence-bounded verdicts, one per linked criterion (see :mod:`.statistical`);
+    ``psd_products``: the PSD products of the case's PSD runs, for the cross-check."""
     import numpy as np
 
     from .statistical import cross_checks, judge_statistical
@@ -173,7 +175,7 @@ def _aggregate_statistical(case: LoadedCase, unit: str, runs: list[RunOutcome],
         reason += (f"; capped at {capped} of {case.runs} runs (--max-runs / --quick): a capped "
                    "case can be inconclusive, never pass by running less")
     return CaseOutcome(case, unit, binding.value, verdict, reason, tuple(checks), tuple(runs),
-                       keys, cross_check=cross_checks(case, runs) or None)
+                       keys, cross_check=cross_checks(case, runs, psd_products) or None)
 
 
 def _section_failures(project: Project, needs) -> dict:
@@ -200,7 +202,9 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
     log = log if log is not None else CampaignLog()
     static_runs = static_evidence = None
     plans, needs = plan_cases(project, registry, cases, max_runs)
-    products = scenario_products(project, cases, plans)
+    psd = psd_plans(cases, plans, max_runs)
+    needs = with_psd_runs(needs, psd)
+    products = scenario_products(project, cases, plans, psd)
     failures = _section_failures(project, needs)
     todo = {k: v for k, v in needs.items() if k not in failures}
     if executor is None:
@@ -241,8 +245,10 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
         evidence.setdefault(case_id, ev)
     outcomes = []
     for case in cases:
+        psd_products = [_psd_products(records[(k, s)]) for s, k in psd.get(case.spec.id, ())
+                        if (k, s) in records]
         outcome = _case_outcome(case, registry, plans[case.spec.id], outcomes_by_run,
-                                static_runs, failures, max_runs)
+                                static_runs, failures, max_runs, psd_products)
         outcomes.append(dataclasses.replace(outcome, evidence=evidence.get(case.spec.id)))
     return outcomes, scenarios
 
@@ -268,8 +274,15 @@ def _static_outcomes(project, registry, cases: Sequence[LoadedCase], plans
     return runs, evidence
 
 
+def _psd_products(rec) -> list[dict]:
+    from .statistical import PSD_PREFIX
+
+    products = getattr(rec, "products", None) or {}
+    return [v for n, v in products.items() if n.startswith(PSD_PREFIX)]
+
+
 def _case_outcome(case: LoadedCase, registry, plan: list[PlannedRun], outcomes_by_run,
-                  static_runs, failures, max_runs=None) -> CaseOutcome:
+                  static_runs, failures, max_runs=None, psd_products=()) -> CaseOutcome:
     metric = registry[case.spec.metric]
     runs, keys = [], []
     for i, (seed, elev, key) in enumerate(plan):
@@ -282,7 +295,8 @@ def _case_outcome(case: LoadedCase, registry, plan: list[PlannedRun], outcomes_b
             status, why = failures.get(key, ("error", "simulation result missing"))
             got = RunOutcome(seed, elev, None, status, why)
         runs.append(got)
-    return _aggregate(case, metric.unit, runs, tuple(dict.fromkeys(keys)), max_runs)
+    return _aggregate(case, metric.unit, runs, tuple(dict.fromkeys(keys)), max_runs,
+                      psd_products)
 
 
 def _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec, out,
@@ -292,20 +306,20 @@ def _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec, out,
         for s, e, k in plans[case.spec.id]:
             if k == key and s == seed:
                 metric = registry[case.spec.metric]
-                windows, first, psd = _run_windows(case, rec, metric.unit)
+                windows, first = _run_windows(case, rec, metric.unit)
                 inp = MetricInput(model, case.conditions, sim=rec, seed=seed, elevation_deg=e,
                                   windows=first)
                 value, status, why = _evaluate(metric, inp)
                 out[(case.spec.id, seed, e)] = RunOutcome(seed, e, value, status, why,
-                                                          windows, psd)
+                                                          windows)
                 if status == "ok":
                     _case_evidence(metric, inp, evidence, case.spec.id)
 
 
 def _run_windows(case: LoadedCase, rec, unit: str):
     """(per-link per-window values in the metric unit, the first link's values in arcsec
-    for the metric, the run's PSD product) of a pointing case's run; Nones otherwise."""
-    from .statistical import PSD_PREFIX, in_metric_unit, request_of
+    for the metric) of a pointing case's run; Nones otherwise."""
+    from .statistical import in_metric_unit, request_of
 
     products = getattr(rec, "products", None) or {}
     windows, first = {}, None
@@ -318,5 +332,4 @@ def _run_windows(case: LoadedCase, rec, unit: str):
         first = values if first is None else first
         windows[(link.requirement_id, link.criterion_id)] = in_metric_unit(values, unit)
         windows[("rpe-xy", req.name)] = (products[req.name]["x"], products[req.name]["y"])
-    psds = [v for n, v in products.items() if n.startswith(PSD_PREFIX)]
-    return (windows or None), first, (psds or None)
+    return (windows or None), first

@@ -27,10 +27,13 @@ import numpy as np
 
 from .. import units
 
-#: Runs (from the first seed) whose residual PSD feeds the frequency-domain cross-check: the
-#: first one, whose signals are stored for the report's evidence anyway (a Welch PSD of a
-#: 310 s run costs several runs' time: more would break the <= 10 % budget of statistics).
-PSD_RUNS = 1
+#: Runs whose residual PSD feeds the frequency-domain cross-check of a statistical RPE case:
+#: runs of the case's own scenario with fresh seeds (none of its Monte Carlo's, see
+#: :func:`psd_seeds`), so the prediction can disagree with the Monte Carlo (issue 22).
+#: Few: a run costs ~0.1 s and its Welch PSD milliseconds; capped by ``--max-runs``.
+PSD_RUNS = 2
+#: The fresh seeds start here above the case's first Monte Carlo seed.
+PSD_SEED_OFFSET = 1_000_000_000
 #: Name prefix of the PSD products in run records.
 PSD_PREFIX = "psd:"
 
@@ -103,19 +106,36 @@ def pointing_product(req: IndexRequest, *, needs_signals: bool):
     return Product(req.name, functools.partial(compute_index, req), needs_signals)
 
 
+def psd_seeds(first_seed: int, taken, count: int = PSD_RUNS) -> list[int]:
+    """``count`` fresh seeds for the PSD runs of a case whose Monte Carlo starts at
+    ``first_seed``: from ``first_seed + PSD_SEED_OFFSET`` up, skipping every seed in
+    ``taken`` (the Monte Carlo seeds of the scenario, of every case sharing it)."""
+    taken = set(taken)
+    out, s = [], int(first_seed) + PSD_SEED_OFFSET
+    while len(out) < count:
+        if s not in taken:
+            out.append(s)
+        s += 1
+    return out
+
+
 def compute_psd(window_s: tuple[float, ...], result) -> dict[str, np.ndarray]:
-    """The run's residual PSD over its exposure (Welch) and, for each ``window_s``, the
+    """The run's residual PSD over its exposure (Welch, segments shorter than the run:
+    :func:`fgs_verify.pointing.psd.segment_samples`) and, for each ``window_s``, the
     expected windowed variance and windowed-mean variance it implies (arcsec², per axis
     x, y; a closed window of ``round(Δt f_s) + 1`` samples enters as its span ``L / f_s``).
     The integrals use the full resolution; ``f_hz`` / ``psd_arcsec2_per_hz`` are log-binned
-    (<= 200 points) for the figure. Module-level: runs in the workers."""
+    (<= 200 points) for the figure; ``segment_s`` / ``segments`` say what was averaged.
+    Module-level: runs in the workers."""
     from ..pointing import psd
     from ..pointing.series import from_result
     from ..pointing.windows import window_length
 
     try:
         s = from_result(result, error="performance")
-        f, S = psd.welch_psd([s.e_arcsec], s.rate_hz, window_s=max(window_s))
+        n = s.e_arcsec.shape[0]
+        seg = psd.segment_samples(n, s.rate_hz, max(window_s))
+        f, S = psd.welch_psd([s.e_arcsec], s.rate_hz, nperseg=seg)
     except ValueError:   # no series to analyse: the cross-check is evidence, never a verdict
         return {}
     spans = [window_length(s.rate_hz, w) / s.rate_hz for w in window_s]
@@ -127,7 +147,9 @@ def compute_psd(window_s: tuple[float, ...], result) -> dict[str, np.ndarray]:
                                       for w in spans], dtype=float),
             "expected_mean_var": np.array([psd.expected_window_mean_variance(f, S, w, **welch)
                                            for w in spans], dtype=float),
-            "f_hz": fb, "psd_arcsec2_per_hz": Sb}
+            "f_hz": fb, "psd_arcsec2_per_hz": Sb,
+            "segment_s": np.asarray(seg / s.rate_hz, dtype=float),
+            "segments": np.asarray((n - seg) // (seg - seg // 2) + 1, dtype=float)}
 
 
 def _log_bins(f: np.ndarray, S: np.ndarray, n: int = 200) -> tuple[np.ndarray, np.ndarray]:
@@ -146,8 +168,8 @@ def _log_bins(f: np.ndarray, S: np.ndarray, n: int = 200) -> tuple[np.ndarray, n
 
 
 def psd_product(window_s: tuple[float, ...]):
-    """The campaign product of the PSD cross-check (made for the first :data:`PSD_RUNS`
-    seeds of a scenario; it needs the run's signals)."""
+    """The campaign product of the PSD cross-check (made by the :data:`PSD_RUNS` fresh-seed
+    runs of a statistical RPE case; it needs the run's signals)."""
     from ..campaign.tasks import Product
 
     ws = tuple(sorted(set(float(w) for w in window_s)))
@@ -218,11 +240,11 @@ def in_metric_unit(values_arcsec: np.ndarray, unit: str) -> np.ndarray:
         units.parse_quantity("1 arcsec"), unit)
 
 
-def _psds_with(runs, window_s: float) -> list[tuple[dict, int]]:
-    """(PSD product, index of ``window_s`` in it) of each run that computed one for it."""
+def _psds_with(psd_products, window_s: float) -> list[tuple[dict, int]]:
+    """(PSD product, index of ``window_s`` in it) of each PSD run that computed one for it."""
     found = []
-    for r in runs:
-        for p in r.psd or ():
+    for products in psd_products:
+        for p in products or ():
             hit = [i for i, w in enumerate(p.get("window_s", ())) if abs(w - window_s) < 1e-9]
             if hit and "expected_var" in p:
                 found.append((p, hit[0]))
@@ -230,11 +252,13 @@ def _psds_with(runs, window_s: float) -> list[tuple[dict, int]]:
     return found
 
 
-def cross_checks(case, runs) -> list[dict]:
+def cross_checks(case, runs, psd_products=()) -> list[dict]:
     """The frequency-domain cross-check of each statistical RPE criterion of ``case``: the
-    PSD's expected windowed RMS (mean over the runs that computed their PSD) beside the
-    Monte Carlo one (all runs), per axis, with a warning beyond 25 %; plus the mean binned
-    PSD for the figure. ``runs``: the case's :class:`~.runner.RunOutcome` records."""
+    PSD's expected windowed RMS (mean over the PSD runs: fresh seeds, Welch segments
+    shorter than the run) beside the Monte Carlo one (all Monte Carlo runs), per axis, with
+    a warning beyond 25 %; plus the mean binned PSD for the figure. ``runs``: the case's
+    :class:`~.runner.RunOutcome` records; ``psd_products``: per PSD run, its PSD products
+    (see :func:`psd_seeds`)."""
     from ..pointing.psd import compare_variances
 
     out: list[dict] = []
@@ -246,7 +270,7 @@ def cross_checks(case, runs) -> list[dict]:
         if req.name in done:   # same index and window: one check, listing every criterion
             done[req.name]["criteria"].append(f"{link.requirement_id}#{link.criterion_id}")
             continue
-        psds = _psds_with(runs, req.window_s)
+        psds = _psds_with(psd_products, req.window_s)
         xy = [r.windows.get(("rpe-xy", req.name)) for r in runs if r.windows]
         xy = [v for v in xy if v is not None]
         if not xy or not psds:
@@ -259,8 +283,13 @@ def cross_checks(case, runs) -> list[dict]:
         first, i = psds[0]
         record = compare_variances(pred, mc_var, mean_var, req.window_s,
                                    float(first["span_s"][i]), sx.size)
+        seg_s = float(first.get("segment_s", float("nan")))
+        n_seg = int(sum(float(p.get("segments", 1)) for p, _ in psds))
+        record["message"] += (f" (PSD of {len(psds)} fresh run(s), not the Monte Carlo's: "
+                              f"{n_seg} Welch segments of {seg_s:.4g} s)")
         record.update(criteria=[f"{link.requirement_id}#{link.criterion_id}"],
-                      psd_runs=len(psds), unit="arcsec",
+                      psd_runs=len(psds), psd_independent=True, segment_s=seg_s,
+                      segments=n_seg, unit="arcsec",
                       f_hz=[float(f"{v:.6g}") for v in first["f_hz"]],
                       psd_arcsec2_per_hz=[[float(f"{v:.6g}") for v in row] for row in
                                           np.mean([p["psd_arcsec2_per_hz"] for p, _ in psds],
