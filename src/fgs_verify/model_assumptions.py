@@ -54,6 +54,7 @@ def model_choices(spec: ModelSpec) -> list[ModelChoice]:
             "disturbance.focal_plane_axes", dist.focal_plane_axes,
             "x_el_y_xel (y = cross-elevation, 'aligned with yaw') | x_xel_y_el",
             "which focal-plane axis carries the yaw pendulation"))
+        out.extend(_varied_disturbance_choices(dist))
     control = getattr(spec, "control", None)
     if control is not None:
         out.append(ModelChoice(
@@ -73,6 +74,35 @@ def model_choices(spec: ModelSpec) -> list[ModelChoice]:
             f"{tel.central_obscuration.reading} (eps = {tel.obscuration_ratio:.3f})",
             "linear (d/D) | area (fraction of the pupil area)",
             "GigaBIT's obscuration is not given; the collaboration quotes 0.3 unqualified"))
+    return out
+
+
+def _varied_disturbance_choices(dist) -> list[ModelChoice]:
+    """The readings behind the disturbance scenario set (issue 22), when the model has one."""
+    if not dist.extra_lines and not dist.transients and dist.amplitude_scale == 1.0:
+        return []
+    entries = [*dist.extra_lines, *dist.transients]
+    active = [e.name for e in entries if e.active]
+    out = [ModelChoice(
+        "disturbance.extra_lines / transients",
+        f"{len(active)} of {len(entries)} active ({', '.join(active) or 'none'}): A-DIST-01",
+        "absent | present at amplitude 0 (the same bits and run keys as absent; a robust "
+        "case's uncertainty moves the amplitude) | active",
+        "a varied disturbance needs a nominal 'absent' value that a distribution can move"),
+        ModelChoice(
+        "disturbance.amplitude_scale, extra_lines[].rms_arcsec",
+        f"scale {dist.amplitude_scale:g}; extra lines in absolute arcsec: A-DIST-02",
+        "extra line outside the calibration (adds power) | inside it (would take power from "
+        "the modelled lines at a fixed target); scale on the target std of both axes",
+        "'an extra line' and 'twice as strong' against a spectrum calibrated to 0.2\"/0.4\"")]
+    if dist.transients:
+        out.append(ModelChoice(
+            "disturbance.transients[].kind", ", ".join(sorted({t.kind for t in
+                                                               dist.transients})) +
+            ": A-DIST-03",
+            "pendulation_kick (damped sinusoid at the kicked line's f, tau = Q/(pi f) unless "
+            "decay_s) | gust (1-cosine displacement pulse of duration_s)",
+            "the paper names no transient; issue 22 asks for a gust / pendulation kick"))
     return out
 
 
