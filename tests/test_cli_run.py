@@ -85,7 +85,9 @@ def test_simulation_case_runs_through_the_real_simulator(proj, tmp_path):
     assert "capped at 2 of 45 runs" in c["reason"]
     assert 0.0 < c["value"] < 1000.0 and c["unit"] == "mas"
     assert c["seeds"] == [1000, 1001]
-    assert docs[0]["summary"]["simulations"] == 2
+    # the 2 Monte Carlo runs and the PSD cross-check's 2 fresh runs (capped by --max-runs too)
+    assert docs[0]["summary"]["simulations"] == 4
+    assert c["cross_check"][0]["psd_runs"] == 2
     assert docs[0] == docs[1]      # bit-identical whatever --jobs is
 
 

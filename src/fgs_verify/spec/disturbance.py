@@ -24,31 +24,31 @@ TargetRms = per_axis("TargetRms", ranged(1e-6, 600.0, "arcsec", "focal-plane jit
                      "Per-axis focal-plane jitter std with the FGS off, arcsec.", __name__)
 
 
-class GondolaWeights(StrictModel):
-    """Relative RMS weight of one component on each gondola axis (dimensionless, >= 0)."""
-
-    yaw: Weight = 0.0
-    pitch: Weight = 0.0
-    roll: Weight = 0.0
+class _GondolaAxes(StrictModel):
+    """A value per gondola axis (``yaw``, ``pitch``, ``roll`` fields of the subclass)."""
 
     def as_tuple(self) -> tuple[float, float, float]:
         """(yaw, pitch, roll)."""
         return (self.yaw, self.pitch, self.roll)
 
 
+class GondolaWeights(_GondolaAxes):
+    """Relative RMS weight of one component on each gondola axis (dimensionless, >= 0)."""
+
+    yaw: Weight = 0.0
+    pitch: Weight = 0.0
+    roll: Weight = 0.0
+
+
 Amplitude = ranged(0.0, 600.0, "arcsec", "amplitude on a gondola axis")
 
 
-class GondolaAmplitude(StrictModel):
+class GondolaAmplitude(_GondolaAxes):
     """An absolute amplitude on each gondola axis, arcsec (>= 0); all 0: inactive."""
 
     yaw: Amplitude = 0.0
     pitch: Amplitude = 0.0
     roll: Amplitude = 0.0
-
-    def as_tuple(self) -> tuple[float, float, float]:
-        """(yaw, pitch, roll), arcsec."""
-        return (self.yaw, self.pitch, self.roll)
 
     @property
     def active(self) -> bool:

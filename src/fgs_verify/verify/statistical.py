@@ -148,8 +148,8 @@ def compute_psd(window_s: tuple[float, ...], result) -> dict[str, np.ndarray]:
             "expected_mean_var": np.array([psd.expected_window_mean_variance(f, S, w, **welch)
                                            for w in spans], dtype=float),
             "f_hz": fb, "psd_arcsec2_per_hz": Sb,
-            "segment_s": np.asarray(seg / s.rate_hz, dtype=float),
-            "segments": np.asarray((n - seg) // (seg - seg // 2) + 1, dtype=float)}
+            "segment_s": np.array([seg / s.rate_hz], dtype=float),
+            "segments": np.array([(n - seg) // (seg - seg // 2) + 1], dtype=float)}
 
 
 def _log_bins(f: np.ndarray, S: np.ndarray, n: int = 200) -> tuple[np.ndarray, np.ndarray]:
@@ -283,8 +283,8 @@ def cross_checks(case, runs, psd_products=()) -> list[dict]:
         first, i = psds[0]
         record = compare_variances(pred, mc_var, mean_var, req.window_s,
                                    float(first["span_s"][i]), sx.size)
-        seg_s = float(first.get("segment_s", float("nan")))
-        n_seg = int(sum(float(p.get("segments", 1)) for p, _ in psds))
+        seg_s = float(np.ravel(first.get("segment_s", [np.nan]))[0])
+        n_seg = int(sum(float(np.ravel(p.get("segments", [1]))[0]) for p, _ in psds))
         record["message"] += (f" (PSD of {len(psds)} fresh run(s), not the Monte Carlo's: "
                               f"{n_seg} Welch segments of {seg_s:.4g} s)")
         record.update(criteria=[f"{link.requirement_id}#{link.criterion_id}"],
