@@ -28,3 +28,32 @@ def as_schema_1(doc: dict) -> dict:
         if c["model_sha256"] is not None:
             c["model_sha256"] = _bare(c["model_sha256"])
     return old
+
+
+def case_record(**fields) -> dict:
+    """One ``cases[]`` entry of a valid schema-2 document (an optics-like case without runs),
+    with ``fields`` replacing its defaults."""
+    return {"id": "VC-1", "title": "", "description": None, "verifies": [], "links": [],
+            "metric": "m", "unit": "", "statistic": "value", "conditions": {}, "value": None,
+            "verdict": "not_run", "reason": "", "threshold": None, "threshold_text": None,
+            "operator": None, "margin": None, "margin_pct": None, "uncertainty": 0.0,
+            "role": "verdict", "checks": [], "statistics": None, "window_values": [],
+            "cross_check": None, "runs": [], "seeds": [], "scenario": {}, "window": {},
+            "scenario_ids": [], "assumptions": [], "tags": [], "evidence": None,
+            "file": "verification/VC-1.yaml", "sha256": PREFIX + "0" * 64, "model_file": None,
+            "model_sha256": None, **fields}
+
+
+def minimal_results(cases: list[dict]) -> dict:
+    """A valid schema-2 results document holding only ``cases`` (for readers' tests)."""
+    return {"schema": "fgs-verify/results", "schema_version": 2,
+            "generated_at": "2026-01-01T00:00:00Z",
+            "provenance": {"git": {"commit": "unknown", "dirty": None},
+                           "package_version": "0", "python": "3", "numpy": "2",
+                           "options": {}, "files": {},
+                           "simulation_code": {"version": "0", "source_digest": PREFIX + "0" * 64,
+                                               "environment": {}}},
+            "summary": {"requirements": {}, "cases": {}, "simulations": 0, "scenarios": 0,
+                        "exit_code": 0},
+            "objectives": [], "requirements": [], "cases": cases, "scenarios": [], "matrix": [],
+            "models": [], "consistency": [], "inputs": {}}

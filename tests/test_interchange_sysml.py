@@ -158,10 +158,11 @@ def test_cli_export_then_import_into_a_new_folder_gives_a_valid_project(shipped,
 def test_export_with_results_carries_verdict_value_and_margin(shipped, tmp_path):
     import json
 
-    results = {"schema": "fgs-verify/results", "generated_at": "2026-01-01T00:00:00Z",
-               "cases": [{"id": "VC-FGS-010-01", "verdict": "pass", "value": 0.0123,
-                          "unit": "arcsec", "operator": "<", "threshold_text": "0.03 arcsec",
-                          "margin": 0.0177, "margin_pct": 59.0}]}
+    from results_docs import case_record, minimal_results
+
+    results = minimal_results([case_record(
+        id="VC-FGS-010-01", verdict="pass", value=0.0123, unit="arcsec", operator="<",
+        threshold_text="0.03 arcsec", margin=0.0177, margin_pct=59.0)])
     path = tmp_path / "results.json"
     path.write_text(json.dumps(results))
     out = tmp_path / "gb.sysml"
