@@ -39,14 +39,16 @@ class MonteCarloFailed(RuntimeError):
 
 
 def simulate_batch(model, scenario: Scenario, seeds: Iterable[int], *, executor=None,
-                   cache=None, progress: Progress | None = None) -> list[RunRecord]:
+                   cache=None, progress: Progress | None = None,
+                   products: tuple = ()) -> list[RunRecord]:
     """The records of ``seeds`` (in seed order) of ``scenario`` simulating ``model``,
     through :func:`.engine.run_scenarios` (the executor and the cache: bit-identical on
-    every executor). Raises :class:`MonteCarloFailed` with the reason when the scenario
-    cannot be simulated."""
+    every executor); ``products`` (:class:`~.tasks.Product`) are made for every seed, in
+    the worker, and cached with the run. Raises :class:`MonteCarloFailed` with the reason
+    when the scenario cannot be simulated."""
     seeds = sorted({int(s) for s in seeds})
-    res = run_scenarios([ScenarioRequest(model, scenario, seeds)], executor=executor,
-                        cache=cache, progress=progress)
+    res = run_scenarios([ScenarioRequest(model, scenario, seeds, products=tuple(products))],
+                        executor=executor, cache=cache, progress=progress)
     out = res.outcomes[0]
     if out.status != "ok":
         raise MonteCarloFailed(out.reason)

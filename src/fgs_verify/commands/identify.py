@@ -30,13 +30,19 @@ def register(sub) -> None:
                         "95 %% interval, method, fit quality, source) as JSON")
     p.add_argument("--example-data", metavar="DIR", default=None,
                    help="instead: write synthetic example records of the base model into DIR "
-                        "(fsm_bench.npz, gyro_static.npz, flight_off.npz, flight_val.npz; "
+                        "(fsm_bench.npz, gyro_static.npz, flight_off.npz, flight_val.npz, "
+                        "flight_on.npz: FGS on, the model's default controller; "
                         "synthetic: true)")
     p.add_argument("--seed", type=int, default=0, metavar="N",
                    help="seed of the example data (default: 0)")
     p.add_argument("--gyro-duration", type=float, default=7200.0, metavar="S",
                    help="length of the example static gyro record, s (default: 7200)")
     p.set_defaults(func=_identify)
+
+
+#: The example FGS-on record's seed is ``--seed`` + this: independent of the runs that
+#: validate against it (seeds 0 .. runs-1 by default).
+FGS_ON_SEED_OFFSET = 1000
 
 
 def _held_out(tel):
@@ -50,6 +56,7 @@ def _examples(args, base) -> int:
     from ..disturbance.telemetry import write_telemetry
     from ..errors import BuildError
     from ..identify.synth import fsm_bench, gyro_static
+    from ..validation.fgs_on import synthetic_fgs_on_record
 
     if args.seed < 0:
         raise BuildError(f"--seed must be a non-negative integer, got {args.seed}")
@@ -64,7 +71,11 @@ def _examples(args, base) -> int:
              # a second, independent record, marked 'use: validation': identify holds it
              # out, model validate compares with it (data the fit did not see)
              "flight_val.npz": _held_out(synthesize_flight(base.spec, duration_s=840.0,
-                                                           seed=args.seed + 1))}
+                                                           seed=args.seed + 1)),
+             # closed loop (FGS on): what the FSCs and the gyro record under control; its
+             # seed is one no validation run of the default seeds uses (runs 0..999)
+             "flight_on.npz": synthetic_fgs_on_record(base.spec, duration_s=840.0,
+                                                      seed=args.seed + FGS_ON_SEED_OFFSET)}
     for name, tel in files.items():
         write_telemetry(tel, out / name)
         print(f"wrote {out / name} (synthetic: true, model {base.spec.name}, seed {args.seed})")

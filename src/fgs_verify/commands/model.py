@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import argparse
 
-from .common import add_model_argument, emit
+from .common import add_model_argument, add_set_argument, emit
+from .executor_args import add_cache_arguments
 
 
 def register(sub) -> None:
@@ -25,7 +26,9 @@ def register(sub) -> None:
         "validate", help="compare a model's prediction with a measured record (V&V 20)",
         description="Model validation (ASME V&V 20): simulate the record's configuration "
                     "(an FGS-off telemetry record: the model's jitter measured by its FSCs and "
-                    "gyro, same duration and elevation) over Monte Carlo runs and compare per "
+                    "gyro; an FGS-on record (meta fgs: on, controller, sensors, or the flags): "
+                    "the closed loop's FSC centroids under control and the gyro; same "
+                    "duration and elevation) over Monte Carlo runs and compare per "
                     "metric (per-axis RMS, RPE over the record's windows, spectral peak, band "
                     "RMS, FSC-gyro lag): E = S - D, u_val = sqrt(u_num^2 + u_input^2 + u_D^2), "
                     "verdict pass (|E| + 2 u_val <= tolerance), fail (|E| - 2 u_val > "
@@ -42,6 +45,16 @@ def register(sub) -> None:
                      help="tolerance of a metric or family (rms, rpe, band, peak, lag) in the "
                           "metric's unit, e.g. rms=0.05 (arcsec); default: 30 %% of D for "
                           "rms/rpe, 50 %% for band RMS, 0.01 Hz for peaks, 5 ms for the lag")
+    val.add_argument("--fgs", choices=("on", "off"), default=None,
+                     help="the record's FGS state (default: its meta fgs, else off)")
+    val.add_argument("--controller", choices=("p", "pid", "lqr"), default=None,
+                     help="FGS on: the controller that flew (default: the record's meta "
+                          "controller)")
+    val.add_argument("--sensors", choices=("fsc", "fsc+gyro"), default=None,
+                     help="FGS on: the sensors the loop closed through (default: the "
+                          "record's meta sensors, else the model's default)")
+    add_set_argument(val)
+    add_cache_arguments(val)
     val.add_argument("--json", action="store_true",
                      help="one JSON entry per metric: simulated, measured, error, "
                           "uncertainty, tolerance, verdict")
@@ -61,6 +74,7 @@ def _validate(args: argparse.Namespace) -> int:
     from ..errors import BuildError
     from ..validation.compare import overall_verdict, validate_record
     from .common import load_cli_model, print_json
+    from .executor_args import cache_from_args
 
     tol = {}
     for text in args.tolerance:
@@ -73,21 +87,29 @@ def _validate(args: argparse.Namespace) -> int:
             raise BuildError(f"--tolerance {text!r}: expected METRIC=NUMBER, e.g. rms=0.05")
     if args.seed < 0:
         raise BuildError(f"--seed must be a non-negative integer, got {args.seed}")
+    if args.runs > 1000:
+        raise BuildError(f"--runs must be within 2..1000, got {args.runs}")
     loaded = load_cli_model(args)
     rows, config = validate_record(loaded, args.data, runs=args.runs, seed=args.seed,
-                                   window_s=args.window, tolerances=tol)
+                                   window_s=args.window, tolerances=tol, fgs=args.fgs,
+                                   controller=args.controller, sensors=args.sensors,
+                                   cache=cache_from_args(args, args.project))
     verdict = overall_verdict(rows)
     if args.json:
         print_json({"model": loaded.spec.name, "data": args.data, "configuration": config,
                     "verdict": verdict, "metrics": [r.to_json() for r in rows]})
     else:
+        loop = ("FGS-off" if config["fgs"] == "off" else
+                f"FGS-on ({config['controller']}, {config['sensors']})")
         print(f"validation of model {loaded.spec.name} against {args.data} "
-              f"({'SYNTHETIC ' if config['synthetic_data'] else ''}FGS-off record, "
+              f"({'SYNTHETIC ' if config['synthetic_data'] else ''}{loop} record, "
               f"{config['duration_s']:.0f} s, {config['runs']} runs): {verdict}")
         print(f"  {'metric':<34} {'S':>10} {'D':>10} {'E':>10} {'u_val':>9} {'tol':>9}  verdict")
         for r in rows:
             print(f"  {r.metric:<34} {r.simulated:10.5g} {r.measured:10.5g} {r.error:10.3g} "
                   f"{r.u_val:9.3g} {r.tolerance:9.3g}  {r.verdict}")
+        for m, why in config.get("not_compared", {}).items():
+            print(f"  {m:<34} not compared: {why}")
         if config["propagated"]:
             print(f"  u_input from: {', '.join(config['propagated'])}")
     return 0 if verdict == "pass" else 1

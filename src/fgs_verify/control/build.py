@@ -27,6 +27,7 @@ def build_controller(name: str, control: ControlSpec, fsm: FsmModel,
     if name == "pid":
         return design_pid(control.pid, jacobian_arcsec_per_rad, ts_s, fsm.command_limit_rad)
     if name == "lqr":
-        return design_lqr(control.lqr, fsm.discretize(ts_s), jacobian_arcsec_per_rad,
+        return design_lqr(control.lqr, fsm.discretize(ts_s, with_delay=False),
+                          jacobian_arcsec_per_rad,
                           use_cache=use_cache)
     raise BuildError(f"unknown controller {name!r}; choose one of {', '.join(CONTROLLERS)}")

@@ -24,12 +24,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 import scipy.optimize
 import scipy.signal
 
-from ..plant.fsm import state_space_matrices
-from ..spec.plant import OMEGA_RANGE_RAD_S, FsmSpec
+from ..plant.fsm import delayed_zoh, state_space_matrices
+from ..spec.plant import FSM_DELAY_MAX_S, OMEGA_RANGE_RAD_S, FsmSpec
 from .result import Identified, IdentificationError, normal_interval
 
 #: Fewest samples of a bench record, and the fewest in its held-out part.
@@ -54,29 +53,13 @@ class FsmFit:
     evaluations: int
 
 
-def _int_expm(a: np.ndarray, b: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray]:
-    """(e^{A t}, int_0^t e^{A s} ds B) by one block exponential."""
-    n, m = b.shape
-    blk = np.zeros((n + m, n + m))
-    blk[:n, :n] = a
-    blk[:n, n:] = b
-    e = scipy.linalg.expm(blk * t)
-    return e[:n, :n], e[:n, n:]
-
-
 def discretize_delayed(p, dt_s: float):
-    """(Ad, B1, B2, n) of the exact ZOH discretisation with delay ``p[6]`` (see module)."""
+    """(Ad, B1, B2, n) of the exact ZOH discretisation with delay ``p[6]`` (see module; the
+    simulation's own :func:`fgs_verify.plant.fsm.delayed_zoh`)."""
     wx, wy, zx, zy, ax, ay, d = (float(v) for v in p)
     a, b, _ = state_space_matrices((zx, zy), (wx, wy), (ax, ay), (1.0, 1.0))
-    steps = max(d, 0.0) / dt_s
-    n = math.floor(steps)
-    e = steps - n
-    ad, bd = _int_expm(a, b, dt_s)
-    if e <= 0.0:
-        return ad, np.zeros_like(bd), bd, n
-    phi_rest, b2 = _int_expm(a, b, (1.0 - e) * dt_s)
-    _, g_e = _int_expm(a, b, e * dt_s)
-    return ad, phi_rest @ g_e, b2, n
+    ad, b0, b1, n = delayed_zoh(a, b, dt_s, d)
+    return ad, b1, b0, n
 
 
 def simulate(p, u: np.ndarray, dt_s: float) -> np.ndarray:
@@ -232,12 +215,8 @@ def fsm_parameters(fit: FsmFit) -> list[Identified]:
             ("fsm.cross_coupling.y", 5, "", (-1.0, 1.0))]
     out = [Identified(path, float(fit.p[i]), unit, normal_interval(fit.p[i], sd[i], *rng), m, q)
            for path, i, unit, rng in rows]
-    out.append(Identified("identified.fsm.delay_s", float(fit.p[6]), "s",
-                          normal_interval(fit.p[6], sd[6], 0.0), m, q, written=False,
-                          note="the model has no FSM delay field: the compiled loop "
-                               "kernel applies each command at its tick (a sub-tick delay "
-                               "would need the held command's fractional-delay "
-                               "discretisation in the kernel); reported, not simulated"))
+    out.append(Identified("fsm.delay_s", float(fit.p[6]), "s",
+                          normal_interval(fit.p[6], sd[6], 0.0, FSM_DELAY_MAX_S), m, q))
     return out
 
 

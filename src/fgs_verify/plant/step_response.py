@@ -36,9 +36,10 @@ def step_response(model: FsmModel, channel: int, duration_s: float,
 
     Returns ``(t_s (N,), y (N,))`` with the exact ZOH-discretised model (exact for a step).
     From rest, ``x[k+m] = Ad^m x[k] + x[m]``: the first ``m ~ sqrt(N)`` states are stepped
-    one by one, then whole blocks of ``m`` at once, so long records cost little.
+    one by one, then whole blocks of ``m`` at once, so long records cost little. The FSM's
+    pure command delay (``fsm.delay_s``) is left out: the figure shows the dynamics.
     """
-    d = model.discretize(dt_s)
+    d = model.discretize(dt_s, with_delay=False)
     n = round(duration_s / dt_s) + 1
     out = _angle_outputs()[channel]
     u = np.zeros(2)

@@ -14,7 +14,10 @@ Time is ``t_k = k * dt`` (never a running float sum). Per tick ``k``, in this or
    t_gyro)``. The FSM angle is taken as known (strain gauges / its model).
 5. Controller update every ``n_ctrl`` ticks: ``u = Cc xc + Dc w``, saturation, ``xc`` update
    with anti-windup (see :mod:`fgs_verify.control.discrete`); the command is held between.
-6. Plant update ``x <- Ad x + Bd u`` (exact ZOH); window statistics of ``c``.
+6. Plant update ``x <- Ad x + Bd u`` (exact ZOH); window statistics of ``c``. With an FSM
+   command delay (``fsm.delay_s`` > 0) the plant reads the command from a delay line
+   instead: ``x <- Ad x + B0 u[k-n] + B1 u[k-n-1]`` (:func:`_fsm_delay_line`, exact, see
+   :func:`fgs_verify.plant.fsm.delayed_zoh`); without one, the loop is the one it was.
 
 How it is fast (the results are those of the tick order above, up to the order in which
 sums are taken): only the FSC deliveries act on the loop, so the ticks run in *segments*
@@ -69,7 +72,8 @@ from .kernel_sensors import (
     ring_ticks,
 )
 
-__all__ = ["SEGMENT_TICKS", "SENSOR_MODES", "loop_shape", "run_kernel", "structure_flags"]
+__all__ = ["SEGMENT_TICKS", "SENSOR_MODES", "fsm_delay_arrays", "loop_shape", "run_kernel",
+           "structure_flags"]
 
 #: Tick-loop variants: 0 the general loop, 1 LQI (integral states, full state feedback, no
 #: error feed-through), 2 P / PID (error feed-through, per-axis states).
@@ -117,6 +121,31 @@ def _block_window(d, yr0, yr1, k, r, m, ref, win):
     win[6, 1] += ds1
     win[7, 0] += dq0
     win[7, 1] += dq1
+
+
+# --- FSM command delay (fsm.delay_s; kept apart from the loop's other code) -------------
+@njit(cache=True, inline="always")
+def _fsm_delay_line(dl, k, nd, u0, u1):
+    """Push the held command of tick ``k`` into the delay line ``dl`` (L, 2), L a power of
+    two > ``nd`` + 1, zeros before tick 0 (the FSM at rest), and return the commands of
+    ticks ``k - nd`` and ``k - nd - 1`` (u[k-n] x, y, u[k-n-1] x, y)."""
+    mask = dl.shape[0] - 1
+    dl[k & mask, 0] = u0
+    dl[k & mask, 1] = u1
+    a = (k - nd) & mask
+    b = (k - nd - 1) & mask
+    return dl[a, 0], dl[a, 1], dl[b, 0], dl[b, 1]
+
+
+def fsm_delay_arrays(fsm_delay) -> tuple[np.ndarray, int, np.ndarray, bool]:
+    """The kernel's delay arguments for ``fsm_delay`` = None (no delay) or ``(bd_prev (4, 2),
+    n_ticks)``: ``(B1 (4, 2), n, delay line (L, 2) zeros, on)``."""
+    if fsm_delay is None:
+        return np.zeros((4, 2)), 0, np.zeros((1, 2)), False
+    bd_prev, nd = fsm_delay
+    length = 1 << max(1, int(nd) + 1).bit_length()      # > nd + 1, a power of two
+    return np.ascontiguousarray(bd_prev, dtype=np.float64), int(nd), np.zeros((length, 2)), True
+# ------------------------------------------------------------------------------------------
 
 
 def structure_flags(cm: np.ndarray, gm: np.ndarray, cflags: np.ndarray
@@ -178,8 +207,9 @@ def _make_variant(fixed: tuple[bool | None, ...]):
     @njit(cache=True, error_model="numpy")
     def run(ad, bd, cm, gm, aw, n_ctrl, u_limit, d, mode, g_tick, g_time, g_rate, g_dt,
             f_start, f_end, f_deliv, f_noise, quantum, kf, weighting, delay_mode, dt,
-            est_rec, store, k0, rt):
-        """:func:`run_kernel` for one variant; ``rt`` the run-time structure flags."""
+            est_rec, store, k0, rt, dbp, dnd, dline, delayed):
+        """:func:`run_kernel` for one variant; ``rt`` the run-time structure flags; ``dbp``,
+        ``dnd``, ``dline``, ``delayed``: the FSM command delay (:func:`fsm_delay_arrays`)."""
         # flags: closure constants (their branches are pruned) or read from ``rt``
         if r_every:
             every_tick = rt[0]
@@ -256,6 +286,7 @@ def _make_variant(fixed: tuple[bool | None, ...]):
         ur1 = np.empty(n_ring)
         # the plant / controller states (see _ticks_doc)
         x0 = x1 = x2 = x3 = z0 = z1 = z2 = z3 = us0 = us1 = um0 = um1 = 0.0
+        p0 = p1 = 0.0                 # the delayed command u[k-n-1] (FSM delay only)
         countdown = 1        # controller updates at k = 0, n_ctrl, ...
         sat_count = 0
         n_updates = 0
@@ -334,6 +365,8 @@ def _make_variant(fixed: tuple[bool | None, ...]):
                 gm[5, 8], gm[5, 9])
             w00, w01, w10, w11 = aw[0, 0], aw[0, 1], aw[1, 0], aw[1, 1]
             w20, w21, w30, w31 = aw[2, 0], aw[2, 1], aw[3, 0], aw[3, 1]
+            q00, q01, q10, q11 = dbp[0, 0], dbp[0, 1], dbp[1, 0], dbp[1, 1]
+            q20, q21, q30, q31 = dbp[2, 0], dbp[2, 1], dbp[3, 0], dbp[3, 1]
             for i in range(m):
                 # 1. outputs
                 if c_sel:
@@ -412,10 +445,17 @@ def _make_variant(fixed: tuple[bool | None, ...]):
                 if store_u:
                     ur0[rb + i] = u0
                     ur1[rb + i] = u1
+                if delayed:    # FSM command delay: the plant sees u[k-n], u[k-n-1]
+                    u0, u1, p0, p1 = _fsm_delay_line(dline, k_seg + i, dnd, u0, u1)
                 n0 = a00 * x0 + a01 * x1 + a02 * x2 + a03 * x3 + b00 * u0 + b01 * u1
                 n1 = a10 * x0 + a11 * x1 + a12 * x2 + a13 * x3 + b10 * u0 + b11 * u1
                 n2 = a20 * x0 + a21 * x1 + a22 * x2 + a23 * x3 + b20 * u0 + b21 * u1
                 n3 = a30 * x0 + a31 * x1 + a32 * x2 + a33 * x3 + b30 * u0 + b31 * u1
+                if delayed:
+                    n0 += q00 * p0 + q01 * p1
+                    n1 += q10 * p0 + q11 * p1
+                    n2 += q20 * p0 + q21 * p1
+                    n3 += q30 * p0 + q31 * p1
                 x0, x1, x2, x3 = n0, n1, n2, n3
             if store:
                 for i in range(m):
@@ -466,7 +506,7 @@ def variant(shape: int):
 
 def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
                g_tick, g_time, g_rate, g_dt, f_start, f_end, f_deliv, f_noise, quantum,
-               kf, weighting, delay_mode, dt, est_rec, store, k0, specialise):
+               kf, weighting, delay_mode, dt, est_rec, store, k0, specialise, fsm_delay=None):
     """Run the loop. Shapes: ``ad`` (4,4), ``bd`` (4,2), ``cm`` (2,4); ``d`` (N,2) arcsec;
     gyro ``g_tick`` (K,) int64 increasing (first tick at or after the sample time),
     ``g_time`` (K,) sample times s, ``g_rate`` (K,2) arcsec/s, ``g_dt`` (K,) s;
@@ -477,7 +517,9 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     ``store``: write the per-tick signals (else they are returned empty, shape (0, 2): the
     fast path for Monte Carlo); ``k0``: first tick of the exposure window for the online
     statistics; ``specialise``: use the tick loops specialised for the shipped controller
-    shapes where they apply (False: always the general loop; the results are the same).
+    shapes where they apply (False: always the general loop; the results are the same);
+    ``fsm_delay``: None, or ``(B1 (4, 2), n)`` of an FSM command delay (then ``bd`` is its
+    ``B0``; :func:`fgs_verify.plant.fsm.delayed_zoh`).
 
     Returns ``(residual (N,2) arcsec, command (N,2) rad, estimate (N,2) arcsec,
     frames_z (M,2) arcsec, stats (3,) = [saturated updates, updates, frames used],
@@ -490,4 +532,5 @@ def run_kernel(ad, bd, cm, gm, aw, cflags, n_ctrl, u_limit, d, mode,
     rt = (False, c_sel, e_out, z_diag, n4, x_out, x_state)  # as the general loop always had
     return variant(shape)(ad, bd, cm, gm, aw, n_ctrl, u_limit, d, mode, g_tick, g_time,
                           g_rate, g_dt, f_start, f_end, f_deliv, f_noise, quantum, kf,
-                          weighting, delay_mode, dt, est_rec, store, k0, rt)
+                          weighting, delay_mode, dt, est_rec, store, k0, rt,
+                          *fsm_delay_arrays(fsm_delay))

@@ -217,7 +217,8 @@ def run_loop(dfsm: DiscreteFsm, controller: DiscreteController, disturbance_arcs
         _i64(inputs.frame_start), _i64(inputs.frame_end), _i64(inputs.frame_delivery),
         _f64(inputs.frame_noise_arcsec), float(inputs.quantum_arcsec), kf,
         int(weighting), int(delay), float(dfsm.dt_s), rec, bool(store),
-        int(window_start_tick), bool(specialise))
+        int(window_start_tick), bool(specialise),
+        fsm_delay=(dfsm.bd_prev, dfsm.delay_ticks) if dfsm.delayed else None)
     # the window sums of d cover ticks >= k0 (checking d there, not before the run, keeps a
     # pass over the whole input off the fast path)
     k0 = min(max(int(window_start_tick), 0), d.shape[0])

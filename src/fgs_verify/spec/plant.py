@@ -4,12 +4,14 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, model_serializer, model_validator
 
 from .base import FiniteFloat, StrictModel, per_axis, range_text, ranged
 
 #: Natural frequencies an FSM model may have, rad/s (after natural_frequency_scale).
 OMEGA_RANGE_RAD_S = (10.0, 1.0e5)
+#: Longest pure command delay an FSM model may have, s (the kernel's delay line holds it).
+FSM_DELAY_MAX_S = 0.1
 
 DampingRatio = per_axis("DampingRatio", ranged(1e-3, 10.0, "", "damping ratio zeta"),
                         "FSM damping ratio per axis (dimensionless).", __name__)
@@ -44,6 +46,18 @@ class FsmSpec(StrictModel):
     range_reading: Literal["plus_minus", "total_throw"] = Field(
         description="plus_minus: commands limited to ±range_mrad (Table 1); total_throw: "
                     "range_mrad is the full throw, so ±range_mrad/2 (the text's '2 mrad throw')")
+    delay_s: ranged(0.0, FSM_DELAY_MAX_S, "s",
+                    "pure delay between a command and the mirror's response (drive electronics,"
+                    " e.g. identified from a bench record); 0: none (the paper's model)") = 0.0
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        # a model without a delay dumps as before the field existed: its content digest,
+        # hence its run keys, are unchanged (campaign.fingerprint.model_content)
+        data = handler(self)
+        if isinstance(data, dict) and self.delay_s == 0.0:
+            data.pop("delay_s", None)
+        return data
 
     @model_validator(mode="after")
     def _scaled_frequency_in_range(self) -> FsmSpec:
@@ -68,4 +82,4 @@ class FsmSpec(StrictModel):
         return (self.natural_frequency_rad_s.x * f, self.natural_frequency_rad_s.y * f)
 
 
-__all__ = ["CrossCoupling", "DampingRatio", "FiniteFloat", "FrequencyScale", "FsmSpec"]
+__all__ = ["FSM_DELAY_MAX_S", "CrossCoupling", "DampingRatio", "FiniteFloat", "FrequencyScale", "FsmSpec"]

@@ -50,6 +50,9 @@ def cached_validation_case(case, project_dir: str | Path, cache_root: str | Path
 
     if cache_root is None:
         return run_validation_case(case, project_dir), False
+    from ..campaign.cache import ResultCache
+
+    runs = ResultCache(cache_root)      # an FGS-on record's closed-loop runs
     key = case_key(case, project_dir)
     path = _path(Path(cache_root), key)
     try:
@@ -58,7 +61,7 @@ def cached_validation_case(case, project_dir: str | Path, cache_root: str | Path
             return stored["entry"], True
     except (OSError, ValueError):
         pass
-    entry = run_validation_case(case, project_dir)
+    entry = run_validation_case(case, project_dir, cache=runs)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".json")
     try:

@@ -99,8 +99,10 @@ def _tolerances(spec: ValidationCase) -> dict[str, float]:
     return out
 
 
-def run_validation_case(case: LoadedValidationCase, project_dir: str | Path = ".") -> dict:
-    """Run one case; its results.json entry (metrics as :meth:`MetricComparison.to_json`)."""
+def run_validation_case(case: LoadedValidationCase, project_dir: str | Path = ".", *,
+                        cache=None) -> dict:
+    """Run one case; its results.json entry (metrics as :meth:`MetricComparison.to_json`);
+    ``cache``: the run cache of an FGS-on record's closed-loop simulations."""
     from ..campaign.fingerprint import file_digest
     from ..spec import load_model
     from .compare import overall_verdict, validate_record, validate_reference
@@ -124,9 +126,17 @@ def run_validation_case(case: LoadedValidationCase, project_dir: str | Path = ".
         entry["synthetic_data"] = False
     else:
         data = (case.path.parent / s.data).resolve()
-        rows, config = validate_record(loaded, data, runs=s.monte_carlo.runs,
-                                       seed=s.monte_carlo.seed, window_s=c.window_s,
-                                       tolerances=tol)
+        # the record's metadata says fgs / controller / sensors unless the case states them
+        stated = c.model_fields_set
+        if "sensors" in stated and c.sensors == "ideal":
+            raise BuildError(f"{case.path}: configuration.sensors: a record comparison closes "
+                             "the loop through the FSCs: use fsc or fsc+gyro")
+        rows, config = validate_record(
+            loaded, data, runs=s.monte_carlo.runs, seed=s.monte_carlo.seed,
+            window_s=c.window_s, tolerances=tol,
+            fgs=c.fgs if "fgs" in stated else None,
+            controller=c.controller if "controller" in stated else None,
+            sensors=c.sensors if "sensors" in stated else None, cache=cache)
         entry["data"] = {"file": str(data), "sha256": file_digest(data)}
         entry["synthetic_data"] = bool(config.get("synthetic_data"))
     entry["configuration"] = config

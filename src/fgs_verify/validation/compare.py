@@ -130,20 +130,23 @@ def _perturbed(loaded: LoadedModel, path: str, delta: float):
 
 def validate_record(loaded: LoadedModel, data_path, *, runs: int = 8, seed: int = 0,
                     window_s: float = 60.0, tolerances: dict[str, float] | None = None,
-                    propagate: bool = True) -> tuple[list[MetricComparison], dict]:
-    """Compare ``loaded`` with an FGS-off telemetry record (module docstring); returns the
-    comparisons and the configuration used."""
-    from ..disturbance.synthetic import synthesize_flight
+                    propagate: bool = True, fgs: str | None = None,
+                    controller: str | None = None, sensors: str | None = None,
+                    executor=None, cache=None) -> tuple[list[MetricComparison], dict]:
+    """Compare ``loaded`` with a telemetry record (module docstring); returns the
+    comparisons and the configuration used. ``fgs`` (on | off; None: the record's ``meta
+    fgs``, default off), ``controller`` and ``sensors`` (FGS on; None: the record's
+    metadata) state the record's configuration; an FGS-on record is simulated closed loop
+    (:mod:`.fgs_on`) through the campaign (``executor``, ``cache``)."""
     from ..disturbance.telemetry import read_telemetry
 
     tel = read_telemetry(data_path).telemetry
     if not tel.fsc:
         raise BuildError(f"{data_path}: no FSC sensor; the validation compares FSC records")
-    fgs = tel.metadata.get("fgs", "off").strip().lower()
-    if fgs not in ("off", ""):
-        raise BuildError(f"{data_path}: meta fgs is {fgs!r}; record validation is implemented "
-                         "for FGS-off records (a closed-loop FSC record needs the simulated "
-                         "FSC telemetry of the loop, not yet written)")
+    state = (fgs if fgs is not None else tel.metadata.get("fgs", "off")).strip().lower()
+    if state not in ("off", "on", ""):
+        raise BuildError(f"{data_path}: meta fgs is {state!r}; use 'on' (closed loop: give "
+                         "meta controller and sensors) or 'off' (open loop)")
     if runs < 2:
         raise BuildError(f"--runs must be >= 2 (the Monte Carlo scatter), got {runs}")
     fsc = tel.fsc[0]
@@ -151,19 +154,46 @@ def validate_record(loaded: LoadedModel, data_path, *, runs: int = 8, seed: int 
     if duration < 2.0 * window_s:
         raise BuildError(f"{data_path}: the record spans {duration:.3g} s, shorter than two "
                          f"RPE windows of {window_s:g} s")
-    elev = float(tel.metadata.get("elevation_deg", loaded.spec.disturbance.default_elevation_deg))
+    try:
+        elev = float(tel.metadata.get("elevation_deg",
+                                      loaded.spec.disturbance.default_elevation_deg))
+    except ValueError:
+        raise BuildError(f"{data_path}: meta elevation_deg "
+                         f"{tel.metadata.get('elevation_deg')!r} is not a number of degrees "
+                         "(0..90)") from None
+    if not 0.0 <= elev <= 90.0:
+        raise BuildError(f"{data_path}: meta elevation_deg {elev:g} must be within [0, 90] deg")
     measured = record_metrics(tel, window_s=window_s)
-    sims = [record_metrics(synthesize_flight(loaded.spec, duration_s=duration, seed=seed + k,
-                                             elevation_deg=elev), window_s=window_s)
-            for k in range(runs)]
+    seeds = [seed + k for k in range(runs)]
+    skipped: dict[str, str] = {}
+    if state == "on":
+        from .fgs_on import record_configuration, simulate_records, uninformative_metrics
+
+        ctl, sen = record_configuration(tel, data_path, controller=controller, sensors=sensors,
+                                        default_sensors=loaded.spec.control.default_sensors)
+        skipped = {m: why for m, why in uninformative_metrics(tel).items() if m in measured}
+        measured = {m: v for m, v in measured.items() if m not in skipped}
+
+        def simulate(model, seeds_):
+            return simulate_records(model, controller=ctl, sensors=sen, span_s=duration,
+                                    elevation_deg=elev, seeds=seeds_, window_s=window_s,
+                                    executor=executor, cache=cache)
+        config = {"fgs": "on", "controller": ctl, "sensors": sen}
+    else:
+        from ..disturbance.synthetic import synthesize_flight
+
+        def simulate(model, seeds_):
+            spec = model.spec if hasattr(model, "spec") else model
+            return [record_metrics(synthesize_flight(spec, duration_s=duration, seed=s,
+                                                     elevation_deg=elev), window_s=window_s)
+                    for s in seeds_]
+        config = {"fgs": "off"}
+    sims = simulate(loaded, seeds)
     sigmas = _identified_sigmas(loaded.spec) if propagate else {}
     n_crn = min(2, runs)
     contrib: dict[str, list[float]] = {m: [] for m in measured}
     for path, sigma in sigmas.items():
-        spec2 = _perturbed(loaded, path, sigma)
-        pert = [record_metrics(synthesize_flight(spec2, duration_s=duration, seed=seed + k,
-                                                 elevation_deg=elev), window_s=window_s)
-                for k in range(n_crn)]
+        pert = simulate(_perturbed(loaded, path, sigma), seeds[:n_crn])
         for m in measured:
             d = np.mean([p.get(m, np.nan) - s.get(m, np.nan)
                          for p, s in zip(pert, sims[:n_crn], strict=True)])
@@ -186,12 +216,19 @@ def validate_record(loaded: LoadedModel, data_path, *, runs: int = 8, seed: int 
         u_in = math.sqrt(sum(c * c for c in contrib[m] if math.isfinite(c)))
         if not sigmas:
             notes.append("no identified parameter intervals: u_input not assessed")
+        tol = tolerance_for(m, d, tolerances)
+        stated_lag = bool(tolerances and {"lag", "lag_s"} & set(tolerances))
+        if state == "on" and m == "lag_s" and not stated_lag:
+            from .fgs_on import LAG_TOLERANCE_S
+
+            tol = LAG_TOLERANCE_S
+            notes.append(f"FGS on: the lag is the loop's phase plus the FSC latency; default "
+                         f"tolerance {LAG_TOLERANCE_S:g} s")
         rows.append(MetricComparison(m, metric_unit(m), float(vals.mean()), float(d),
-                                     float(vals.std(ddof=1)), u_in, u_d,
-                                     tolerance_for(m, d, tolerances), tuple(notes)))
-    config = {"fgs": "off", "duration_s": duration, "elevation_deg": elev, "runs": runs,
-              "seed": seed, "window_s": window_s, "propagated": sorted(sigmas),
-              "synthetic_data": tel.synthetic}
+                                     float(vals.std(ddof=1)), u_in, u_d, tol, tuple(notes)))
+    config.update({"duration_s": duration, "elevation_deg": elev, "runs": runs,
+                   "seed": seed, "window_s": window_s, "propagated": sorted(sigmas),
+                   "synthetic_data": tel.synthetic, "not_compared": skipped})
     return rows, config
 
 
