@@ -82,4 +82,5 @@ class FsmSpec(StrictModel):
         return (self.natural_frequency_rad_s.x * f, self.natural_frequency_rad_s.y * f)
 
 
-__all__ = ["FSM_DELAY_MAX_S", "CrossCoupling", "DampingRatio", "FiniteFloat", "FrequencyScale", "FsmSpec"]
+__all__ = ["FSM_DELAY_MAX_S", "CrossCoupling", "DampingRatio", "FiniteFloat", "FrequencyScale",
+           "FsmSpec"]
