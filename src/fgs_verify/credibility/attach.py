@@ -19,7 +19,7 @@ def attach_credibility(doc: dict, project, cache=None) -> dict:
     vals = [cached_validation_case(c, project.root, root)[0]
             for c in load_validation_cases(project.root)]
     doc["validation_cases"] = vals
-    doc["credibility"] = credibility_section(doc, project, vals)
+    doc["credibility"] = credibility_section(doc, project, vals, cache=cache)
     return doc
 
 

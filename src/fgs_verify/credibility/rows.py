@@ -25,10 +25,22 @@ def credibility_rows(results: dict) -> list[CredibilityRow]:
         models = []
         vals = []
         for m in r["models"]:
-            p = m["parameters"]
-            models.append(f"{m['name']} ({p['assumption']} assumed, {p['identified']} "
-                          f"identified, {p['identified_synthetic']} identified from synthetic "
-                          f"data, {p['paper'] + p['datasheet']} paper/datasheet)")
+            p = m.get("sensitive_parameters")
+            if p:
+                top = (m.get("sensitive_to") or [])[:3]
+                models.append(f"{m['name']} (sensitive to {p['total']} of {p['assessed']} "
+                              f"uncertain parameters: {p['assumption']} assumed, "
+                              f"{p['identified']} identified, {p['identified_synthetic']} "
+                              f"identified from synthetic data, {p['paper'] + p['datasheet']} "
+                              f"paper/datasheet" + (f"; most: {', '.join(top)}" if top else "")
+                              + ")")
+            else:
+                p = m["parameters"]
+                models.append(f"{m['name']} ({p['assumption']} assumed, {p['identified']} "
+                              f"identified, {p['identified_synthetic']} identified from "
+                              f"synthetic data, {p['paper'] + p['datasheet']} paper/datasheet; "
+                              "sensitivity not computed: all parameters of the sections its "
+                              "metric reads)")
             vals += [f"{v['id']} {v['verdict']}" + (" (synthetic)" if v["synthetic_data"]
                                                     else "") for v in m["validation"]]
         scores = [(label, "–" if r["factors"][k]["score"] is None else

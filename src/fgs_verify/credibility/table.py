@@ -13,7 +13,11 @@ people and are left "not assessed", never invented):
   published figure, 1 passing against synthetic data only (never evidence of the real
   system), 0 failing, inconclusive or none;
 * ``input_pedigree``: round(4 (identified from measured data + paper + datasheet) / all)
-  over the parameters the result depends on (the model sections its metric reads);
+  over the parameters the result is sensitive to: for a simulated result of a model with an
+  ``uncertainty:`` section, the uncertain parameters whose one-sigma step moves the residual
+  std by at least :data:`~.sensitivity.SENSITIVE_RELATIVE_CHANGE` (computed,
+  :mod:`.sensitivity`); otherwise (optics, or no uncertainty section) every parameter of
+  the model sections its metric reads, and the reason says so;
 * ``results_uncertainty``: 3 confidence-bounded Monte Carlo verdict, 2 several runs, 1 an
   uncertainty stated, 0 a single deterministic value;
 * ``results_robustness``: 2 when informative cases test other readings of the same
@@ -26,6 +30,7 @@ from pathlib import Path
 
 from ..spec.pedigree import identified_sources
 from .pedigree import pedigree_counts
+from .sensitivity import METHOD, SENSITIVE_RELATIVE_CHANGE
 
 PEOPLE_FACTORS = ("use_history", "management", "people_qualifications")
 #: Model sections a metric reads: simulation metrics (per sensor mode) and optics metrics.
@@ -84,9 +89,29 @@ def _model_of(project, case: dict):
     return None, None
 
 
-def credibility_section(results: dict, project, validation_cases: list[dict]) -> dict:
-    """The ``credibility`` section of ``results.json`` (module docstring)."""
+def credibility_section(results: dict, project, validation_cases: list[dict], *,
+                        cache=None) -> dict:
+    """The ``credibility`` section of ``results.json`` (module docstring); ``cache``: the
+    run's result cache (the sensitivity runs are cached by run key)."""
+    from .sensitivity import model_sensitivity, reference_scenario, sensitive_counts
+
     root = Path(project.root)
+    memo: dict = {}
+    tables: dict[str, list[dict]] = {}
+
+    def sensitivity_of(path, case):
+        loaded = project.models.get(str(path)) if path is not None else None
+        spec = getattr(loaded, "spec", None)
+        if spec is None or not spec.uncertainty or not hasattr(loaded, "document"):
+            return None
+        sc = reference_scenario(case, spec)
+        if sc is None:
+            return None
+        key = (str(path), sc.controller, sc.sensors)
+        if key not in memo:
+            memo[key] = model_sensitivity(loaded, sc, cache=cache)
+        return memo[key]
+
     cases = {c["id"]: c for c in results.get("cases", [])}
     rows = []
     sources: dict[str, list[dict]] = {}
@@ -103,6 +128,9 @@ def credibility_section(results: dict, project, validation_cases: list[dict]) ->
             counts = pedigree_counts(spec, _sections(c, spec))
             srcs = identified_sources(spec)
             sources[spec.name] = srcs
+            sens = sensitivity_of(path, c)
+            if sens and sens not in tables.setdefault(spec.name, []):
+                tables[spec.name].append(sens)
             vals = [v for v in validation_cases
                     if v["model"] == spec.name or Path(v["model_file"]).resolve() == path.resolve()]
             models.append({"name": spec.name, "file": c.get("model_file"), "case": c["id"],
@@ -112,14 +140,67 @@ def credibility_section(results: dict, project, validation_cases: list[dict]) ->
                                            "verdict": v["verdict"],
                                            "synthetic_data": v.get("synthetic_data", False)}
                                           for v in vals],
+                           "sensitivity_scenario": sens["scenario"] if sens else None,
+                           "sensitive_to": ([r["path"] for r in sens["parameters"]
+                                             if r["sensitive"]] if sens else None),
+                           "sensitive_parameters": (sensitive_counts(sens) if sens and
+                                                    "error" not in sens else None),
                            "_vals": vals})
         rows.append(_row(req, rcases, models, kinds, root))
     for m in (m for r in rows for m in r["models"]):
         m.pop("_vals", None)
     return {"requirements": rows, "identified_sources": sources,
+            "sensitivity": {"method": METHOD, "threshold": SENSITIVE_RELATIVE_CHANGE,
+                            "config": "fgs_verify.credibility.sensitivity."
+                                      "SENSITIVE_RELATIVE_CHANGE", "models": tables},
             "factors": ["code_verification", "validation", "input_pedigree",
                         "results_uncertainty", "results_robustness", *PEOPLE_FACTORS],
             "scale": "0-4 (NASA-STD-7009A CAS); computed, see fgs_verify.credibility.table"}
+
+
+def _pedigree_factor(models: list[dict]) -> dict:
+    """The input-pedigree score over the parameters the result is sensitive to (computed
+    for simulated results of models with an uncertainty section; for the others every
+    parameter of the model sections the metric reads; the reason says which)."""
+    keys = ("paper", "datasheet", "assumption", "identified", "identified_synthetic")
+    tot = dict.fromkeys(keys, 0)
+    parts = []
+    seen_sens: set = set()
+    seen_sections: set = set()
+    assessed = sensitive = 0
+    for m in models:
+        sp = m.get("sensitive_parameters")
+        if sp:
+            key = (m["name"], m.get("sensitivity_scenario"))
+            if key in seen_sens:
+                continue
+            seen_sens.add(key)
+            assessed += sp["assessed"]
+            sensitive += sp["total"]
+            for k in keys:
+                tot[k] += sp[k]
+        else:
+            key = (m["name"], tuple(m["sections"]))
+            if key in seen_sections:
+                continue
+            seen_sections.add(key)
+            for k in keys:
+                tot[k] += m["parameters"][k]
+            parts.append(f"all {m['parameters']['total']} parameters of {m['name']}'s "
+                         f"sections {', '.join(m['sections'])} (sensitivity not computed: "
+                         + ("not a simulation)" if m["sections"] == ["telescope"] else
+                            "no uncertainty section)"))
+    if seen_sens:
+        parts.insert(0, f"sensitive to {sensitive} of {assessed} uncertain parameters "
+                        f"(one-sigma steps, >= {SENSITIVE_RELATIVE_CHANGE:g} relative change)")
+    total = sum(tot.values())
+    if total == 0:
+        return {"score": 4, "reason": "; ".join(parts) + ": no parameter moves the result"}
+    good = tot["identified"] + tot["paper"] + tot["datasheet"]
+    return {"score": round(4 * good / total), "reason":
+            "; ".join(parts) + f": {tot['identified']} identified (measured), "
+            f"{tot['identified_synthetic']} identified from synthetic data, "
+            f"{tot['paper']} paper, {tot['datasheet']} datasheet, {tot['assumption']} assumed"}
 
 
 def _row(req: dict, rcases: list[dict], models: list[dict], kinds: set, root: Path) -> dict:
@@ -133,13 +214,7 @@ def _row(req: dict, rcases: list[dict], models: list[dict], kinds: set, root: Pa
         scores = [_validation_score(m["_vals"]) for m in models]
         s, why = min(scores)
         f["validation"] = {"score": s, "reason": why}
-        tot = {k: sum(m["parameters"][k] for m in models) for k in models[0]["parameters"]}
-        good = tot["identified"] + tot["paper"] + tot["datasheet"]
-        f["input_pedigree"] = {"score": round(4 * good / max(tot["total"], 1)), "reason":
-                               f"{tot['identified']} identified (measured), "
-                               f"{tot['identified_synthetic']} identified from synthetic data, "
-                               f"{tot['paper']} paper, {tot['datasheet']} datasheet, "
-                               f"{tot['assumption']} assumed of {tot['total']}"}
+        f["input_pedigree"] = _pedigree_factor(models)
     else:
         f["validation"] = {"score": 0, "reason": "no model (not verified by a case)"}
         f["input_pedigree"] = {"score": 0, "reason": "no model"}
