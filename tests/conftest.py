@@ -21,6 +21,9 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 #: Slow tests: a file (every test in it) or ``file::function`` (every parametrisation).
 SLOW = (
     "test_wheel.py",                       # pip wheel + numba compile, fresh installs
+    "test_validation_fgs_on.py",           # 840 s closed-loop example records, validations
+    "test_identify_delay.py",              # an FSM identification, the general kernel loop
+    "test_fsm_delay.py::test_closed_loop_with_delay_matches_interconnect",
     "test_render_worker.py",               # a second process renders PDFs
     "test_executors_dask.py",              # Dask clusters
     "test_trade_run.py",                   # trades of many short simulations

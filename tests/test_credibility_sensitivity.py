@@ -87,7 +87,7 @@ def test_the_one_seed_ranking_is_the_several_seed_ranking(model):
     one = [r["path"] for r in sens["parameters"]]              # most sensitive first
     means = {}
     for p in model.spec.uncertainty.parameters:
-        nominal = float(eval(f"model.spec.{p.path.replace('.0.', '[0].')}"))  # noqa: S307
+        nominal = float(eval(f"model.spec.{p.path.replace('.0.', '[0].')}"))
         step = 0.5 * (p.value_at(Q_HI, nominal) - p.value_at(Q_LO, nominal))
         stepped = load_model(model.path, overrides=[parse_set(f"{p.path}={nominal + step!r}")])
         rel = []

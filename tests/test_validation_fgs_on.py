@@ -167,3 +167,40 @@ def test_the_flags_state_the_configuration_of_a_record_without_metadata(tmp_path
     code = main(["model", "validate", "superbit", "--data", str(p), "--fgs", "on", "--json"])
     err = capsys.readouterr().err
     assert code == 2 and "--controller" in err and str(p) in err
+
+
+_WORDS = ["", "on", "off", "p", "pid", "lqr", "fsc", "fsc+gyro", "ideal", "ON ", "P", "x",
+          "nan", "1", "\u00e9", "fsc + gyro"]
+
+
+def test_any_record_metadata_gives_a_configuration_or_a_located_error():
+    """Fuzz of the FGS-on metadata (hypothesis): whatever meta controller / sensors say, and
+    whatever the flags, the result is a valid (controller, sensors) pair or a BuildError
+    naming the file and the field; never another exception."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from fgs_verify.disturbance.telemetry_model import SensorSeries, Telemetry
+    from fgs_verify.errors import BuildError
+    from fgs_verify.validation.fgs_on import CONTROLLERS, SENSORS, record_configuration
+
+    t = np.arange(10) / 10.0
+    fsc = SensorSeries("FSC", "fsc", t, np.zeros((10, 2)))
+    words = st.one_of(st.sampled_from(_WORDS), st.text(max_size=8))
+
+    @settings(max_examples=200, deadline=None, derandomize=True, database=None)
+    @given(ctl=words, sen=words, flag_c=st.one_of(st.none(), st.sampled_from(CONTROLLERS)),
+           flag_s=st.one_of(st.none(), st.sampled_from(SENSORS)), with_fsc=st.booleans())
+    def check(ctl, sen, flag_c, flag_s, with_fsc):
+        tel = Telemetry(sensors=(fsc,) if with_fsc else (), pixel_scale_arcsec_per_px=0.17,
+                        synthetic=True, metadata={"controller": ctl, "sensors": sen})
+        try:
+            c, s = record_configuration(tel, "rec.npz", controller=flag_c,
+                                        sensors=flag_s, default_sensors="fsc+gyro")
+        except BuildError as exc:
+            assert "rec.npz" in str(exc)
+            assert "controller" in str(exc) or "sensors" in str(exc) or "FSC" in str(exc)
+        else:
+            assert c in CONTROLLERS and s in SENSORS and with_fsc
+
+    check()
