@@ -26,7 +26,7 @@ def project(tmp_path, monkeypatch):
     (tmp_path / "validation" / "rec.csv").write_text("a record\n")
     calls = []
 
-    def fake_run(case, project_dir="."):
+    def fake_run(case, project_dir=".", cache=None):
         calls.append(case.spec.id)
         return {"id": case.spec.id, "verdict": "pass", "n": len(calls)}
 
