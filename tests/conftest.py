@@ -58,6 +58,7 @@ SLOW = (
     "test_flight_analysis.py::test_figures_png_and_svg",
     "test_pointing_cli.py::test_text_table_and_figures",
     "test_plant_fsm.py::test_step_figures_match_python_control",
+    "test_trade_fuzz.py::test_a_mutated_trade_loads_or_is_refused_with_exit_2",
 )
 
 
