@@ -32,7 +32,8 @@ _EXPORTS = {"Scenario": "sim.scenario", "load_project": "verify.project",
             "simulate_batch": "campaign.montecarlo", "simulate_scenario": "sim.api",
             "write_reports": "report.writer"}
 
-__all__ = sorted([*_EXPORTS, "project_trades", "run_verification", "verify_and_report"])
+__all__ = sorted([*_EXPORTS, "project_trades", "run_robust", "run_verification",
+                  "verify_and_report"])
 
 __getattr__, __dir__ = lazy_exports("fgs_verify", _EXPORTS, globals())
 
@@ -73,7 +74,8 @@ def run_verification(project: Project, registry=None, *, only: Sequence[str] | N
     project.raise_for_errors()
     registry = registry if registry is not None else default_registry()
     req_ids, case_ids = select_ids(project, only)
-    cases = [project.cases[c] for c in case_ids]
+    # robust cases run only under run --robust (:func:`run_robust`)
+    cases = [project.cases[c] for c in case_ids if not project.cases[c].is_robust]
     log = log if log is not None else CampaignLog()
     # the optics' requirement-consistency analysis needs no simulation (~0.3 s): on a
     # thread while the cases run, not after them
@@ -96,6 +98,39 @@ def run_verification(project: Project, registry=None, *, only: Sequence[str] | N
     return doc
 
 
+def run_robust(project: Project, *, only: Sequence[str] | None = None, executor=None,
+               cache=None, progress: bool | str | Any = False) -> list[dict]:
+    """Run the robust cases ``only`` selects (all without it), write each one's
+    ``reports/robust/<CASE>/robust.json``; returns their records. Raises
+    :class:`~fgs_verify.errors.SpecError` if the project has errors."""
+    from datetime import datetime, timezone
+
+    from .robust.run import run_robust_case
+    from .robust.store import write_result
+    from .verify.runner import select_cases
+
+    project.raise_for_errors()
+    out = []
+    for case in select_cases(project, only):
+        if not case.is_robust:
+            continue
+        record = run_robust_case(project, case, executor=executor, cache=cache,
+                                 progress=progress)
+        now = datetime.now(timezone.utc).replace(microsecond=0).isoformat()
+        write_result(project, case, record, now)
+        out.append(record)
+    return out
+
+
+def _robust_entries(project: Project) -> list[dict]:
+    """The robust cases' last results and freshness; nothing is imported without one."""
+    if not any(c.is_robust for c in project.cases.values()):
+        return []
+    from .robust.store import robust_entries
+
+    return robust_entries(project)
+
+
 def project_trades(root: str | Path, formats: Sequence[str]) -> list[dict]:
     """The project's trade-study results for the report (none when no HTML/PDF is asked)."""
     if not ({"html", "pdf"} & set(formats)):
@@ -109,7 +144,8 @@ def verify_and_report(project_dir: str | Path, out: str | Path, formats: Sequenc
                       only: Sequence[str] | None = None, max_runs: int | None = None,
                       overrides: Sequence = (), executor=None, cache=None,
                       progress_mode: bool | str | None = False, warn=None,
-                      prepare_out=None):
+                      prepare_out=None, robust: bool = False,
+                      robust_out: list | None = None):
     """What ``fgs-verify run`` does once its arguments are parsed: load and validate the
     project (``SpecError``, nothing written, on bad input), check ``only``, then
     ``prepare_out(out)`` (create and probe the folder, recover a crashed write; returns
@@ -117,7 +153,10 @@ def verify_and_report(project_dir: str | Path, out: str | Path, formats: Sequenc
     something is simulated) and publish the reports as one set.
 
     Returns ``(results, written paths, RenderedReports)``; ``warn(line)`` gets the
-    project's warnings and the output folder's notes (default: stderr).
+    project's warnings and the output folder's notes (default: stderr). ``robust``: also run
+    the selected robust cases (:func:`run_robust`); either way the robust cases' last
+    results with their freshness (:func:`fgs_verify.robust.store.robust_entries`) go to the
+    report and are appended to ``robust_out`` when given.
     """
     import sys
 
@@ -150,6 +189,13 @@ def verify_and_report(project_dir: str | Path, out: str | Path, formats: Sequenc
         results = run_verification(project, only=only, jobs=getattr(executor, "jobs", 1),
                                    max_runs=max_runs, progress=progress,
                                    executor=executor, cache=cache)
+        if robust:
+            run_robust(project, only=only, executor=executor, cache=cache, progress=progress)
+        entries = _robust_entries(project)
+        if robust_out is not None:
+            robust_out.extend(entries)
+        if {"html", "pdf"} & set(formats):
+            trades = [*trades, *entries]
         written, rendered = publish_reports(
             results, out, formats, figure_cache_dir=cache.figures_dir if cache else None,
             trades=trades, worker=slot.worker, document=document)

@@ -37,6 +37,11 @@ def register(sub) -> None:
                            "then become inconclusive; recorded in the provenance)")
     runs.add_argument("--quick", action="store_true",
                       help="CI smoke run: same as --max-runs 2")
+    p.add_argument("--robust", action="store_true",
+                   help="also run the robust cases (a case whose uncertainty: is a mapping: a "
+                        "design over the model's uncertain parameters x seeds; with --only, "
+                        "those selected). Without it their last results are shown with their "
+                        "freshness")
     add_set_argument(p)
     add_format_argument(p)
     p.add_argument("--no-progress", action="store_true",
@@ -67,6 +72,24 @@ def print_summary(results: dict, file=None) -> None:
         print(f"{'not selected':<13} {rid:<11} only part of its evidence ran "
               f"({', '.join(cids)}); 'fgs-verify run --only {rid}' gives its status",
               file=file)
+
+
+def print_robust(entries: list[dict], file=None) -> None:
+    """One line per robust case: its last verdict and freshness, and what decides it."""
+    file = file or sys.stdout
+    for e in entries:
+        if e.get("never_run"):
+            print(f"  {'robust':<13} {e['name']:<15} never run: {e['rerun']}", file=file)
+            continue
+        fresh = "stale" if e.get("stale") else "fresh"
+        print(f"  {'robust':<13} {e['name']:<15} [{fresh}] {e.get('answer', '')}", file=file)
+        if e.get("stale"):
+            print(f"  {'':13} {'':15} {'; '.join(e.get('stale_reasons', []))}; re-run: "
+                  f"{e['rerun']}", file=file)
+        record = e.get("record") or {}
+        line = (record.get("deciding") or {}).get("line")
+        if line:
+            print(f"  {'':13} {'':15} {line}", file=file)
 
 
 def not_selected(results: dict) -> dict[str, list[str]]:
@@ -107,10 +130,13 @@ def _run(args: argparse.Namespace) -> int:
     if args.out is None:
         args.out = in_project(args, "reports")
     check_out_dir(args.out, args.formats)
+    robust: list[dict] = []
     results, written, rendered = verify_and_report(
         args.project, args.out, args.formats, only=args.only,
         max_runs=2 if args.quick else args.max_runs, overrides=overrides_of(args),
         executor=executor, cache=cache_from_args(args, args.project),
-        progress_mode=progress_from_args(args), prepare_out=prepare_out_dir)
+        progress_mode=progress_from_args(args), prepare_out=prepare_out_dir,
+        robust=args.robust, robust_out=robust)
     print_summary(results)
+    print_robust(robust)
     return report_rendering(rendered, written) or exit_code_for(results)

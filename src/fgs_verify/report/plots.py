@@ -462,3 +462,6 @@ def draw_image(p: dict):
     ax.imshow(img, interpolation="nearest")
     ax.set_axis_off()
     return fig
+
+
+from . import robust_plots  # noqa: E402,F401  (registers the robust section's "sobol" kind)

@@ -8,8 +8,10 @@
 * :func:`trades_view` — every trade study whose results were found, with its answer and
   figures; a trade whose inputs changed since it ran is labelled stale, never shown as
   current;
-* :func:`guidance_view` — the "Design guidance" lines: one per trade spec of the project,
-  its answer and its freshness (fresh, stale, never run).
+* :func:`guidance_view` — the "Design guidance" lines: one per trade spec and per robust
+  case of the project, its answer and its freshness (fresh, stale, never run).
+
+The robust cases' own section is :func:`fgs_verify.report.robust_view.robust_view`.
 """
 
 from __future__ import annotations
@@ -106,7 +108,7 @@ def trades_view(results: dict, book: FigureBook) -> list[TradeView]:
     :func:`fgs_verify.trade.report.load_trade_results`)."""
     out = []
     for t in results.get("trades") or []:
-        if t.get("never_run"):
+        if t.get("never_run") or t.get("kind") == "robust":   # robust: robust_view
             continue
         figs = []
         for f in t.get("figures", []):
@@ -137,16 +139,17 @@ def guidance_view(results: dict) -> list[GuidanceLine]:
     :func:`fgs_verify.trade.report.load_trade_results`): the latest answer and whether it
     still holds for the current inputs."""
     out = []
-    for t in results.get("trades") or []:
+    for t in results.get("trades") or []:   # trades and robust cases (their own "rerun")
         name = t["name"]
+        rerun = t.get("rerun") or f"fgs-verify trade run {name}"
         if t.get("never_run"):
             out.append(GuidanceLine(name, t.get("title") or name, "never run", "",
-                                    f"run: fgs-verify trade run {name}"))
+                                    f"run: {rerun}"))
             continue
         answer = " ".join(str(t.get("answer") or "no answer recorded").split())
         if t.get("stale"):
             reasons = "; ".join(t.get("stale_reasons", [])) or "inputs changed"
-            note = f"{reasons}; re-run: fgs-verify trade run {name}"
+            note = f"{reasons}; re-run: {rerun}"
         else:
             note = f"run {t.get('generated_at') or '?'}" + (
                 " (quick look: --points/--runs)" if t.get("quick_look") else "")

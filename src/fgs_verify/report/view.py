@@ -196,6 +196,8 @@ class ReportView:
     guidance: list = field(default_factory=list)
     #: the credibility table (issue 21, :mod:`fgs_verify.credibility.rows`)
     credibility: list = field(default_factory=list)
+    #: "Robust verdicts": each robust case's last result (:mod:`.robust_view`)
+    robust: list = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -402,6 +404,9 @@ def build_view(results: dict, stale: list[str] | None = None,
     reqs = [_requirement_view(r, cases, objectives, series, book, shown)
             for r in results["requirements"]]
     trades = trades_view(results, book)
+    from .robust_view import robust_view
+
+    robust = robust_view(results, book)
     summ = results["summary"]
     rc, cc = summ["requirements"], summ["cases"]
     n_req = sum(rc.values())
@@ -437,4 +442,5 @@ def build_view(results: dict, stale: list[str] | None = None,
         models=_models_view(results), consistency=_consistency_view(results),
         render_notes=list(prov.get("render_notes", [])), figures=book.requests,
         trades=trades, document=doc.model_dump(mode="json"), run_id=run_id(results),
-        guidance=guidance_view(results), credibility=credibility_rows(results))
+        guidance=guidance_view(results), credibility=credibility_rows(results),
+        robust=robust)

@@ -27,18 +27,26 @@ def _salib():
     return sample, analyze
 
 
-def _problem(d: int) -> dict:
-    return {"num_vars": d, "names": [f"u{i}" for i in range(d)], "bounds": [[0.0, 1.0]] * d}
+def _problem(d: int, groups: list[str] | None = None) -> dict:
+    out = {"num_vars": d, "names": [f"u{i}" for i in range(d)], "bounds": [[0.0, 1.0]] * d}
+    if groups is not None:
+        if len(groups) != d:
+            raise ValueError(f"{len(groups)} group labels for {d} parameters")
+        if len(set(groups)) < d:   # SALib's grouped estimators; ungrouped when all distinct
+            out["groups"] = list(groups)
+    return out
 
 
-def saltelli_design(d: int, n_base: int, seed: int) -> np.ndarray:
+def saltelli_design(d: int, n_base: int, seed: int,
+                    groups: list[str] | None = None) -> np.ndarray:
     """The Saltelli design of ``[0, 1]^d`` with ``n_base`` base samples (a power of 2):
-    (n_base (2d + 2), d)."""
+    (n_base (2g + 2), d), ``g`` = d or the number of distinct ``groups`` (d labels: the
+    columns of one group move together, and the indices are per group)."""
     if n_base < 2 or n_base & (n_base - 1):
         raise ValueError(f"n_base must be a power of 2 (>= 2) for the Sobol sequence, got "
                          f"{n_base}")
     sample, _ = _salib()
-    u = sample.sample(_problem(d), n_base, calc_second_order=True, scramble=True, seed=seed)
+    u = sample.sample(_problem(d, groups), n_base, calc_second_order=True, scramble=True, seed=seed)
     return np.clip(u, 1e-12, 1.0 - 1e-12)
 
 
@@ -69,22 +77,30 @@ class SobolIndices:
 
 
 def sobol_indices(y: np.ndarray, names: list[str], *, seed: int, conf_level: float = 0.95,
-                  num_resamples: int = 200) -> SobolIndices:
-    """Indices from the outputs ``y`` (n_base (2d + 2),) of a :func:`saltelli_design`, in
-    that design's order; ``names`` (d,) label the parameters."""
+                  num_resamples: int = 200, groups: list[str] | None = None) -> SobolIndices:
+    """Indices from the outputs ``y`` (n_base (2g + 2),) of a :func:`saltelli_design`, in
+    that design's order; ``names`` (d,) label the parameters. With ``groups`` (d labels, as
+    given to the design) the indices are per group, named by the groups in order of first
+    appearance."""
     d = len(names)
+    if groups is not None and len(set(groups)) < d:
+        problem = _problem(d, groups)
+        names = list(dict.fromkeys(groups))
+    else:
+        problem = _problem(d)
+    g = len(names)
     y = np.asarray(y, dtype=float).ravel()
-    if y.size % (2 * d + 2):
-        raise ValueError(f"{y.size} outputs do not fit a Saltelli design of {d} parameters "
-                         f"(a multiple of 2d + 2 = {2 * d + 2})")
+    if y.size % (2 * g + 2):
+        raise ValueError(f"{y.size} outputs do not fit a Saltelli design of {g} parameters "
+                         f"(a multiple of 2g + 2 = {2 * g + 2})")
     if not np.all(np.isfinite(y)):
         raise ValueError("the outputs must be finite to compute Sobol indices")
     var = float(np.var(y))
     if var == 0.0:
-        zeros = (0.0,) * d
+        zeros = (0.0,) * g
         return SobolIndices(tuple(names), zeros, zeros, zeros, zeros, 0.0, conf_level)
     _, analyze = _salib()
-    res = analyze.analyze(_problem(d), y, calc_second_order=True, num_resamples=num_resamples,
+    res = analyze.analyze(problem, y, calc_second_order=True, num_resamples=num_resamples,
                           conf_level=conf_level, seed=seed, print_to_console=False)
 
     def tup(key):

@@ -29,11 +29,13 @@ class WorstCase:
 
 def worst_case(margin: Callable[[np.ndarray], float], d: int, *, budget: int,
                start: np.ndarray | None = None, start_margins: np.ndarray | None = None,
-               population: int = 8, seed: int = 0) -> WorstCase:
-    """Minimise ``margin(u)`` over ``[0, 1]^d`` within ``budget`` calls of ``margin``.
+               population: int = 8, seed: int = 0, vectorized: bool = False) -> WorstCase:
+    """Minimise ``margin(u)`` over ``[0, 1]^d`` within ``budget`` evaluations of ``margin``.
 
     ``start`` (m, d) / ``start_margins`` (m,): points already evaluated (the design); the
     ``population`` smallest become the first generation (topped up with random points).
+    ``vectorized``: ``margin`` takes a whole generation ``u`` (m, d) and returns (m,)
+    margins (one batch of runs per generation, spread over the workers).
     """
     from scipy.optimize import differential_evolution
 
@@ -62,11 +64,21 @@ def worst_case(margin: Callable[[np.ndarray], float], d: int, *, budget: int,
         seen_m.append(m)
         return m
 
+    def f_batch(x: np.ndarray) -> np.ndarray:   # scipy hands over (d, m)
+        nonlocal evaluations
+        pts = np.array(np.atleast_2d(x).T, dtype=float)
+        m = np.asarray(margin(pts), dtype=float).reshape(len(pts))
+        evaluations += len(pts)
+        seen_u.extend(pts)
+        seen_m.extend(m.tolist())
+        return m
+
     # The initial population is evaluated again by the optimiser: it counts in the budget.
     generations = max(0, budget // population - 1)
-    res = differential_evolution(f, [(0.0, 1.0)] * d, init=init, maxiter=generations,
-                                 popsize=1, polish=False, seed=rng, tol=1e-8, atol=0.0,
-                                 updating="deferred")
+    res = differential_evolution(f_batch if vectorized else f, [(0.0, 1.0)] * d, init=init,
+                                 maxiter=generations, popsize=1, polish=False, seed=rng,
+                                 tol=1e-8, atol=0.0, updating="deferred",
+                                 vectorized=vectorized)
     i = int(np.argmin(seen_m))
     return WorstCase(tuple(float(x) for x in seen_u[i]), float(seen_m[i]), evaluations,
                      bool(res.success and res.nit < generations))

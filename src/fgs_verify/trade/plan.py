@@ -248,10 +248,9 @@ def _criterion_setting(project: Project, case: LoadedCase, name: str) -> float |
     return None
 
 
-def _digests(spec: TradeSpec, project: Project, case: LoadedCase, model: LoadedModel
-             ) -> tuple[dict[str, Any], dict[str, str]]:
-    """Canonical content digests of what the result depends on (a comment or a key order
-    never changes them) and the sha256 of the files behind them."""
+def input_digests(project: Project, case: LoadedCase, model: LoadedModel) -> dict[str, Any]:
+    """Canonical content digests of a case, its model and its linked requirements (what a
+    stored study result depends on besides its own spec; also robust cases')."""
     from ..campaign.fingerprint import digest
 
     def of(m) -> str:
@@ -259,8 +258,20 @@ def _digests(spec: TradeSpec, project: Project, case: LoadedCase, model: LoadedM
 
     reqs = {link.requirement_id: project.requirements[link.requirement_id]
             for link in case.links}
-    digests = {"trade": of(spec), "case": of(case.spec), "model": of(model.spec),
-               "requirements": {rid: of(r.spec) for rid, r in sorted(reqs.items())}}
+    return {"case": of(case.spec), "model": of(model.spec),
+            "requirements": {rid: of(r.spec) for rid, r in sorted(reqs.items())}}
+
+
+def _digests(spec: TradeSpec, project: Project, case: LoadedCase, model: LoadedModel
+             ) -> tuple[dict[str, Any], dict[str, str]]:
+    """Canonical content digests of what the result depends on (a comment or a key order
+    never changes them) and the sha256 of the files behind them."""
+    from ..campaign.fingerprint import digest
+
+    reqs = {link.requirement_id: project.requirements[link.requirement_id]
+            for link in case.links}
+    digests = {"trade": digest(spec.model_dump(mode="json")),
+               **input_digests(project, case, model)}
     root = project.root
     paths = [case.document.path if spec.base.case is None else
              project.cases[spec.base.case].path, model.path, *(r.path for r in reqs.values())]

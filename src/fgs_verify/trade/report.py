@@ -28,9 +28,12 @@ from ..errors import FgsVerifyError, SpecError
 RESULTS_GLOB = "reports/trades/*/trade.json"
 
 
-def _changes(stored: dict, current: dict, case_label: str) -> list[str]:
+def input_changes(stored: dict, current: dict, case_label: str) -> list[str]:
+    """Why the stored digests of a study (a trade, a robust case) differ from the current
+    ones (empty: fresh); keys ``trade`` (when present), ``case``, ``model``,
+    ``requirements``."""
     out = []
-    if stored.get("trade") != current["trade"]:
+    if "trade" in current and stored.get("trade") != current["trade"]:
         out.append("the trade spec changed since it ran")
     if stored.get("case") != current["case"]:
         out.append(f"the base case {case_label} changed since it ran")
@@ -67,7 +70,7 @@ def check_trade(doc: dict, root: Path, project=None) -> list[str]:
         first = exc.issues[0].format() if isinstance(exc, SpecError) else str(exc)
         return [f"the trade no longer validates: {first}"]
     stored = doc.get("provenance", {}).get("digests", {})
-    return _changes(stored, plan.digests, str(doc.get("base", {}).get("case") or "scenario"))
+    return input_changes(stored, plan.digests, str(doc.get("base", {}).get("case") or "scenario"))
 
 
 def load_trade_results(project_root: str | Path,

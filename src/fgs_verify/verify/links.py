@@ -365,9 +365,9 @@ def resolve_case(root: Path, spec: CaseSpec, doc: YamlDocument, reqs, registry: 
         if needs_sim:
             disturbance_path = _check_disturbance(spec, doc, issues)
     uncertainty = 0.0
-    if spec.uncertainty is not None:
+    if spec.margin_uncertainty is not None:
         try:
-            uncertainty = abs(threshold_in_unit(spec.uncertainty, metric.unit))
+            uncertainty = abs(threshold_in_unit(spec.margin_uncertainty, metric.unit))
         except ValueError as exc:
             issues.append(doc.issue(("uncertainty",), str(exc).replace("threshold",
                                                                         "uncertainty")))

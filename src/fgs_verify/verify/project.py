@@ -80,6 +80,11 @@ class LoadedCase:
         return self.spec.scenario.monte_carlo.seeds_for(self.runs)
 
     @property
+    def is_robust(self) -> bool:
+        """True for a robust case (``uncertainty:`` a mapping): run by ``run --robust``."""
+        return self.spec.robust is not None
+
+    @property
     def is_statistical(self) -> bool:
         """True when the case's links are confidence-bounded criteria."""
         return bool(self.links) and all(link.is_statistical for link in self.links)
@@ -307,6 +312,10 @@ def _load_cases(root: Path, reqs, registry: MetricRegistry, issues: list[Issue],
                                 broken, overrides=overrides)
         cases[spec.id] = LoadedCase(spec=spec, document=doc, sha256=sha256_file(path),
                                     claimed=claimed_links(spec, reqs), **resolved)
+        if spec.robust is not None:
+            from .robust_check import robust_issues
+
+            issues.extend(robust_issues(cases[spec.id], models, registry))
     return cases
 
 

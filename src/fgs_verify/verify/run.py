@@ -43,8 +43,8 @@ def complete_requirements(project: Project, only: Sequence[str], case_ids: Seque
     reqs = {i for i in only if i in project.requirements}
     for cid in case_ids:
         for rid in project.cases[cid].requirement_ids:
-            if rid in project.requirements and all(
-                    c.spec.id in selected for c in project.cases_for(rid)):
+            if rid in project.requirements and all(   # robust cases: run --robust
+                    c.spec.id in selected or c.is_robust for c in project.cases_for(rid)):
                 reqs.add(rid)
     return reqs
 

@@ -14,10 +14,11 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, WithJsonSchema, field_validator, model_validator
+from pydantic import Discriminator, Field, Tag, WithJsonSchema, field_validator, model_validator
 
 from ..spec.base import NonNegativeFloat, StrictModel, ranged
 from ..spec.limits import MAX_DURATION_S
+from .robust_schema import RobustUncertainty
 
 #: Requirement, objective and case ids: upper-case words joined by '-' (GB-FGS-010, VC-OTA-020-01).
 ID_PATTERN = r"^[A-Z][A-Z0-9]*(-[A-Z0-9]+)+$"
@@ -264,13 +265,27 @@ class Window(StrictModel):
     settle_s: NonNegativeFloat = 0.0
 
 
+def _uncertainty_kind(v: Any) -> str:
+    return "robust[mapping]" if isinstance(v, (dict, RobustUncertainty)) else "quantity[text]"
+
+
+#: ``uncertainty:`` is a quantity (the margin band of a deterministic verdict) or a mapping
+#: (a robust case, :mod:`.robust_schema`). The tags carry '[' so that located errors leave
+#: them out of the field path (``spec.validation``).
+_Uncertainty = Annotated[
+    Annotated[str, Tag("quantity[text]"), _QUANTITY_JSON]
+    | Annotated[RobustUncertainty, Tag("robust[mapping]")],
+    Discriminator(_uncertainty_kind)] | None
+
+
 class CaseSpec(StrictModel):
     """A verification case (``verification/<id>.yaml``).
 
     ``verifies`` lists links ``REQ-ID`` (requirement with one criterion) or
     ``REQ-ID#criterion``; every linked criterion must use ``metric``. The value is the
     ``statistic`` over all runs (seeds x elevations). ``uncertainty`` (same unit family as
-    the threshold) makes a verdict ``inconclusive`` when |margin| is within it. ``role``:
+    the threshold) makes a verdict ``inconclusive`` when |margin| is within it; given as a
+    mapping it makes the case robust (:mod:`.robust_schema`, run by ``run --robust``). ``role``:
     ``verdict`` cases decide the requirement's status; ``informative`` cases (another reading
     of an ambiguous requirement, a trade study) are run and reported but not rolled up.
     """
@@ -284,15 +299,25 @@ class CaseSpec(StrictModel):
     conditions: dict[str, Any] = Field(default_factory=dict)
     statistic: Statistic = "value"
     window: Window = Window()
-    uncertainty: Annotated[str | None, _OPTIONAL_QUANTITY_JSON] = None
+    uncertainty: _Uncertainty = None
     role: Literal["verdict", "informative"] = "verdict"
     assumptions: list[Annotated[str, Field(min_length=1)]] = Field(default_factory=list)
     tags: list[Annotated[str, Field(min_length=1)]] = Field(default_factory=list)
 
     @field_validator("uncertainty", mode="before")
     @classmethod
-    def _uncertainty(cls, v: Any) -> str | None:
-        return None if v is None else _quantity_text(v)
+    def _uncertainty(cls, v: Any) -> Any:
+        return v if v is None or isinstance(v, dict) else _quantity_text(v)
+
+    @property
+    def robust(self) -> RobustUncertainty | None:
+        """The robust block (``uncertainty:`` given as a mapping), else None."""
+        return self.uncertainty if isinstance(self.uncertainty, RobustUncertainty) else None
+
+    @property
+    def margin_uncertainty(self) -> str | None:
+        """The model uncertainty band (``uncertainty:`` given as a quantity), else None."""
+        return self.uncertainty if isinstance(self.uncertainty, str) else None
 
 
 def split_link(link: str) -> tuple[str, str | None]:

@@ -266,6 +266,29 @@
   ]
 ]
 
+// --- robust verdicts (issue 22) ----------------------------------------------------------
+#if d.robust.len() > 0 [
+  = Robust verdicts <robust>
+  #note[Robust cases (fgs-verify run --robust): the verdict over the model's stated
+    uncertainties (a design of parameter samples x fresh seeds), the worst case a bounded
+    search found, and the Sobol indices that say which assumptions decide it. A plain run
+    does not run them: it shows their last result, fresh, STALE (not current evidence) or
+    never run.]
+  #for r in d.robust [
+    == #r.title (#mono(r.name)) #vbadge(r.verdict) #note(r.freshness)
+    #if r.freshness == "stale" { boxed(vcol.stale)[Stale: re-run #mono(r.rerun): #list(tight: true, ..r.stale_reasons)] }
+    #if r.deciding != "" [*What decides it:* #r.deciding]
+
+    #for line in r.lines [#note(line) \ ]
+    #if r.worst.len() > 0 {
+      table(columns: (auto, auto), table.header[Worst case: parameter][Value],
+        ..r.worst.map(w => (mono(w.at(0)), w.at(1))).flatten())
+    }
+    #if r.freshness == "never run" [#note(r.answer)]
+    #for (key, caption) in r.figures { fig((key: key, caption: caption)) }
+  ]
+]
+
 // --- credibility (issue 21) --------------------------------------------------------------
 #if d.credibility.len() > 0 [
   = Credibility of the verdicts <credibility>
