@@ -7,7 +7,7 @@ description: >-
   distributions of models/gigabit.yaml 'uncertainty:'; every disturbance entry is selected by
   its prefix). A Sobol design of 16 parameter samples x 3 fresh seeds gives the probability of
   compliance with its one-sided Clopper-Pearson bound (a clear failure stops it after 12 runs);
-  a Saltelli design of 4 base samples says which assumptions decide the verdict; a bounded
+  a Saltelli design of 8 base samples says which assumptions decide the verdict; a bounded
   differential-evolution search finds the worst case. Run with 'fgs-verify run --robust'.
 verifies: [GB-FGS-010]
 scenario:
@@ -24,9 +24,9 @@ uncertainty:
   design: {kind: sobol, points: 16}
   seeds_per_point: 3
   seed: 20000
-  sensitivity: {base_samples: 4}
+  sensitivity: {base_samples: 8}
   worst_case: {budget: 16, population: 8}
-  max_runs: 240
+  max_runs: 400
   early_stop: true
 assumptions:
   - The uncertainties are the Phase-A assumptions of models/gigabit.yaml 'uncertainty:' (each entry states its source); nothing else varies.

@@ -164,7 +164,7 @@ def run_points(plan: RobustPlan, u: np.ndarray, first_seeds: Sequence[int], k: i
     project, cases = _points_project(plan, rows, first_seeds, k, tag)
     log = CampaignLog()
     outcomes, _ = run_cases(project, plan.registry, cases, executor=executor, cache=cache,
-                            progress=progress, log=log)
+                            progress=progress, log=log, keep_evidence=False)
     if tally is not None:
         for name in ("runs", "simulated", "reused"):
             tally[name] = tally.get(name, 0) + getattr(log, name)

@@ -189,9 +189,11 @@ def _section_failures(project: Project, needs) -> dict:
 
 def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[LoadedCase], *,
               jobs: int = 1, max_runs: int | None = None, progress: bool | str | None = False,
-              executor=None, cache=None,
-              log: CampaignLog | None = None) -> tuple[list[CaseOutcome], dict]:
+              executor=None, cache=None, log: CampaignLog | None = None,
+              keep_evidence: bool = True) -> tuple[list[CaseOutcome], dict]:
     """Evaluate ``cases``; returns their outcomes and ``{Scenario: scenario record}``.
+    ``keep_evidence``: keep each scenario's first-seed series and the PSD cross-check runs
+    for the report (robust design points do without: their runs store no signals).
 
     ``executor``: an ``ExecutorSpec`` / open ``Executor`` (default: serial, or ``jobs``
     processes when ``jobs`` > 1); ``cache``: a ``ResultCache`` or None (no caching);
@@ -201,6 +203,9 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
     static_runs = static_evidence = None
     plans, needs = plan_cases(project, registry, cases, max_runs)
     products = scenario_products(project, cases, plans)
+    if not keep_evidence:
+        for sp in products.values():
+            sp.seed_products.clear()
     failures = _section_failures(project, needs)
     todo = {k: v for k, v in needs.items() if k not in failures}
     if executor is None:
@@ -213,11 +218,13 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
         with ThreadPoolExecutor(1, thread_name_prefix="fgs-verify-cases") as pool:
             static = pool.submit(_static_outcomes, project, registry, cases, plans)
             records, more = engine_records(project, todo, executor=executor, cache=cache,
-                                           progress=progress, log=log, products=products)
+                                           progress=progress, log=log, products=products,
+                                           evidence=keep_evidence)
             static_runs, static_evidence = static.result()
     else:
         records, more = engine_records(project, todo, executor=executor, cache=cache,
-                                       progress=progress, log=log, products=products)
+                                       progress=progress, log=log, products=products,
+                                           evidence=keep_evidence)
     failures.update(more)
     if static_runs is None:
         static_runs, static_evidence = _static_outcomes(project, registry, cases, plans)

@@ -42,9 +42,12 @@ Failures = dict[Scenario, tuple[str, str]]
 
 
 def engine_records(project, needs: dict[Scenario, list[int]], *, executor, cache,
-                   progress, log: CampaignLog, products=None) -> tuple[Records, Failures]:
+                   progress, log: CampaignLog, products=None,
+                   evidence: bool = True) -> tuple[Records, Failures]:
     """Records through the campaign engine (cache + executor); ``products``: the
-    :class:`~.planning.ScenarioProducts` of each scenario (pointing indices, PSD)."""
+    :class:`~.planning.ScenarioProducts` of each scenario (pointing indices, PSD);
+    ``evidence``: keep the first seed's evidence series (False: robust design points,
+    which plot none)."""
     keys = list(needs)
     products = products or {}
 
@@ -53,7 +56,8 @@ def engine_records(project, needs: dict[Scenario, list[int]], *, executor, cache
         return ScenarioRequest(project.models[k.model], k, needs[k],
                                products=tuple(sp.products.values()) if sp else (),
                                seed_products=dict(sp.seed_products) if sp else {},
-                               evidence=EVIDENCE, evidence_seed=needs[k][0], label=k.label())
+                               evidence=EVIDENCE if evidence else None,
+                               evidence_seed=needs[k][0], label=k.label())
 
     requests = [request(k) for k in keys]
     res = run_scenarios(requests, executor=executor, cache=cache,
