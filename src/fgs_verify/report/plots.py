@@ -464,4 +464,7 @@ def draw_image(p: dict):
     return fig
 
 
-from . import robust_plots  # noqa: E402,F401  (registers the robust section's "sobol" kind)
+# The robust section's Sobol chart (issue 22), drawn by its own module.
+from .robust_plots import draw_sobol, sobol_size_in  # noqa: E402
+
+kind("sobol", sobol_size_in)(draw_sobol)

@@ -1,14 +1,12 @@
 """The robust section's figure: Sobol indices per assumption as a bar chart (issue 22).
 
-Registered as the figure kind ``sobol`` (imported by :mod:`.plots`, so the drawing process
-knows it too). One panel for the metric and, when some sensitivity runs pass and some fail,
+Registered as the figure kind ``sobol`` by :mod:`.plots` (so the drawing process knows it
+too; this module imports nothing of it). One panel for the metric and, when some sensitivity runs pass and some fail,
 one for the failure indicator: first-order (S1) and total (ST) index of every assumption,
 with their bootstrap intervals as error bars.
 """
 
 from __future__ import annotations
-
-from .plots import _figure, kind
 
 _S1, _ST = "#4c78a8", "#f58518"
 
@@ -34,19 +32,24 @@ def sobol_payload(record: dict | None) -> dict | None:
     return {"case": record["case"], "panels": panels, "runs": sens["runs"]}
 
 
-def _size_in(p: dict) -> tuple[float, float]:
+def sobol_size_in(p: dict) -> tuple[float, float]:
+    """The chart's design size, inches."""
     n = max(len(q["names"]) for q in p["panels"])
     return 7.0, len(p["panels"]) * (0.32 * n + 0.6) + 0.6
 
 
-@kind("sobol", _size_in)
 def draw_sobol(p: dict):
     """Horizontal grouped bars: S1 and ST per assumption, bootstrap intervals as whiskers."""
     import numpy as np
+    from matplotlib.figure import Figure
 
     names = max((q["names"] for q in p["panels"]), key=len)
+    width, height = sobol_size_in(p)
     left = min(3.0, 0.3 + 0.07 * max(len(s) for s in names))
-    fig, axes = _figure(*_size_in(p), nrows=len(p["panels"]), left_in=left)
+    fig = Figure(figsize=(width, height))
+    axes = fig.subplots(len(p["panels"]), 1, squeeze=False)[:, 0]
+    fig.subplots_adjust(left=left / width, right=1.0 - 0.15 / width, bottom=0.5 / height,
+                        top=1.0 - 0.35 / height, hspace=0.45)
     for ax, q in zip(axes, p["panels"], strict=True):
         y = np.arange(len(q["names"]))[::-1]
         h = 0.38
@@ -64,4 +67,4 @@ def draw_sobol(p: dict):
     return fig
 
 
-__all__ = ["draw_sobol", "sobol_payload"]
+__all__ = ["draw_sobol", "sobol_payload", "sobol_size_in"]
