@@ -32,7 +32,7 @@ _EXPORTS = {"Scenario": "sim.scenario", "load_project": "verify.project",
             "simulate_batch": "campaign.montecarlo", "simulate_scenario": "sim.api",
             "write_reports": "report.writer"}
 
-__all__ = sorted([*_EXPORTS, "project_trades", "run_robust", "run_verification",
+__all__ = sorted([*_EXPORTS, "project_robust", "project_trades", "run_robust", "run_verification",
                   "verify_and_report"])
 
 __getattr__, __dir__ = lazy_exports("fgs_verify", _EXPORTS, globals())
@@ -129,6 +129,21 @@ def _robust_entries(project: Project) -> list[dict]:
     from .robust.store import robust_entries
 
     return robust_entries(project)
+
+
+def project_robust(root: str | Path, formats: Sequence[str]) -> list[dict]:
+    """The robust cases' last results for ``fgs-verify report`` (none when no HTML/PDF is
+    asked, or when the project does not load: the report then has no robust section)."""
+    if not ({"html", "pdf"} & set(formats)):
+        return []
+    from .errors import FgsVerifyError
+    from .verify.project import load_project
+
+    try:
+        project = load_project(root)
+    except FgsVerifyError:
+        return []
+    return _robust_entries(project) if not project.errors else []
 
 
 def project_trades(root: str | Path, formats: Sequence[str]) -> list[dict]:

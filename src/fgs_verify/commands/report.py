@@ -56,6 +56,7 @@ def _report(args: argparse.Namespace) -> int:
     from ..report.render_worker import render_worker_for
     from ..report.writer import publish_reports
     from ..trace.provenance import stale_files
+    from ..api import project_robust
     from .run import project_trades, report_rendering
 
     results = load_results(args.results)
@@ -80,6 +81,7 @@ def _report(args: argparse.Namespace) -> int:
         written, rendered = publish_reports(
             results, out, args.formats, stale,
             figure_cache_dir=cache.figures_dir if cache else None,
-            trades=project_trades(args.project, args.formats),
+            trades=[*project_trades(args.project, args.formats),
+                    *project_robust(args.project, args.formats)],
             worker=slot.worker, document=document)
     return report_rendering(rendered, written)

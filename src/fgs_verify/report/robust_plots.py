@@ -9,6 +9,8 @@ with their bootstrap intervals as error bars.
 from __future__ import annotations
 
 _S1, _ST = "#4c78a8", "#f58518"
+#: In the payload, so a change of this drawing is a new figure for the figure cache.
+DRAWING_VERSION = 2
 
 
 def sobol_payload(record: dict | None) -> dict | None:
@@ -29,13 +31,14 @@ def sobol_payload(record: dict | None) -> dict | None:
                        "conf_level": idx["conf_level"]})
     if not panels:
         return None
-    return {"case": record["case"], "panels": panels, "runs": sens["runs"]}
+    return {"case": record["case"], "panels": panels, "runs": sens["runs"],
+            "drawing": DRAWING_VERSION}
 
 
 def sobol_size_in(p: dict) -> tuple[float, float]:
     """The chart's design size, inches."""
     n = max(len(q["names"]) for q in p["panels"])
-    return 7.0, len(p["panels"]) * (0.32 * n + 0.6) + 0.6
+    return 7.0, len(p["panels"]) * (0.32 * n + 0.9) + 0.6
 
 
 def draw_sobol(p: dict):
@@ -48,8 +51,10 @@ def draw_sobol(p: dict):
     left = min(3.0, 0.3 + 0.07 * max(len(s) for s in names))
     fig = Figure(figsize=(width, height))
     axes = fig.subplots(len(p["panels"]), 1, squeeze=False)[:, 0]
+    n, gap_in = len(p["panels"]), 0.75   # room for the x ticks and the next panel's title
+    axes_in = (height - 0.85 - (n - 1) * gap_in) / n
     fig.subplots_adjust(left=left / width, right=1.0 - 0.15 / width, bottom=0.5 / height,
-                        top=1.0 - 0.35 / height, hspace=0.45)
+                        top=1.0 - 0.35 / height, hspace=gap_in / axes_in)
     for ax, q in zip(axes, p["panels"], strict=True):
         y = np.arange(len(q["names"]))[::-1]
         h = 0.38

@@ -24,7 +24,8 @@ class RobustView:
     answer: str
     deciding: str             # the one or two assumptions, in words
     lines: list[str] = field(default_factory=list)
-    worst: list[tuple[str, str]] = field(default_factory=list)   # (parameter, value)
+    #: (parameter, value at the worst case, nominal value)
+    worst: list[tuple[str, str, str]] = field(default_factory=list)
     stale_reasons: list[str] = field(default_factory=list)
     rerun: str = ""
     figures: list[tuple[str, str]] = field(default_factory=list)  # (key, caption)
@@ -82,8 +83,9 @@ def robust_view(results: dict, book: FigureBook) -> list[RobustView]:
         if key:
             figs.append((key, f"{e['name']}: Sobol first-order and total indices per "
                               "assumption, with bootstrap intervals"))
-        worst = [(k, f"{v:.6g}") for k, v in ((r.get("worst_case") or {})
-                                              .get("parameters") or {}).items()]
+        nominal = {q["path"]: q.get("nominal") for q in r.get("parameters", [])}
+        worst = [(k, f"{v:.6g}", "—" if nominal.get(k) is None else f"{nominal[k]:.6g}")
+                 for k, v in ((r.get("worst_case") or {}).get("parameters") or {}).items()]
         out.append(RobustView(
             e["name"], e.get("title", e["name"]), "stale" if e.get("stale") else "fresh",
             r.get("verdict", "error"), e.get("answer", ""),

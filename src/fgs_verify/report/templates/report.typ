@@ -132,12 +132,12 @@
   No trade study is defined for this project (`trades/*.yaml`).
 ] else [
   #block(sticky: true)[The latest answer of each trade study (fgs-verify trade run NAME) and
-    whether it still holds: _fresh_ (its trade spec, base case, model and requirements are
-    unchanged since it ran), _stale_ (one of them changed: not current evidence) or _never
-    run_.]
+    robust case (fgs-verify run --robust) and whether it still holds: _fresh_ (its spec,
+    case, model and requirements are unchanged since it ran), _stale_ (one of them changed:
+    not current evidence) or _never run_.]
 
   #table(columns: (auto, auto, 1fr),
-    table.header[Trade][Freshness][Answer],
+    table.header[Study][Freshness][Answer],
     ..d.guidance.map(g => (
       [#mono(g.name) \ #note(g.title)],
       badge(g.freshness.replace(" ", "_"), upper(g.freshness)),
@@ -281,8 +281,8 @@
 
     #for line in r.lines [#note(line) \ ]
     #if r.worst.len() > 0 {
-      table(columns: (auto, auto), table.header[Worst case: parameter][Value],
-        ..r.worst.map(w => (mono(w.at(0)), w.at(1))).flatten())
+      table(columns: (auto, auto, auto), table.header[Worst case: parameter][Value][Nominal],
+        ..r.worst.map(w => (mono(w.at(0)), w.at(1), w.at(2))).flatten())
     }
     #if r.freshness == "never run" [#note(r.answer)]
     #for (key, caption) in r.figures { fig((key: key, caption: caption)) }
