@@ -58,6 +58,8 @@ SLOW = (
     "test_flight_analysis.py::test_figures_png_and_svg",
     "test_pointing_cli.py::test_text_table_and_figures",
     "test_plant_fsm.py::test_step_figures_match_python_control",
+    "test_robust_cases.py::test_zero_width_uncertainty_gives_the_nominal_verdict_bit_for_bit",
+    "test_robust_cases.py::test_run_robust_report_draws_the_sobol_chart",
 )
 
 

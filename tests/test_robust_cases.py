@@ -335,7 +335,7 @@ sensitivity: {base_samples: 4}
 worst_case: {budget: 8}
 max_runs: 64""")
     entries: list = []
-    _, written, rendered = verify_and_report(p, p / "reports", ["html"], robust=True,
+    _, _written, rendered = verify_and_report(p, p / "reports", ["html"], robust=True,
                                              executor=Sim().executor(), robust_out=entries)
     assert not rendered.missing
     html = (p / "reports" / "report.html").read_text()

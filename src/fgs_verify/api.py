@@ -25,6 +25,7 @@ from typing import Any
 from typing import TYPE_CHECKING
 
 from ._lazy import lazy_exports
+from datetime import UTC
 
 #: Names this module hands on from the rooms below, imported on first use (the simulation
 #: and the renderers are heavy; loading a project needs neither).
@@ -103,7 +104,7 @@ def run_robust(project: Project, *, only: Sequence[str] | None = None, executor=
     """Run the robust cases ``only`` selects (all without it), write each one's
     ``reports/robust/<CASE>/robust.json``; returns their records. Raises
     :class:`~fgs_verify.errors.SpecError` if the project has errors."""
-    from datetime import datetime, timezone
+    from datetime import datetime
 
     from .robust.run import run_robust_case
     from .robust.store import write_result
@@ -116,7 +117,7 @@ def run_robust(project: Project, *, only: Sequence[str] | None = None, executor=
             continue
         record = run_robust_case(project, case, executor=executor, cache=cache,
                                  progress=progress)
-        now = datetime.now(timezone.utc).replace(microsecond=0).isoformat()
+        now = datetime.now(UTC).replace(microsecond=0).isoformat()
         write_result(project, case, record, now)
         out.append(record)
     return out

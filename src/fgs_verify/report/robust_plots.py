@@ -1,9 +1,9 @@
 """The robust section's figure: Sobol indices per assumption as a bar chart (issue 22).
 
 Registered as the figure kind ``sobol`` by :mod:`.plots` (so the drawing process knows it
-too; this module imports nothing of it). One panel for the metric and, when some sensitivity runs pass and some fail,
-one for the failure indicator: first-order (S1) and total (ST) index of every assumption,
-with their bootstrap intervals as error bars.
+too; this module imports nothing of it). One panel for the metric and, when some
+sensitivity runs pass and some fail, one for the failure indicator: first-order (S1) and
+total (ST) index of every assumption, with their bootstrap intervals as error bars.
 """
 
 from __future__ import annotations

@@ -120,7 +120,7 @@ def _sensitivity(plan: RobustPlan, runner: dict) -> dict | None:
     kw = dict(seed=b.seed, groups=groups)
     metric = sobol_indices(y, plan.names, **kw).to_json()
     failure = sobol_indices(fails, plan.names, **kw).to_json()
-    return {"base_samples": n, "runs": int(len(u)), "seed": b.seed,
+    return {"base_samples": n, "runs": len(u), "seed": b.seed,
             "metric": metric, "failure": failure,
             "failing_runs": int(fails.sum()), "labels": {
                 g: assumption_label(g) for g in plan.assumptions}}
