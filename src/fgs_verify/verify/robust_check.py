@@ -76,7 +76,7 @@ def robust_issues(case, models: dict, registry) -> list[Issue]:
             case.conditions):
         issues.append(doc.issue(("metric",), "a robust case varies a simulation: its metric "
                                              "must need one (e.g. pointing_index)"))
-    if not case.links:
+    if not case.spec.verifies:   # links that do not resolve are reported where they fail
         issues.append(doc.issue(("verifies",), "a robust case judges a criterion: link it "
                                                "(verifies: [REQ-ID])"))
     if isinstance(case.spec.scenario.elevation_deg, list):
