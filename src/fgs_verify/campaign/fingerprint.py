@@ -34,7 +34,7 @@ MODEL_INFORMATIVE = frozenset({"description", "pedigree", "uncertainty"})
 #: verdict logic, interchange, trades, the campaign machinery itself). Everything else —
 #: including any package added later — counts, so a new dependency of the simulation can
 #: never be forgotten (at worst a harmless re-simulation).
-_NOT_SIMULATION = frozenset({"commands", "report", "verify", "campaign", "interchange",
+_NOT_SIMULATION = frozenset({"commands", "report", "verify", "campaign", "interchange", "robust",
                              "trade", "templates", "cli.py", "__main__.py",
                              "model_summary.py", "model_assumptions.py"})
 #: ... except these, which shape what a record holds.
