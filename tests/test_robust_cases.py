@@ -373,3 +373,22 @@ def test_bad_uncertainty_block_is_a_located_input_error(tmp_path, capsys, block,
     assert m, hit[0]
     assert key in lines[int(m.group(1)) - 1]     # the line of the offending entry
     assert "Traceback" not in err
+
+
+def test_a_design_point_outside_a_fields_range_is_an_error_verdict_not_a_crash(tmp_path):
+    p = make_project(tmp_path, """\
+parameters: [sensors.fsc.latency_s]
+design: {kind: sobol, points: 8}
+sensitivity: {base_samples: 0}
+worst_case: {budget: 0}
+max_runs: 8""", uncertainty="""\
+uncertainty:
+  parameters:
+    - path: sensors.fsc.latency_s
+      normal: {sd: 1.0}
+      source: test (half the draws are negative latencies)
+""")
+    (rec,) = run_robust(loaded(p), executor=Sim().executor())
+    assert rec["verdict"] == "error" and "is not a valid model" in rec["reason"]
+    assert "sensors.fsc.latency_s" in rec["reason"] or "latency" in rec["reason"]
+    assert rec["compliance"] is None and rec["worst_case"] is None

@@ -20,8 +20,14 @@ from typing import Any
 
 import numpy as np
 
+from ..errors import SpecError
 from ..spec.overrides import Override
 from .design import ParameterSpace
+
+
+class RobustRunError(Exception):
+    """A design point gave no value (an invalid model at the point, a failed run): the
+    robust verdict is ``error`` with this reason."""
 
 
 @dataclass(frozen=True)
@@ -137,7 +143,11 @@ def _points_project(plan: RobustPlan, rows: np.ndarray, first_seeds: Sequence[in
         if ovs:
             key += "#" + ";".join(f"{o.path_text}={o.value!r}" for o in ovs)
         if key not in models:
-            models[key] = _point_model(plan.model, ovs)
+            try:
+                models[key] = _point_model(plan.model, ovs)
+            except SpecError as exc:   # e.g. a drawn value outside the field's range
+                raise RobustRunError(f"design point {tag}{i:05d} is not a valid model: "
+                                     f"{exc.issues[0].message}") from None
         scenario = base.spec.scenario.model_copy(update={
             "monte_carlo": MonteCarlo(runs=k, seed=int(first)),
             **plan.point_conditions(row)})
@@ -171,4 +181,4 @@ def run_points(plan: RobustPlan, u: np.ndarray, first_seeds: Sequence[int], k: i
     return [o.runs for o in outcomes]
 
 
-__all__ = ["RobustPlan", "plan_robust", "run_points"]
+__all__ = ["RobustPlan", "RobustRunError", "plan_robust", "run_points"]

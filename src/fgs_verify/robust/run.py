@@ -29,7 +29,7 @@ import time
 import numpy as np
 
 from .compliance import compliance
-from .plan import RobustPlan, plan_robust, run_points
+from .plan import RobustPlan, RobustRunError, plan_robust, run_points
 from .words import assumption_label, deciding_line
 
 #: The ECSS reading of the probability of compliance.
@@ -40,10 +40,6 @@ ECSS_INTERPRETATION = (
     "exposure of such a system meets the bound, and the Clopper–Pearson bound says what the "
     "sample shows at the stated confidence. It covers only the uncertainties declared in "
     "the model's 'uncertainty:' section.")
-
-
-class RobustRunError(Exception):
-    """A design point's run did not give a value (its reason is the robust verdict's)."""
 
 
 def _values(plan: RobustPlan, runs_of_points: list[tuple]) -> list[list[float]]:
