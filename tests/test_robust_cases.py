@@ -392,3 +392,48 @@ uncertainty:
     assert rec["verdict"] == "error" and "is not a valid model" in rec["reason"]
     assert "sensors.fsc.latency_s" in rec["reason"] or "latency" in rec["reason"]
     assert rec["compliance"] is None and rec["worst_case"] is None
+
+
+def test_a_prefix_picks_up_uncertain_entries_added_later_and_conditions_vary(tmp_path):
+    """``disturbance.`` selects whatever disturbance entries the model declares (here one
+    beyond the shipped ones, as the disturbance scenario set adds); an elevation range is a
+    design dimension of its own that reaches the scenarios."""
+    from fgs_verify.robust.plan import plan_robust
+
+    p = make_project(tmp_path, """\
+parameters: [disturbance.]
+conditions: {elevation_deg: {min: 20, max: 60}}
+design: {kind: lhs, points: 8}
+sensitivity: {base_samples: 0}
+worst_case: {budget: 0}
+max_runs: 8""", uncertainty="""\
+uncertainty:
+  parameters:
+    - path: disturbance.lines.0.frequency_hz
+      uniform: {min: 0.35, max: 0.45}
+      source: test
+    - path: disturbance.lines.1.quality_factor
+      uniform: {min: 10.0, max: 30.0}
+      source: test (an entry the shipped model does not declare)
+    - path: sensors.fsc.latency_s
+      uniform: {min: 0.04, max: 0.085}
+      source: test (not selected)
+""")
+    project = loaded(p)
+    plan = plan_robust(project, project.cases[ROBUST_ID])
+    assert plan.names == ["disturbance.lines.0.frequency_hz",
+                          "disturbance.lines.1.quality_factor", "elevation_deg"]
+    seen = []
+
+    class Recording(Sim):
+        def __call__(self, model, scenario, seed, store_signals):
+            seen.append((scenario.elevation_deg, model.spec.disturbance.lines[1].quality_factor))
+            return super().__call__(model, scenario, seed, store_signals)
+
+    (rec,) = run_robust(project, executor=Recording().executor())
+    elevations = sorted(e for e, _ in seen)
+    assert len(set(elevations)) == 8 and 20.0 <= elevations[0] and elevations[-1] <= 60.0
+    # LHS: one point in each eighth of the range
+    assert sorted(int((e - 20.0) // 5.0) for e in elevations) == list(range(8))
+    assert all(10.0 <= q <= 30.0 for _, q in seen) and len({q for _, q in seen}) == 8
+    assert [q["path"] for q in rec["parameters"]][-1] == "elevation_deg"

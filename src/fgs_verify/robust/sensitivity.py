@@ -92,7 +92,7 @@ def sobol_indices(y: np.ndarray, names: list[str], *, seed: int, conf_level: flo
     y = np.asarray(y, dtype=float).ravel()
     if y.size % (2 * g + 2):
         raise ValueError(f"{y.size} outputs do not fit a Saltelli design of {g} parameters "
-                         f"(a multiple of 2g + 2 = {2 * g + 2})")
+                         f"(a multiple of 2d + 2 = {2 * g + 2}, d the parameters or groups)")
     if not np.all(np.isfinite(y)):
         raise ValueError("the outputs must be finite to compute Sobol indices")
     var = float(np.var(y))
