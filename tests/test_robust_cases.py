@@ -437,3 +437,13 @@ uncertainty:
     assert sorted(int((e - 20.0) // 5.0) for e in elevations) == list(range(8))
     assert all(10.0 <= q <= 30.0 for _, q in seen) and len({q for _, q in seen}) == 8
     assert [q["path"] for q in rec["parameters"]][-1] == "elevation_deg"
+
+
+def test_a_robust_case_with_role_verdict_is_warned_that_it_is_not_rolled_up(tmp_path):
+    p = make_project(tmp_path, "parameters: all\nmax_runs: 500")
+    case = p / "verification" / f"{ROBUST_ID}.yaml"
+    case.write_text(case.read_text().replace("role: informative\n", ""))
+    project = load_project(p)
+    assert not project.errors
+    (w,) = [i for i in project.warnings if "rolled up" in i.message]
+    assert w.path == str(case)

@@ -79,6 +79,11 @@ def robust_issues(case, models: dict, registry) -> list[Issue]:
     if not case.spec.verifies:   # links that do not resolve are reported where they fail
         issues.append(doc.issue(("verifies",), "a robust case judges a criterion: link it "
                                                "(verifies: [REQ-ID])"))
+    if case.spec.role != "informative":
+        issues.append(doc.issue(("role",) if "role" in (doc.data or {}) else ("id",),
+                                "a robust case runs only under 'run --robust', so its verdict "
+                                "is reported, not rolled up into the requirement's status: "
+                                "give role: informative", "warning"))
     if isinstance(case.spec.scenario.elevation_deg, list):
         issues.append(doc.issue(("scenario", "elevation_deg"), "a robust case varies the "
                                 "elevation through uncertainty.conditions.elevation_deg "
