@@ -67,6 +67,8 @@ SLOW = (
     "test_scratch.py::test_the_sweep_keeps_a_running_process_s_folder_and_removes_a_killed_one",
     "test_scratch.py::test_two_concurrent_runs_share_a_tmpdir_and_leave_it_empty",
     "test_trade_fuzz.py::test_a_mutated_trade_loads_or_is_refused_with_exit_2",
+    "test_robust_cases.py::test_zero_width_uncertainty_gives_the_nominal_verdict_bit_for_bit",
+    "test_robust_cases.py::test_run_robust_report_draws_the_sobol_chart",
 )
 
 

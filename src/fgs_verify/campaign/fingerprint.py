@@ -31,10 +31,11 @@ from typing import Any
 MODEL_INFORMATIVE = frozenset({"description", "pedigree", "uncertainty"})
 
 #: Source folders / files of ``fgs_verify`` that cannot change a run's record (CLI, reports,
-#: verdict logic, the record of a run, interchange, trades, the campaign machinery itself).
-#: Everything else — including any package added later — counts, so a new dependency of the
-#: simulation can never be forgotten (at worst a harmless re-simulation).
+#: verdict logic, the record of a run, interchange, trades, robust studies, the campaign
+#: machinery itself). Everything else — including any package added later — counts, so a new
+#: dependency of the simulation can never be forgotten (at worst a harmless re-simulation).
 _NOT_SIMULATION = frozenset({"commands", "report", "verify", "campaign", "trace", "interchange",
+                             "robust",
                              "trade", "templates", "cli.py", "__main__.py",
                              "model_summary.py", "model_assumptions.py"})
 #: ... except these, which shape what a record holds.

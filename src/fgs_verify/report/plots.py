@@ -462,3 +462,9 @@ def draw_image(p: dict):
     ax.imshow(img, interpolation="nearest")
     ax.set_axis_off()
     return fig
+
+
+# The robust section's Sobol chart (issue 22), drawn by its own module.
+from .robust_plots import draw_sobol, sobol_size_in  # noqa: E402
+
+kind("sobol", sobol_size_in)(draw_sobol)
