@@ -90,11 +90,11 @@ def test_sobol_indices_of_the_ishigami_function_match_the_closed_form():
 
 
 def test_an_output_without_variance_has_no_indices():
-    ind = sobol_indices(np.ones(8 * 8), ["a", "b", "c"], seed=1)
+    ind = sobol_indices(np.ones(8 * 5), ["a", "b", "c"], seed=1)
     assert ind.variance == 0.0 and ind.total == (0.0, 0.0, 0.0)
     assert deciding_parameters(ind) == []
-    with pytest.raises(ValueError, match="multiple of 2d"):
-        sobol_indices(np.ones(10), ["a", "b", "c"], seed=1)
+    with pytest.raises(ValueError, match="multiple of d"):
+        sobol_indices(np.ones(11), ["a", "b", "c"], seed=1)
 
 
 def test_the_worst_case_search_finds_the_analytic_worst_point():

@@ -241,11 +241,10 @@ def test_worst_case_search_finds_the_analytic_worst_point(sensitivity_run):
 def test_budget_is_stated_and_a_rerun_is_served_by_the_cache(sensitivity_run):
     project, rec, sim, cache = sensitivity_run
     b = rec["budget"]
-    assert b["planned"] == {"compliance": 16, "sensitivity": 16 * (2 * 2 + 2),
-                            "worst_case": 24, "total": 16 + 96 + 24}
-    # distinct runs: with two assumptions the Saltelli blocks AB_1 and BA_2 are the same
-    # points (and AB_2, BA_1), which the engine runs once
-    assert b["runs"] == b["simulated"] == b["planned"]["total"] - 2 * 16 <= b["max_runs"]
+    assert b["planned"] == {"compliance": 16, "sensitivity": 16 * (2 + 2),
+                            "worst_case": 24, "total": 16 + 64 + 24}
+    # first-order and total indices only: the rows A, AB_1, AB_2, B are distinct points
+    assert b["runs"] == b["simulated"] == b["planned"]["total"] <= b["max_runs"]
     before = sim.calls
     (again,) = run_robust(project, executor=sim.executor(), cache=cache)
     assert sim.calls == before and again["budget"]["simulated"] == 0
@@ -313,17 +312,17 @@ max_runs: 16""", uncertainty=ONE_PARAMETER, nominal=True)
     argv = ["run", "--project", str(p), "--format", "json", "--no-progress"]
     cli.main(argv)
     out = capsys.readouterr().out
-    assert sim.calls == 12                       # the nominal case only
+    assert sim.calls == 12 + 2                   # the nominal case and its 2 PSD runs
     assert re.search(rf"robust\s+{ROBUST_ID}\s+never run: fgs-verify run --robust", out)
     cli.main([*argv, "--robust", "--only", ROBUST_ID])
     out = capsys.readouterr().out
-    # design 4 + Saltelli 2 x (2 + 2) rows, of which AB_1 = B and BA_1 = A: 4 distinct runs
-    assert sim.calls == 12 + 4 + 4               # and no nominal run
+    # design 4 + Saltelli 2 x (1 + 2) rows, of which AB_1 = B: 4 distinct runs
+    assert sim.calls == 14 + 4 + 4               # and no nominal run
     assert re.search(rf"robust\s+{ROBUST_ID}\s+\[fresh\] fail: P\(compliance\)", out)
     assert "FSC latency (sensors.fsc.latency_s; total Sobol index" in out
     cli.main(argv)                               # plain again: shown, not run
     out = capsys.readouterr().out
-    assert sim.calls == 20 and "[fresh]" in out   # the nominal runs: from the cache
+    assert sim.calls == 22 and "[fresh]" in out   # the nominal runs: from the cache
 
 
 def test_run_robust_report_draws_the_sobol_chart(tmp_path, monkeypatch):

@@ -40,13 +40,15 @@ def _problem(d: int, groups: list[str] | None = None) -> dict:
 def saltelli_design(d: int, n_base: int, seed: int,
                     groups: list[str] | None = None) -> np.ndarray:
     """The Saltelli design of ``[0, 1]^d`` with ``n_base`` base samples (a power of 2):
-    (n_base (2g + 2), d), ``g`` = d or the number of distinct ``groups`` (d labels: the
-    columns of one group move together, and the indices are per group)."""
+    (n_base (g + 2), d), ``g`` = d or the number of distinct ``groups`` (d labels: the
+    columns of one group move together, and the indices are per group). First-order and
+    total indices only: the second-order ones would double the runs (2g + 2) and nothing
+    reads them."""
     if n_base < 2 or n_base & (n_base - 1):
         raise ValueError(f"n_base must be a power of 2 (>= 2) for the Sobol sequence, got "
                          f"{n_base}")
     sample, _ = _salib()
-    u = sample.sample(_problem(d, groups), n_base, calc_second_order=True, scramble=True, seed=seed)
+    u = sample.sample(_problem(d, groups), n_base, calc_second_order=False, scramble=True, seed=seed)
     return np.clip(u, 1e-12, 1.0 - 1e-12)
 
 
@@ -78,7 +80,7 @@ class SobolIndices:
 
 def sobol_indices(y: np.ndarray, names: list[str], *, seed: int, conf_level: float = 0.95,
                   num_resamples: int = 200, groups: list[str] | None = None) -> SobolIndices:
-    """Indices from the outputs ``y`` (n_base (2g + 2),) of a :func:`saltelli_design`, in
+    """Indices from the outputs ``y`` (n_base (g + 2),) of a :func:`saltelli_design`, in
     that design's order; ``names`` (d,) label the parameters. With ``groups`` (d labels, as
     given to the design) the indices are per group, named by the groups in order of first
     appearance."""
@@ -90,9 +92,9 @@ def sobol_indices(y: np.ndarray, names: list[str], *, seed: int, conf_level: flo
         problem = _problem(d)
     g = len(names)
     y = np.asarray(y, dtype=float).ravel()
-    if y.size % (2 * g + 2):
+    if y.size % (g + 2):
         raise ValueError(f"{y.size} outputs do not fit a Saltelli design of {g} parameters "
-                         f"(a multiple of 2d + 2 = {2 * g + 2}, d the parameters or groups)")
+                         f"(a multiple of d + 2 = {g + 2}, d the parameters or groups)")
     if not np.all(np.isfinite(y)):
         raise ValueError("the outputs must be finite to compute Sobol indices")
     var = float(np.var(y))
@@ -100,7 +102,7 @@ def sobol_indices(y: np.ndarray, names: list[str], *, seed: int, conf_level: flo
         zeros = (0.0,) * g
         return SobolIndices(tuple(names), zeros, zeros, zeros, zeros, 0.0, conf_level)
     _, analyze = _salib()
-    res = analyze.analyze(problem, y, calc_second_order=True, num_resamples=num_resamples,
+    res = analyze.analyze(problem, y, calc_second_order=False, num_resamples=num_resamples,
                           conf_level=conf_level, seed=seed, print_to_console=False)
 
     def tup(key):

@@ -58,7 +58,7 @@ def groups_of(paths: list[str], block) -> list[str]:
 def planned_runs(block, n_groups: int) -> dict[str, int]:
     """At most how many runs each part of a plan spends (and their total)."""
     compliance = block.design.points * block.seeds_per_point
-    sensitivity = block.sensitivity.base_samples * (2 * n_groups + 2)
+    sensitivity = block.sensitivity.base_samples * (n_groups + 2)
     worst = block.worst_case.budget
     return {"compliance": compliance, "sensitivity": sensitivity, "worst_case": worst,
             "total": compliance + sensitivity + worst}
@@ -115,7 +115,7 @@ def robust_issues(case, models: dict, registry) -> list[Issue]:
         issues.append(doc.issue((*at, "max_runs"), (
             f"the plan needs up to {runs['total']} runs (design {runs['compliance']} = "
             f"{block.design.points} points x {block.seeds_per_point} seeds, sensitivity "
-            f"{runs['sensitivity']} = {block.sensitivity.base_samples} x (2 x {n_groups} "
+            f"{runs['sensitivity']} = {block.sensitivity.base_samples} x ({n_groups} "
             f"assumptions + 2), worst case {runs['worst_case']}), above max_runs "
             f"{block.max_runs}: raise max_runs or shrink the plan")))
     probs = [link.criterion.probability for link in case.links
