@@ -68,6 +68,8 @@ def run_verification(project: Project, registry=None, *, only: Sequence[str] | N
     from .verify.results import build_results
     from .verify.run import select_ids
     from .verify.runner import run_cases
+    from .campaign.memo import RecordMemo, sharing
+    from .validation.prefetch import validation_requests
     from .verify.sim_runs import CampaignLog
 
     project.raise_for_errors()
@@ -75,25 +77,41 @@ def run_verification(project: Project, registry=None, *, only: Sequence[str] | N
     req_ids, case_ids = select_ids(project, only)
     cases = [project.cases[c] for c in case_ids]
     log = log if log is not None else CampaignLog()
+    # the validation cases' runs join the cases' campaign (one pool): the validation then
+    # finds them in the memo instead of simulating them one after the other
+    validation = validation_requests(project.root, getattr(cache, "root", None))
     # the optics' requirement-consistency analysis needs no simulation (~0.3 s): on a
-    # thread while the cases run, not after them
-    with ThreadPoolExecutor(max_workers=1) as pool:
+    # thread while the cases run, not after them; so is importing the validation
+    with ThreadPoolExecutor(max_workers=1) as pool, sharing(RecordMemo()):
         consistency = pool.submit(requirement_consistency, project)
+        if validation:
+            pool.submit(_import_validation)
         outcomes, scenarios = run_cases(project, registry, cases, jobs=jobs,
                                         max_runs=max_runs, progress=progress,
-                                        executor=executor, cache=cache, log=log)
+                                        executor=executor, cache=cache, log=log,
+                                        extra_requests=validation)
         options = {"only": sorted(only) if only else None, "max_runs": max_runs,
                    "overrides": [ov.to_json() for ov in project.overrides]}
         doc = build_results(project, outcomes, scenarios, requirement_ids=req_ids,
                             options=options, consistency=consistency.result())
-    from .credibility.attach import attach_credibility
-    from .trace.document import check_results
+        from .credibility.attach import attach_credibility
+        from .trace.document import check_results
 
-    check_results(attach_credibility(doc, project, cache))   # validation cases, credibility
+        check_results(attach_credibility(doc, project, cache))   # validation, credibility
     if log.corrupt:
         doc["provenance"]["cache_notes"] = [f"corrupt cache entry recomputed: {line}"
                                             for line in log.corrupt]
     return doc
+
+
+def _import_validation() -> None:
+    """Import what the validation cases run (scipy.signal, scipy.stats: ~0.5 s) while the
+    workers simulate; a failure is the validation's to report."""
+    try:
+        from .credibility import table  # noqa: F401
+        from .validation import compare  # noqa: F401
+    except Exception:
+        pass
 
 
 def project_trades(root: str | Path, formats: Sequence[str]) -> list[dict]:

@@ -44,6 +44,7 @@ from ..sim.scenario import Scenario
 from .cache import ResultCache
 from .executors import Executor, ExecutorSpec, ExecutorUnavailable
 from .fingerprint import digest, file_digest, identity_mismatch, model_simulation_content
+from .memo import active_memo
 from .progress import Progress
 from .record import RunRecord
 from .tasks import Product, SimTask, TaskResult, run_task, warm_plans, warm_up
@@ -181,12 +182,20 @@ def run_scenarios(requests: Sequence[ScenarioRequest], *,
     runs = _plan_runs(requests, outcomes, identity)
     found: dict[str, RunRecord] = {}
     partial: dict[str, RunRecord] = {}
+    memo = active_memo()
+    if memo is not None and len(memo):   # runs an earlier campaign of this command made
+        for key in runs:
+            rec = memo.get(key)
+            if rec is not None and set(runs[key].products) <= set(rec.products):
+                found[key] = rec
     if cache is not None:
         rebuilt = cache.identity_change(identity)
         if rebuilt:
             warn(rebuilt)
         before = len(cache.corrupt)
         for key, run in runs.items():
+            if key in found:
+                continue
             rec = cache.get(key)
             if rec is not None and set(run.products) <= set(rec.products):
                 found[key] = rec
@@ -209,6 +218,8 @@ def run_scenarios(requests: Sequence[ScenarioRequest], *,
         progress.stage(head)
     for run in runs.values():
         rec = found.get(run.key)
+        if rec is not None and memo is not None:
+            memo.put(run.key, rec)
         for i in run.wanted_by:
             if rec is not None:
                 outcomes[i].records[run.seed] = rec
@@ -225,6 +236,9 @@ def _simulate(requests, missing: list[_Run], found: dict, partial: dict,
     for run in missing:
         by_owner.setdefault(run.owner, []).append(run)
     plans: dict[int, Any] = {}
+    if executor is None or isinstance(executor, ExecutorSpec):
+        # the pool's fork server imports the simulation while the scenarios are prepared
+        (executor or ExecutorSpec()).for_runs(len(missing)).prestart()
     prepare = executor.prepare if isinstance(executor, Executor) else Executor.prepare_plan
     for i in sorted(by_owner):
         plan, status, reason = _prepare(requests[i], prepare)

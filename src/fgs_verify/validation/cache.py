@@ -71,4 +71,9 @@ def cached_validation_case(case, project_dir: str | Path, cache_root: str | Path
     return entry, False
 
 
-__all__ = ["FORMAT", "cached_validation_case", "case_key"]
+def cached_entry_path(case, project_dir: str | Path, cache_root: str | Path) -> Path:
+    """Where the entry of ``case`` is (or would be) kept under ``cache_root``."""
+    return _path(Path(cache_root), case_key(case, project_dir))
+
+
+__all__ = ["FORMAT", "cached_entry_path", "cached_validation_case", "case_key"]

@@ -189,13 +189,15 @@ def _section_failures(project: Project, needs) -> dict:
 
 def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[LoadedCase], *,
               jobs: int = 1, max_runs: int | None = None, progress: bool | str | None = False,
-              executor=None, cache=None,
-              log: CampaignLog | None = None) -> tuple[list[CaseOutcome], dict]:
+              executor=None, cache=None, log: CampaignLog | None = None,
+              extra_requests: Sequence = ()) -> tuple[list[CaseOutcome], dict]:
     """Evaluate ``cases``; returns their outcomes and ``{Scenario: scenario record}``.
 
     ``executor``: an ``ExecutorSpec`` / open ``Executor`` (default: serial, or ``jobs``
     processes when ``jobs`` > 1); ``cache``: a ``ResultCache`` or None (no caching);
-    ``progress``: True / "bar", "lines" or False; ``log`` receives what ran.
+    ``progress``: True / "bar", "lines" or False; ``log`` receives what ran;
+    ``extra_requests``: campaign requests simulated with the cases' runs (the validation
+    cases', :func:`fgs_verify.validation.prefetch.validation_requests`).
     """
     log = log if log is not None else CampaignLog()
     static_runs = static_evidence = None
@@ -203,21 +205,24 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
     products = scenario_products(project, cases, plans)
     failures = _section_failures(project, needs)
     todo = {k: v for k, v in needs.items() if k not in failures}
+    extra = list(extra_requests)
     if executor is None:
         from ..campaign.executors import ExecutorSpec
         executor = ExecutorSpec("processes", jobs) if jobs > 1 else ExecutorSpec()
-    if getattr(executor, "kind", "serial") != "serial" and todo:
+    if getattr(executor, "kind", "serial") != "serial" and (todo or extra):
         # the cases without simulations are evaluated while the workers simulate
         from concurrent.futures import ThreadPoolExecutor
 
         with ThreadPoolExecutor(1, thread_name_prefix="fgs-verify-cases") as pool:
             static = pool.submit(_static_outcomes, project, registry, cases, plans)
             records, more = engine_records(project, todo, executor=executor, cache=cache,
-                                           progress=progress, log=log, products=products)
+                                           progress=progress, log=log, products=products,
+                                           extra=extra)
             static_runs, static_evidence = static.result()
     else:
         records, more = engine_records(project, todo, executor=executor, cache=cache,
-                                       progress=progress, log=log, products=products)
+                                       progress=progress, log=log, products=products,
+                                       extra=extra)
     failures.update(more)
     if static_runs is None:
         static_runs, static_evidence = _static_outcomes(project, registry, cases, plans)
@@ -225,6 +230,7 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
     scenarios: dict[Scenario, dict] = {}
     outcomes_by_run: dict[tuple[str, int | None, float | None], RunOutcome] = {}
     evidence: dict[str, dict] = {}
+    users = _run_users(cases, plans)
     for key, seeds in needs.items():
         first = records.get((key, seeds[0]))
         scenarios[key] = {"seeds": seeds,
@@ -234,8 +240,8 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
         for seed in seeds:
             rec = records.get((key, seed))
             if rec is not None:
-                _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec,
-                                   outcomes_by_run, evidence)
+                _evaluate_sim_runs(project, registry, users.get((key, seed), ()), key, seed,
+                                   rec, outcomes_by_run, evidence)
 
     for case_id, ev in static_evidence.items():
         evidence.setdefault(case_id, ev)
@@ -285,21 +291,32 @@ def _case_outcome(case: LoadedCase, registry, plan: list[PlannedRun], outcomes_b
     return _aggregate(case, metric.unit, runs, tuple(dict.fromkeys(keys)), max_runs)
 
 
-def _evaluate_sim_runs(project, registry, cases, plans, key, seed, rec, out,
-                       evidence: dict) -> None:
-    model = project.models[key.model]
+def _run_users(cases: Sequence[LoadedCase], plans
+               ) -> dict[tuple[Scenario, int | None], list[tuple[LoadedCase, float | None]]]:
+    """``{(scenario, seed): [(case, elevation), ...]}``: the planned runs each simulation
+    serves, in case order then plan order (the order the evidence is taken in). Built once:
+    looking the runs up per simulation compared every scenario of every plan (~0.5 s for
+    the shipped project's 270 runs)."""
+    users: dict[tuple[Scenario, int | None], list[tuple[LoadedCase, float | None]]] = {}
     for case in cases:
         for s, e, k in plans[case.spec.id]:
-            if k == key and s == seed:
-                metric = registry[case.spec.metric]
-                windows, first, psd = _run_windows(case, rec, metric.unit)
-                inp = MetricInput(model, case.conditions, sim=rec, seed=seed, elevation_deg=e,
-                                  windows=first)
-                value, status, why = _evaluate(metric, inp)
-                out[(case.spec.id, seed, e)] = RunOutcome(seed, e, value, status, why,
-                                                          windows, psd)
-                if status == "ok":
-                    _case_evidence(metric, inp, evidence, case.spec.id)
+            if k is not None:
+                users.setdefault((k, s), []).append((case, e))
+    return users
+
+
+def _evaluate_sim_runs(project, registry, users: Sequence[tuple[LoadedCase, float | None]],
+                       key, seed, rec, out, evidence: dict) -> None:
+    model = project.models[key.model]
+    for case, e in users:
+        metric = registry[case.spec.metric]
+        windows, first, psd = _run_windows(case, rec, metric.unit)
+        inp = MetricInput(model, case.conditions, sim=rec, seed=seed, elevation_deg=e,
+                          windows=first)
+        value, status, why = _evaluate(metric, inp)
+        out[(case.spec.id, seed, e)] = RunOutcome(seed, e, value, status, why, windows, psd)
+        if status == "ok":
+            _case_evidence(metric, inp, evidence, case.spec.id)
 
 
 def _run_windows(case: LoadedCase, rec, unit: str):

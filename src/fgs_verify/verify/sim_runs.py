@@ -10,6 +10,7 @@ value read back from the cache is exactly the one a fresh simulation gives.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from ..campaign.engine import ScenarioRequest, run_scenarios
@@ -42,9 +43,12 @@ Failures = dict[Scenario, tuple[str, str]]
 
 
 def engine_records(project, needs: dict[Scenario, list[int]], *, executor, cache,
-                   progress, log: CampaignLog, products=None) -> tuple[Records, Failures]:
+                   progress, log: CampaignLog, products=None,
+                   extra: Sequence[ScenarioRequest] = ()) -> tuple[Records, Failures]:
     """Records through the campaign engine (cache + executor); ``products``: the
-    :class:`~.planning.ScenarioProducts` of each scenario (pointing indices, PSD)."""
+    :class:`~.planning.ScenarioProducts` of each scenario (pointing indices, PSD).
+    ``extra``: more requests simulated in the same campaign (the validation cases' runs:
+    one pool for all), their records left to the engine's memo and cache."""
     keys = list(needs)
     products = products or {}
 
@@ -55,13 +59,13 @@ def engine_records(project, needs: dict[Scenario, list[int]], *, executor, cache
                                seed_products=dict(sp.seed_products) if sp else {},
                                evidence=EVIDENCE, evidence_seed=needs[k][0], label=k.label())
 
-    requests = [request(k) for k in keys]
+    requests = [request(k) for k in keys] + list(extra)
     res = run_scenarios(requests, executor=executor, cache=cache,
                         progress=progress if isinstance(progress, Progress)
                         else Progress(progress))
     records: Records = {}
     failures: Failures = {}
-    for key, out in zip(keys, res.outcomes, strict=True):
+    for key, out in zip(keys, res.outcomes[:len(keys)], strict=True):
         for seed, rec in out.records.items():
             records[(key, seed)] = rec
         if out.status != "ok":
