@@ -137,6 +137,14 @@ class ResultCache:
         return (f"{self.root}: the simulation code changed since these runs were cached "
                 f"({why or 'the code identity'}): they are simulated again")
 
+    def recorded_identity(self) -> dict | None:
+        """The code identity that last stored runs here (None: none recorded, unreadable)."""
+        try:
+            old = json.loads(self._identity_path.read_bytes())
+        except (OSError, ValueError):
+            return None
+        return old if isinstance(old, dict) else None
+
     @property
     def _identity_path(self) -> Path:
         return self.root / "code-identity.json"

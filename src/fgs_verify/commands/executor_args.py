@@ -36,14 +36,29 @@ def add_executor_arguments(p, *, what: str = "simulations") -> None:
                         "workers need the same fgs-verify, numpy and numba installed")
 
 
-def executor_from_args(args):
-    """The :class:`~fgs_verify.campaign.executors.ExecutorSpec` the options ask for."""
+def executor_from_args(args, *, prestart: bool = True):
+    """The :class:`~fgs_verify.campaign.executors.ExecutorSpec` the options ask for;
+    ``prestart``: start its fork server now (it imports the simulation while the project
+    loads; otherwise the campaign starts it once it knows something is to be simulated)."""
     from ..campaign.executors import resolve_executor
 
     spec = resolve_executor(getattr(args, "executor", None), getattr(args, "jobs", None),
                             getattr(args, "scheduler", None))
-    spec.prestart()   # a process pool's server imports the simulation while we load
+    if prestart:
+        spec.prestart()   # a process pool's server imports the simulation while we load
     return spec
+
+
+def cache_likely_serves(cache) -> bool:
+    """True when ``cache`` (a ``ResultCache`` or None) was last written by this very code
+    (its recorded code identity is this process's): a rerun it most likely serves whole,
+    where a fork server started at once would import the simulation for nothing
+    (~1.3 CPU s on the other core)."""
+    if cache is None:
+        return False
+    from ..campaign.fingerprint import code_identity
+
+    return cache.recorded_identity() == code_identity()
 
 
 def add_cache_arguments(p) -> None:

@@ -8,7 +8,7 @@ import sys
 from ..api import project_trades  # noqa: F401 (commands/report.py takes it from here)
 from .common import add_set_argument, overrides_of
 from .executor_args import (add_cache_arguments, add_executor_arguments, cache_from_args,
-                            executor_from_args, progress_from_args)
+                            cache_likely_serves, executor_from_args, progress_from_args)
 from .verify_args import (add_format_argument, add_project_argument, check_out_dir,
                           in_project, prepare_out_dir)
 
@@ -103,14 +103,17 @@ def _run(args: argparse.Namespace) -> int:
     if (args.jobs is not None and args.jobs < 1) or (args.max_runs is not None
                                                      and args.max_runs < 1):
         raise SpecError(Issue("<command line>", *NO_PLACE, "--jobs and --max-runs must be >= 1"))
-    executor = executor_from_args(args)
+    cache = cache_from_args(args, args.project)
+    # a rerun the cache serves never starts the pool's fork server (the campaign starts it
+    # as soon as it finds runs to simulate)
+    executor = executor_from_args(args, prestart=not cache_likely_serves(cache))
     if args.out is None:
         args.out = in_project(args, "reports")
     check_out_dir(args.out, args.formats)
     results, written, rendered = verify_and_report(
         args.project, args.out, args.formats, only=args.only,
         max_runs=2 if args.quick else args.max_runs, overrides=overrides_of(args),
-        executor=executor, cache=cache_from_args(args, args.project),
+        executor=executor, cache=cache,
         progress_mode=progress_from_args(args), prepare_out=prepare_out_dir)
     print_summary(results)
     return report_rendering(rendered, written) or exit_code_for(results)
