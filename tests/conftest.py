@@ -58,6 +58,7 @@ SLOW = (
     "test_flight_analysis.py::test_figures_png_and_svg",
     "test_pointing_cli.py::test_text_table_and_figures",
     "test_plant_fsm.py::test_step_figures_match_python_control",
+    "test_campaign_memo.py::test_the_validation_finds_every_run_it_asks_for_in_the_memo",
 )
 
 
