@@ -132,7 +132,7 @@ def _install() -> None:
     from fgs_verify.report import render_worker
 
     def remember(pool, role: str) -> None:
-        for pid in list((getattr(pool, "_processes", None) or {})):
+        for pid in list(getattr(pool, "_processes", None) or {}):
             PIDS[pid] = role
 
     close_ex, close_rw = executors.ProcessExecutor.close, render_worker.RenderWorker.close
@@ -153,7 +153,7 @@ def _install() -> None:
 class ChildSampler(threading.Thread):
     """Samples the CPU time of every descendant process (psutil), keeping the last seen."""
 
-    def __init__(self, period_s: float = 0.1) -> None:
+    def __init__(self, period_s: float = 0.25) -> None:
         super().__init__(daemon=True, name="profile-sampler")
         self.period_s, self.cpu, self.name_of, self.first = period_s, {}, {}, {}
         self.threads: dict[int, float] = {}
