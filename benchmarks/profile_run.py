@@ -10,7 +10,8 @@ the project's own functions, wrapped here before the command runs; each span pri
 start and end (seconds since the interpreter started), its wall time and the CPU time of
 the thread that ran it. The worker processes (the campaign's pool, the report's drawing
 process, the fork server that preloads the simulation) are sampled with ``psutil`` (when
-installed) for their CPU time.
+installed) every 0.25 s for their CPU time (a process's last < 0.25 s before it exits is
+missed; the sampler's own CPU is printed as the thread ``profile-sampler``).
 
 ``--kernel``: afterwards, the CPU cost of one simulated run of each scenario the shipped
 project plans (4 seeds each, in this process, kernels warm), times its runs, and the floor
