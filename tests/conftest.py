@@ -69,6 +69,7 @@ SLOW = (
     "test_trade_fuzz.py::test_a_mutated_trade_loads_or_is_refused_with_exit_2",
     "test_robust_cases.py::test_zero_width_uncertainty_gives_the_nominal_verdict_bit_for_bit",
     "test_robust_cases.py::test_run_robust_report_draws_the_sobol_chart",
+    "test_campaign_memo.py::test_the_validation_finds_every_run_it_asks_for_in_the_memo",
 )
 
 

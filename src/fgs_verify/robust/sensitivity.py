@@ -48,7 +48,8 @@ def saltelli_design(d: int, n_base: int, seed: int,
         raise ValueError(f"n_base must be a power of 2 (>= 2) for the Sobol sequence, got "
                          f"{n_base}")
     sample, _ = _salib()
-    u = sample.sample(_problem(d, groups), n_base, calc_second_order=False, scramble=True, seed=seed)
+    u = sample.sample(_problem(d, groups), n_base, calc_second_order=False, scramble=True,
+                      seed=seed)
     return np.clip(u, 1e-12, 1.0 - 1e-12)
 
 

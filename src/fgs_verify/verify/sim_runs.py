@@ -10,6 +10,7 @@ value read back from the cache is exactly the one a fresh simulation gives.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from ..campaign.engine import ScenarioRequest, run_scenarios
@@ -43,11 +44,14 @@ Failures = dict[Scenario, tuple[str, str]]
 
 def engine_records(project, needs: dict[Scenario, list[int]], *, executor, cache,
                    progress, log: CampaignLog, products=None,
-                   evidence: bool = True) -> tuple[Records, Failures]:
+                   evidence: bool = True, extra: Sequence[ScenarioRequest] = ()
+                   ) -> tuple[Records, Failures]:
     """Records through the campaign engine (cache + executor); ``products``: the
     :class:`~.planning.ScenarioProducts` of each scenario (pointing indices, PSD);
     ``evidence``: keep the first seed's evidence series (False: robust design points,
-    which plot none)."""
+    which plot none). ``extra``: more requests simulated in the same campaign (the
+    validation cases' runs: one pool for all), their records left to the engine's memo and
+    cache."""
     keys = list(needs)
     products = products or {}
 
@@ -59,13 +63,13 @@ def engine_records(project, needs: dict[Scenario, list[int]], *, executor, cache
                                evidence=EVIDENCE if evidence else None,
                                evidence_seed=needs[k][0], label=k.label())
 
-    requests = [request(k) for k in keys]
+    requests = [request(k) for k in keys] + list(extra)
     res = run_scenarios(requests, executor=executor, cache=cache,
                         progress=progress if isinstance(progress, Progress)
                         else Progress(progress))
     records: Records = {}
     failures: Failures = {}
-    for key, out in zip(keys, res.outcomes, strict=True):
+    for key, out in zip(keys, res.outcomes[:len(keys)], strict=True):
         for seed, rec in out.records.items():
             records[(key, seed)] = rec
         if out.status != "ok":
