@@ -67,7 +67,8 @@ def _stepped(loaded, param, spec) -> tuple[Any, float, float] | None:
     from ..spec.validation import validate_document
     from ..spec.yaml_source import YamlDocument
 
-    nominal = float(value_at_path(spec.model_dump(mode="json"), param.key_path))
+    # the python form: an inactive optional entry (weight 0) is left out of the JSON form
+    nominal = float(value_at_path(spec.model_dump(mode="python"), param.key_path))
     delta = 0.5 * (param.value_at(Q_HI, nominal) - param.value_at(Q_LO, nominal))
     if not (math.isfinite(delta) and delta > 0.0):
         return None
