@@ -316,3 +316,20 @@ def test_missing_longeron_is_a_one_line_hint(monkeypatch, tmp_path, capsys):
     assert main(["import", "sysml", str(OMG_FILES[0]), "--into", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[0].endswith(INSTALL_HINT) and "pip install 'fgs-verify[sysml]'" in err[0]
+
+
+def test_the_parser_cache_round_trips_and_a_broken_one_is_ignored(shipped, tmp_path):
+    """tests/longeron_dfa.py: what it saves loads back whole (and still parses the export to the
+    same model); a truncated file leaves the parser's DFA as it was."""
+    _, text, _, model = shipped
+    count = longeron_dfa.state_count()
+    assert count > 0
+    path = longeron_dfa.save(tmp_path)
+    assert longeron_dfa.load(tmp_path) and longeron_dfa.state_count() == count
+    assert longeron_dfa.cache_key() in path.name
+    again = builder.loads(text, "again.sysml")
+    def names(m):
+        return [(type(e).__name__, e.qualified_name) for e in m.iter_tree()]
+    assert names(again) == names(model) and len(names(model)) > 100
+    path.write_bytes(path.read_bytes()[:1000])
+    assert not longeron_dfa.load(tmp_path) and longeron_dfa.state_count() == count
