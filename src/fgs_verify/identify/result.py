@@ -36,7 +36,9 @@ def optional_module(name: str):
 
 @dataclass(frozen=True)
 class Source:
-    """A telemetry file an identification used: its name, sha256 and whether it is synthetic."""
+    """A telemetry file an identification used: its name, the digest of its bytes
+    (``sha256:<hex>``, the one digest format: ``campaign.fingerprint.file_digest``, which
+    this layer cannot import) and whether it is synthetic."""
 
     file: str
     sha256: str
@@ -48,7 +50,8 @@ class Source:
         with Path(path).open("rb") as fh:
             for chunk in iter(lambda: fh.read(1 << 20), b""):
                 h.update(chunk)
-        return cls(file=Path(path).name, sha256=h.hexdigest(), synthetic=bool(synthetic))
+        return cls(file=Path(path).name, sha256="sha256:" + h.hexdigest(),
+                   synthetic=bool(synthetic))
 
 
 @dataclass(frozen=True)
