@@ -307,7 +307,7 @@ sensitivity: {base_samples: 2}
 worst_case: {budget: 0}
 max_runs: 16""", uncertainty=ONE_PARAMETER, nominal=True)
     sim = Sim()
-    monkeypatch.setattr(run_cmd, "executor_from_args", lambda args: sim.executor())
+    monkeypatch.setattr(run_cmd, "executor_from_args", lambda args, **kw: sim.executor())
     monkeypatch.setenv("FGS_VERIFY_RENDER_WORKER", "0")
     argv = ["run", "--project", str(p), "--format", "json", "--no-progress"]
     cli.main(argv)
