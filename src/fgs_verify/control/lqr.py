@@ -70,10 +70,14 @@ def dlqr_gain(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray,
     try:
         k, _, _ = ct.dlqr(a, b, q, r)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError) as exc:
-        # an ill-conditioned Riccati equation: a valid spec this design cannot handle
-        raise BuildError(f"LQR design failed for this plant and these weights "
-                         f"({str(exc).splitlines()[0]}); check control.lqr and the FSM / LOS "
-                         "layout (the LOS sensitivity J scales the weights)") from None
+        # scipy's balancing of the symplectic pencil can make the QZ reordering fail for a
+        # plain plant (found at FSM omega 625 / 687 rad/s, zeta 0.51 / 0.83): solve once
+        # more without it, and keep that gain only if it verifiably solves the DARE
+        k = unbalanced_dlqr_gain(a, b, q, r)
+        if k is None:
+            raise BuildError(f"LQR design failed for this plant and these weights "
+                             f"({str(exc).splitlines()[0]}); check control.lqr and the FSM / "
+                             "LOS layout (the LOS sensitivity J scales the weights)") from None
     k = np.asarray(k, dtype=np.float64)
     if not np.all(np.isfinite(k)):
         raise BuildError("LQR design gave a non-finite gain; check control.lqr and the FSM / "
@@ -81,6 +85,30 @@ def dlqr_gain(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray,
     if use_cache:
         cache.store(key, k=k)
     return k
+
+
+#: Largest relative residual of the Riccati equation a fallback solution may leave.
+DARE_RESIDUAL_TOL = 1e-6
+
+
+def unbalanced_dlqr_gain(a: np.ndarray, b: np.ndarray, q: np.ndarray, r: np.ndarray
+                         ) -> np.ndarray | None:
+    """The LQR gain K (u = -K x) from ``scipy.linalg.solve_discrete_are(balanced=False)``, or
+    None unless P solves ``A'PA - P - A'PB (R + B'PB)^-1 B'PA + Q = 0`` to
+    :data:`DARE_RESIDUAL_TOL` (relative to |P|) and A - BK is stable (spectral radius < 1)."""
+    import scipy.linalg
+
+    try:
+        p = scipy.linalg.solve_discrete_are(a, b, q, r, balanced=False)
+        k = np.linalg.solve(r + b.T @ p @ b, b.T @ p @ a)
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError):
+        return None
+    residual = a.T @ p @ a - p - a.T @ p @ b @ k + q
+    scale = max(float(np.abs(p).max()), 1e-300)
+    if not (np.all(np.isfinite(k)) and float(np.abs(residual).max()) <= DARE_RESIDUAL_TOL * scale
+            and float(np.abs(np.linalg.eigvals(a - b @ k)).max()) < 1.0):
+        return None
+    return np.asarray(k, dtype=np.float64)
 
 
 def design_lqr(spec: LqrControlSpec, dfsm: DiscreteFsm,
