@@ -145,6 +145,22 @@ def gigabit_path() -> Path:
     return REPO_ROOT / "models" / "gigabit.yaml"
 
 
+@pytest.fixture(scope="session")
+def superbit_plant():
+    """(the shipped SuperBIT model spec, its LOS sensitivity (Jx, Jy) in arcsec/rad, its
+    ``FsmModel``): the plant the loop oracle tests drive."""
+    import numpy as np
+
+    from fgs_verify.optics.los import build_los_model
+    from fgs_verify.plant.fsm import build_fsm
+    from fgs_verify.spec import load_model
+
+    spec = load_model("superbit").spec
+    jac = np.diag(build_los_model(spec.los).jacobian_arcsec_per_rad())
+    jt = (float(jac[0]), float(jac[1]))
+    return spec, jt, build_fsm(spec.fsm, jt)
+
+
 @pytest.fixture(autouse=True)
 def _report_in_one_process(monkeypatch):
     """The reports are rendered in the test's own process (tests monkeypatch the renderers);

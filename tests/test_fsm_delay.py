@@ -20,8 +20,7 @@ import pytest
 
 from fgs_verify.campaign.fingerprint import model_content
 from fgs_verify.control import build_controller
-from fgs_verify.optics.los import build_los_model
-from fgs_verify.plant.fsm import FsmModel, build_fsm
+from fgs_verify.plant.fsm import FsmModel
 from fgs_verify.sim.loop import run_loop
 from fgs_verify.spec import load_model
 from fgs_verify.spec.overrides import parse_set
@@ -30,11 +29,8 @@ DT = 1e-3
 
 
 @pytest.fixture(scope="module")
-def setup():
-    spec = load_model("superbit").spec
-    jac = np.diag(build_los_model(spec.los).jacobian_arcsec_per_rad())
-    jt = (float(jac[0]), float(jac[1]))
-    return spec, jt, build_fsm(spec.fsm, jt)
+def setup(superbit_plant):
+    return superbit_plant
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,6 @@ import numpy as np
 import pytest
 
 from fgs_verify.control import build_controller
-from fgs_verify.optics.los import build_los_model
-from fgs_verify.plant.fsm import build_fsm
 from fgs_verify.sim.loop import run_loop
 from fgs_verify.spec import load_model
 
@@ -21,12 +19,8 @@ DT = 1e-3
 
 
 @pytest.fixture(scope="module")
-def setup():
-    spec = load_model("superbit").spec
-    jac = np.diag(build_los_model(spec.los).jacobian_arcsec_per_rad())
-    jt = (float(jac[0]), float(jac[1]))
-    fsm = build_fsm(spec.fsm, jt)
-    return spec, jt, fsm
+def setup(superbit_plant):
+    return superbit_plant
 
 
 def closed_loop(fsm, ctrl) -> ct.StateSpace:
