@@ -21,6 +21,12 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 #: Slow tests: a file (every test in it) or ``file::function`` (every parametrisation).
 SLOW = (
     "test_wheel.py",                       # pip wheel + numba compile, fresh installs
+    # each waits out a probe timeout or starts a second interpreter (~2 s of wall each;
+    # together they put the fast subset over its 60 s)
+    "test_dask_probe.py::test_a_silent_port_is_refused_within_the_timeout",
+    "test_dask_probe.py::test_another_protocol_is_refused_and_a_dask_greeting_passes",
+    "test_report_pdf.py::test_the_same_inputs_give_the_same_bytes_in_another_process",
+    "test_report_pdf.py::test_the_pdf_loads_no_system_text_library",
     "test_validation_fgs_on.py",           # 840 s closed-loop example records, validations
     "test_identify_delay.py",              # an FSM identification, the general kernel loop
     "test_fsm_delay.py::test_closed_loop_with_delay_matches_interconnect",
