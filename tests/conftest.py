@@ -28,8 +28,8 @@ SLOW = (
     "test_report_pdf.py::test_the_same_inputs_give_the_same_bytes_in_another_process",
     "test_report_pdf.py::test_the_pdf_loads_no_system_text_library",
     "test_validation_fgs_on.py",           # 840 s closed-loop example records, validations
-    "test_identify_delay.py",
-    "test_identify_to_verdict.py",         # init, identify, validate, run: issue 21 end to end              # an FSM identification, the general kernel loop
+    "test_identify_delay.py",              # an FSM identification, the general kernel loop
+    "test_identify_to_verdict.py",         # init, identify, validate, run: issue 21 end to end
     "test_fsm_delay.py::test_closed_loop_with_delay_matches_interconnect",
     "test_render_worker.py",               # a second process renders PDFs
     "test_executors_dask.py",              # Dask clusters
