@@ -2,15 +2,17 @@
 
 Registered as the figure kind ``sobol`` by :mod:`.plots` (so the drawing process knows it
 too; this module imports nothing of it). One panel for the metric and, when some
-sensitivity runs pass and some fail, one for the failure indicator: first-order (S1) and
-total (ST) index of every assumption, with their bootstrap intervals as error bars.
+sensitivity runs pass and some fail, one for the failure indicator, side by side and sharing
+the assumption axis (stacked, 25 assumptions made a figure taller than a page, which the PDF
+cut): first-order (S1) and total (ST) index of every assumption, with their bootstrap
+intervals as error bars.
 """
 
 from __future__ import annotations
 
 _S1, _ST = "#4c78a8", "#f58518"
 #: In the payload, so a change of this drawing is a new figure for the figure cache.
-DRAWING_VERSION = 2
+DRAWING_VERSION = 3
 
 
 def sobol_payload(record: dict | None) -> dict | None:
@@ -35,10 +37,15 @@ def sobol_payload(record: dict | None) -> dict | None:
             "drawing": DRAWING_VERSION}
 
 
+#: Height per assumption row and the most rows' height, inches (the rows shrink past it so
+#: that the figure always fits a page of the PDF).
+ROW_IN, ROWS_MAX_IN = 0.26, 7.0
+
+
 def sobol_size_in(p: dict) -> tuple[float, float]:
-    """The chart's design size, inches."""
+    """The chart's design size, inches (at most ``ROWS_MAX_IN`` + 1.4 high)."""
     n = max(len(q["names"]) for q in p["panels"])
-    return 7.0, len(p["panels"]) * (0.32 * n + 0.9) + 0.6
+    return 7.0, min(ROW_IN * n, ROWS_MAX_IN) + 1.4
 
 
 def draw_sobol(p: dict):
@@ -48,27 +55,30 @@ def draw_sobol(p: dict):
 
     names = max((q["names"] for q in p["panels"]), key=len)
     width, height = sobol_size_in(p)
-    left = min(3.0, 0.3 + 0.07 * max(len(s) for s in names))
+    left = min(2.8, 0.3 + 0.065 * max(len(s) for s in names))
     fig = Figure(figsize=(width, height))
-    axes = fig.subplots(len(p["panels"]), 1, squeeze=False)[:, 0]
-    n, gap_in = len(p["panels"]), 0.75   # room for the x ticks and the next panel's title
-    axes_in = (height - 0.85 - (n - 1) * gap_in) / n
-    fig.subplots_adjust(left=left / width, right=1.0 - 0.15 / width, bottom=0.5 / height,
-                        top=1.0 - 0.35 / height, hspace=gap_in / axes_in)
-    for ax, q in zip(axes, p["panels"], strict=True):
+    axes = fig.subplots(1, len(p["panels"]), sharey=True, squeeze=False)[0]
+    fig.subplots_adjust(left=left / width, right=1.0 - 0.15 / width, bottom=0.85 / height,
+                        top=1.0 - 0.4 / height, wspace=0.08)
+    label_pt = 7 if len(names) > 16 else 8
+    for i, (ax, q) in enumerate(zip(axes, p["panels"], strict=True)):
         y = np.arange(len(q["names"]))[::-1]
         h = 0.38
         ax.barh(y + h / 2, q["first"], h, xerr=q["first_conf"], color=_S1, label="first order S1",
                 error_kw={"lw": 0.8, "capsize": 2})
         ax.barh(y - h / 2, q["total"], h, xerr=q["total_conf"], color=_ST, label="total ST",
                 error_kw={"lw": 0.8, "capsize": 2})
-        ax.set_yticks(y, q["names"])
+        if i == 0:
+            ax.set_yticks(y, q["names"], fontsize=label_pt)
+            ax.legend(loc="lower right", fontsize=7)
+        ax.set_ylim(-0.7, len(q["names"]) - 0.3)
         ax.axvline(0.0, color="black", lw=0.6)
         ax.set_xlim(min(-0.1, ax.get_xlim()[0]), max(1.05, ax.get_xlim()[1]))
-        ax.set_title(f"Sobol indices {q['title']}", fontsize=9)
-        ax.legend(loc="lower right", fontsize=7)
-    axes[-1].set_xlabel(f"Sobol index (whiskers: {100 * p['panels'][0]['conf_level']:g} % "
-                        f"bootstrap interval; {p['runs']} runs)")
+        ax.tick_params(axis="x", labelsize=7)
+        ax.set_title(f"Sobol indices {q['title']}", fontsize=8)
+    fig.text(0.5 * (1 + left / width), 0.2 / height,
+             f"Sobol index (whiskers: {100 * p['panels'][0]['conf_level']:g} % bootstrap "
+             f"interval; {p['runs']} runs)", ha="center", fontsize=8)
     return fig
 
 
