@@ -1,6 +1,6 @@
-"""Results documents for the tests of their readers: schema 1 written from a schema-2
-document, independently of :mod:`fgs_verify.trace.reading` (so its upgrade is checked
-against a transformation it did not make)."""
+"""Results documents for the tests of their readers: schemas 1 and 2 written from a
+schema-3 document, independently of :mod:`fgs_verify.trace.reading` (so its upgrades are
+checked against transformations they did not make)."""
 
 from __future__ import annotations
 
@@ -14,11 +14,32 @@ def _bare(value):
     return value[len(PREFIX):]
 
 
-def as_schema_1(doc: dict) -> dict:
-    """``doc`` (schema 2) as fgs-verify 320f10e wrote it: the file digests of
-    ``provenance.files``, ``requirements[].sha256``, ``cases[].sha256`` and
-    ``cases[].model_sha256`` as bare hex, ``schema_version`` 1."""
+def as_schema_2(doc: dict, root=None) -> dict:
+    """``doc`` (schema 3) as fgs-verify f37c8e5 wrote it: each cross-check's spectrum inline
+    (``f_hz``, ``psd_arcsec2_per_hz``; no ``spectra``) and, with the project ``root``, the
+    inputs' whole validated contents (their long texts verbatim), ``schema_version`` 2."""
     old = copy.deepcopy(doc)
+    old["schema_version"] = 2
+    spectra = {s["id"]: s for s in old.pop("spectra", None) or []}
+    for c in old["cases"]:
+        for entry in c.get("cross_check") or []:
+            s = spectra[entry.pop("spectrum")]
+            entry["f_hz"], entry["psd_arcsec2_per_hz"] = s["f_hz"], s["psd_arcsec2_per_hz"]
+    if root is not None:
+        from fgs_verify.api import load_project
+        from fgs_verify.trace.inputs import input_files
+
+        full = {f.path: f.content for f in input_files(load_project(root))}
+        for path, entry in old["inputs"].items():
+            entry["content"] = full[path]
+    return old
+
+
+def as_schema_1(doc: dict, root=None) -> dict:
+    """``doc`` (schema 3) as fgs-verify 320f10e wrote it: :func:`as_schema_2` with the file
+    digests of ``provenance.files``, ``requirements[].sha256``, ``cases[].sha256`` and
+    ``cases[].model_sha256`` as bare hex, ``schema_version`` 1."""
+    old = as_schema_2(doc, root)
     old["schema_version"] = 1
     old["provenance"]["files"] = {k: _bare(v) for k, v in old["provenance"]["files"].items()}
     for r in old["requirements"]:
@@ -31,7 +52,7 @@ def as_schema_1(doc: dict) -> dict:
 
 
 def case_record(**fields) -> dict:
-    """One ``cases[]`` entry of a valid schema-2 document (an optics-like case without runs),
+    """One ``cases[]`` entry of a valid schema-3 document (an optics-like case without runs),
     with ``fields`` replacing its defaults."""
     return {"id": "VC-1", "title": "", "description": None, "verifies": [], "links": [],
             "metric": "m", "unit": "", "statistic": "value", "conditions": {}, "value": None,
@@ -45,8 +66,8 @@ def case_record(**fields) -> dict:
 
 
 def minimal_results(cases: list[dict]) -> dict:
-    """A valid schema-2 results document holding only ``cases`` (for readers' tests)."""
-    return {"schema": "fgs-verify/results", "schema_version": 2,
+    """A valid schema-3 results document holding only ``cases`` (for readers' tests)."""
+    return {"schema": "fgs-verify/results", "schema_version": 3,
             "generated_at": "2026-01-01T00:00:00Z",
             "provenance": {"git": {"commit": "unknown", "dirty": None},
                            "package_version": "0", "python": "3", "numpy": "2",

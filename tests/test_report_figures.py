@@ -6,6 +6,7 @@ HTML."""
 from __future__ import annotations
 
 import io
+import json
 import re
 import subprocess
 import sys
@@ -17,6 +18,7 @@ from PIL import Image
 
 from fgs_verify.report import figures, plots, render_all
 from fgs_verify.report.view import build_view
+from fgs_verify.trace.spectra import spectra_by_id, with_spectra
 from fgs_verify.api import load_project, run_verification
 
 from verify_builders import (FakeResult, FakeSignal, FakeSimulator, copy_shipped_project,
@@ -45,19 +47,26 @@ def results(tmp_path_factory):
 def _expected(res: dict) -> tuple[int, int]:
     """(distinct figures, places showing a figure), counted from the results document: a
     case shows its figures once, under the first requirement it verifies."""
-    cases = {c["id"]: c for c in res["cases"]}
+    spectra = spectra_by_id(res)   # the PSD figure draws the case's shared spectrum
+    cases = {c["id"]: with_spectra(c, spectra) for c in res["cases"]}
     scen = {s["id"]: s for s in res["scenarios"]}
+
+    def drawing(kind, c):
+        """A per-case figure's identity: what it draws (two cases with equal evidence share
+        one drawing), not the case's id."""
+        payload = getattr(plots, f"{kind}_payload")(c)
+        return (kind, json.dumps(payload, sort_keys=True))
 
     def shown(c):
         runs = [r for r in c["runs"] if r["value"] is not None]
-        out = [("runs", c["id"])] if len(runs) >= 2 else []
+        out = [drawing("runs", c)] if len(runs) >= 2 else []
         if len({r["elevation_deg"] for r in runs if r["elevation_deg"] is not None}) >= 2:
-            out.append(("elevation", c["id"]))
+            out.append(drawing("elevation", c))
         if (c.get("evidence") or {}).get("x"):
-            out.append(("curve", c["id"]))
+            out.append(drawing("curve", c))
         # a statistical case's CDF and PSD cross-check (payloads as the view builds them)
-        out += [(k, c["id"]) for k, f in (("cdf", plots.cdf_payload), ("psd", plots.psd_payload))
-                if f(c) is not None]
+        out += [drawing(k, c) for k, f in (("cdf", plots.cdf_payload),
+                                           ("psd", plots.psd_payload)) if f(c) is not None]
         sid = (c["scenario_ids"] or [None])[0]
         if sid and (scen[sid].get("evidence") or {}).get("signals"):
             out.append(("series", sid))

@@ -22,10 +22,10 @@ from fgs_verify.cli import main
 from fgs_verify.spec.pedigree import ParameterPedigree
 from fgs_verify.trace.document import ResultsDocument
 from fgs_verify.trace.provenance import stale_files
-from fgs_verify.trace.reading import parse_results, upgrade_v1
+from fgs_verify.trace.reading import parse_results, upgrade_v1, upgrade_v2
 
 from campaign_builders import edit, small_project
-from results_docs import as_schema_1
+from results_docs import as_schema_1, as_schema_2
 
 
 @pytest.fixture(scope="module")
@@ -162,7 +162,7 @@ def test_the_document_round_trips_through_the_typed_model(run_dir):
 
     text = run_dir[1].read_text(encoding="utf-8")
     doc = parse_results(text.encode(), "results.json")
-    assert isinstance(doc, ResultsDocument) and doc.schema_version == 2
+    assert isinstance(doc, ResultsDocument) and doc.schema_version == 3
     assert doc.as_json() == json.loads(text)
     assert render_json(doc.as_json()) == text             # byte for byte, key order included
     assert ResultsDocument.model_validate(doc.as_json()) == doc
@@ -192,8 +192,8 @@ def test_a_schema_1_document_is_upgraded_on_read_with_one_note(run_dir, good, tm
                                                                capsys):
     root, results = run_dir
     old = tmp_path / "old.json"
-    old.write_text(json.dumps(as_schema_1(good)), encoding="utf-8")
-    assert upgrade_v1(as_schema_1(good)) == good
+    old.write_text(json.dumps(as_schema_1(good, root)), encoding="utf-8")
+    assert upgrade_v2(upgrade_v1(as_schema_1(good, root))) == good
     code, out, err = _status(root, old, capsys)
     assert code == 0, err
     assert {r["state"] for r in json.loads(out)["cases"]} == {"current"}
@@ -203,6 +203,23 @@ def test_a_schema_1_document_is_upgraded_on_read_with_one_note(run_dir, good, tm
     assert err.count("\n") == 1 and f"{old}: an older results.json" in err
     code, out, err = _diff(old, old, capsys)      # two old documents: still one line
     assert code == 0 and err.count("\n") == 1 and err.count("an older results.json") == 2
+
+
+def test_a_schema_2_document_is_read_as_the_schema_3_one(run_dir, good, tmp_path, capsys):
+    """Schema 2 recorded the inputs' whole texts (and repeated each spectrum in every
+    cross-check: tests/test_results_size.py); read, it is the document schema 3 writes (long
+    texts by digest), and status and diff see no change, with one note each."""
+    root, results = run_dir
+    v2 = as_schema_2(good, root)
+    assert "spectra" not in v2 and len(json.dumps(v2["inputs"])) > len(json.dumps(good["inputs"]))
+    assert upgrade_v2(copy.deepcopy(v2)) == good
+    old = tmp_path / "v2.json"
+    old.write_text(json.dumps(v2), encoding="utf-8")
+    code, out, err = _status(root, old, capsys)
+    assert code == 0 and {r["state"] for r in json.loads(out)["cases"]} == {"current"}, err
+    assert err.count("\n") == 1 and "an older results.json (schema 2) was read" in err
+    code, out, err = _diff(old, results, capsys)
+    assert code == 0 and "no requirement or case changed" in out and "inputs changed" not in out
 
 
 def test_staleness_works_for_both_schema_versions(tmp_path, capsys):
@@ -296,8 +313,9 @@ def test_fuzzed_documents_exit_0_1_or_2_and_never_pass_an_invalid_one(run_dir, g
     bad = tmp_path / "fuzzed.json"
     bad.write_text(json.dumps(doc, allow_nan=True), encoding="utf-8")
     invalid = not _validator().is_valid(json.loads(bad.read_text(encoding="utf-8")))
-    if isinstance(doc, dict) and doc.get("schema_version") == 1:
-        invalid = False       # read as schema 1 and upgraded: the schema-2 oracle does not apply
+    if isinstance(doc, dict) and doc.get("schema_version") in (1, 2):
+        invalid = False       # read as an older schema and upgraded: the schema-3 oracle
+        #                       does not apply
     code, out, err = _diff(results, bad, capsys)
     event(f"diff exit {code}, {'invalid' if invalid else 'valid'} by jsonschema")
     assert code in (0, 1, 2) and "Traceback" not in err, err
@@ -314,7 +332,7 @@ def test_fuzzed_documents_exit_0_1_or_2_and_never_pass_an_invalid_one(run_dir, g
             assert code == 2
 
 
-def test_report_rerenders_a_schema_1_document_as_schema_2(run_dir, good, tmp_path, capsys):
+def test_report_rerenders_a_schema_1_document_as_schema_3(run_dir, good, tmp_path, capsys):
     root, _ = run_dir
     old = tmp_path / "old.json"
     old.write_text(json.dumps(as_schema_1(good)), encoding="utf-8")

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import Any
 
 #: Version of the drawing code and style; part of every figure's cache key.
-STYLE_VERSION = 6
+STYLE_VERSION = 7
 
 #: The one matplotlib style of the report (applied with ``rc_context`` while drawing).
 STYLE: dict[str, Any] = {
@@ -145,19 +145,35 @@ def _threshold_line(ax, p: dict) -> None:
 
 
 def _case_fields(case: dict) -> dict:
-    """What every per-case figure shows besides its data."""
-    return {"id": case["id"], "metric": case["metric"], "unit": case.get("unit") or "-",
+    """What every per-case figure shows besides its data. Not the case's id: the figure sits in
+    the case's block under a caption that names it, so two cases with the same evidence (a
+    case copied under another requirement, the same optics at two places) share one drawing
+    (issue 25: 673 cases of 5 distinct simulations drew 565 figures, now about 20)."""
+    return {"metric": case["metric"], "unit": case.get("unit") or "-",
             "statistic": case.get("statistic"), "value": case.get("value"),
             "threshold": case.get("threshold"), "operator": case.get("operator")}
 
 
 # --- margin of every judged case (summary) ---------------------------------------------------
 
+#: Most bars the summary's margin chart shows (0.28 in each: 30 fill a page, 9.3 in). A larger
+#: project shows its smallest margins, the ones that bind; every margin is in the matrix.
+MARGIN_ROWS_MAX = 30
+
+
 def margin_payload(cases: Sequence[dict]) -> dict | None:
+    """The judged cases' margins in case order; past :data:`MARGIN_ROWS_MAX` judged cases,
+    the :data:`MARGIN_ROWS_MAX` smallest, smallest first (ties in case order), and their
+    count (``of``)."""
     rows = [{"id": c["id"], "informative": c.get("role") == "informative",
              "margin_pct": c["margin_pct"], "verdict": c["verdict"]}
             for c in cases if c.get("margin_pct") is not None]
-    return {"rows": rows} if rows else None
+    if not rows:
+        return None
+    if len(rows) <= MARGIN_ROWS_MAX:
+        return {"rows": rows}
+    worst = sorted(range(len(rows)), key=lambda i: (rows[i]["margin_pct"], i))
+    return {"rows": [rows[i] for i in worst[:MARGIN_ROWS_MAX]], "of": len(rows)}
 
 
 def _margins_size_in(p: dict) -> tuple[float, float]:
@@ -183,7 +199,8 @@ def draw_margins(p: dict):
     ax.set_xlim(-185, 160)   # room for the labels of clipped bars
     ax.set_xlabel("margin to threshold, % (positive: meets; bars clipped at ±100 %; "
                   "info: informative case)")
-    ax.set_title("Margin of every judged verification case")
+    ax.set_title(f"The {len(rows)} smallest of {p['of']} margins (all in the traceability "
+                 "matrix)" if p.get("of") else "Margin of every judged verification case")
     return fig
 
 
@@ -217,7 +234,7 @@ def draw_runs(p: dict):
     ax.set_xlabel("seed")
     ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_ylabel(f"{p['metric']} [{p['unit']}]")
-    ax.set_title(f"{p['id']}: per-run values ({len(runs)} runs)")
+    ax.set_title(f"Per-run values ({len(runs)} runs)")
     ax.legend(loc="best")
     return fig
 
@@ -243,7 +260,7 @@ def draw_elevation(p: dict):
         ax.legend()
     ax.set_xlabel("elevation, deg")
     ax.set_ylabel(f"{p['metric']} [{p['unit']}]")
-    ax.set_title(f"{p['id']}: value versus elevation")
+    ax.set_title("Value versus elevation")
     return fig
 
 
@@ -269,7 +286,7 @@ def draw_curve(p: dict):
     _threshold_line(ax, p)
     ax.set_xlabel(p["x_label"])
     ax.set_ylabel(f"{p['metric']} [{p['unit']}]")
-    ax.set_title(f"{p['id']}: {p['title']}")
+    ax.set_title(p["title"] or p["metric"])
     ax.legend(loc="best")
     return fig
 
@@ -380,7 +397,7 @@ def draw_cdf(p: dict):
     ax.set_xlabel(f"{p['metric']} per window [{p['unit']}]")
     ax.set_ylabel("fraction of windows <= value")
     # short enough for the 6-inch canvas (the PDF shows the SVG at its design size)
-    ax.set_title(f"{p['id']}: {p['verdict'].upper()}, {p['k']:g} of {p['n']:g} units meet "
+    ax.set_title(f"{p['verdict'].upper()}: {p['k']:g} of {p['n']:g} units meet "
                  f"the bound ({p['interpretation']})")
     ax.legend(loc="lower right")
     return fig
@@ -392,7 +409,7 @@ def psd_payload(case: dict) -> dict | None:
     if not checks or not checks[0].get("f_hz"):
         return None
     c = checks[0]
-    return {"id": case["id"], "f_hz": c["f_hz"], "psd": c["psd_arcsec2_per_hz"],
+    return {"f_hz": c["f_hz"], "psd": c["psd_arcsec2_per_hz"],
             "window_s": c["window_s"], "warning": c["warning"], "message": c["message"],
             "axes": {a: [v["predicted"], v["monte_carlo"], v["ratio"]]
                      for a, v in c["axes"].items()}, "psd_runs": c.get("psd_runs", 1)}
@@ -419,7 +436,7 @@ def draw_psd(p: dict):
     ax.set_ylabel("residual PSD [arcsec²/Hz]")
     _plain_log_ticks(ax)
     flag = "DISAGREE" if p["warning"] else "agree"
-    ax.set_title(f"{p['id']}: windowed RMS from the PSD and from the runs {flag} "
+    ax.set_title(f"Windowed RMS from the PSD and from the runs {flag} "
                  f"(PSD of {p['psd_runs']} run(s))")
     ax.legend(loc="lower left")
     return fig

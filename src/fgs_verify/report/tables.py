@@ -36,9 +36,30 @@ def _clean(value: Any) -> Any:
     return value
 
 
+def _compact(value: Any) -> str:
+    """``value`` as compact JSON; NaN/inf become null (cleaned only where the encoder
+    refused one: walking every value in Python costs more than encoding it)."""
+    try:
+        return json.dumps(value, ensure_ascii=False, allow_nan=False, separators=(",", ":"))
+    except ValueError:
+        return json.dumps(_clean(value), ensure_ascii=False, allow_nan=False,
+                          separators=(",", ":"))
+
+
 def render_json(results: dict) -> str:
-    """Indented JSON (NaN/inf become null, keys in document order)."""
-    return json.dumps(_clean(results), indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+    """The document as JSON, one line per top-level field and one per element of a
+    top-level list (a requirement, a case, a scenario, a matrix row: ``grep`` finds it,
+    ``jq`` or ``python -m json.tool`` indent it); no other white space. NaN/inf become null,
+    keys stay in document order. Written by the C encoder: an indented document was twice
+    the bytes (10.7 MB at 682 cases, issue 25) and took the pure-Python encoder ~7x longer."""
+    lines = []
+    for key, value in results.items():
+        head = _compact(key) + ":"
+        if isinstance(value, list) and value:
+            lines.append(head + "[\n" + ",\n".join(map(_compact, value)) + "\n]")
+        else:
+            lines.append(head + _compact(value))
+    return "{\n" + ",\n".join(lines) + "\n}\n"
 
 
 def render_csv(results: dict) -> str:

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from . import plots
 from ..credibility.rows import credibility_rows
 from .sections import cross_check_lines, pointing_figures, statistics_rows, trades_view
+from ..trace.spectra import spectra_by_id, with_spectra
 from .figures import FigureBook, FigureRequest
 
 VERDICT_TEXT = {"pass": "PASS", "fail": "FAIL", "inconclusive": "INCONCLUSIVE",
@@ -305,8 +306,9 @@ def _case_view(c: dict, req_id: str, series: _SeriesFigures, book: FigureBook) -
                                    ("curve", plots.curve_payload(c), curve_caption)):
         key = book.add(kind, payload)
         if key:
-            figs.append(FigureRef(key, caption))
-    figs.extend(FigureRef(key, caption) for key, caption in pointing_figures(c, book))
+            figs.append(FigureRef(key, f"{c['id']}: {caption}"))
+    figs.extend(FigureRef(key, f"{c['id']}: {caption}")
+                for key, caption in pointing_figures(c, book))
     for sid in c.get("scenario_ids", [])[:1]:
         fig = series(sid)
         if fig:
@@ -395,7 +397,8 @@ def build_view(results: dict, stale: list[str] | None = None,
     doc = document if document is not None else DocumentSettings()
     prov = results.get("provenance", {})
     git = prov.get("git", {})
-    cases = {c["id"]: c for c in results["cases"]}
+    spectra = spectra_by_id(results)
+    cases = {c["id"]: with_spectra(c, spectra) for c in results["cases"]}
     book = FigureBook()   # figures in order of first use: the summary's margin chart first
     margin_key = book.add("margins", plots.margin_payload(results["cases"]))
     series = _SeriesFigures(results.get("scenarios", []), book)

@@ -22,9 +22,13 @@ Validation never rewrites the document: readers get the dict they were given (so
 instances are for typed reading (``status``, ``diff``, ``report``), and
 :meth:`ResultsDocument.as_json` gives back the same JSON values.
 
-Schema 2 (this one) writes every digest as ``sha256:<hex>`` (:data:`Digest`); schema 1
-wrote the file digests (``provenance.files``, ``requirements[].sha256``, ``cases[].sha256``
-and ``model_sha256``) as bare hex and is upgraded on read. Every number this project
+Schema 3 (this one) keeps each distinct PSD cross-check spectrum once (``spectra``, named by
+``cases[].cross_check[].spectrum``, :mod:`.spectra`) and records the inputs' long texts by
+digest (``inputs[].content``, :func:`.inputs.condensed`); schema 2 repeated both, and is
+upgraded on read. Schema 2 and later write every digest as ``sha256:<hex>``
+(:data:`Digest`); schema 1 wrote the file digests (``provenance.files``,
+``requirements[].sha256``, ``cases[].sha256`` and ``model_sha256``) as bare hex and is
+upgraded on read too. Every number this project
 types must be finite (``NaN`` / ``inf`` are refused; the writer puts ``null`` for them,
 and only the fields typed ``... | None`` may be null).
 """
@@ -36,7 +40,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 SCHEMA = "fgs-verify/results"
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 Verdict = Literal["pass", "fail", "inconclusive", "error", "not_run"]
 Status = Literal["verified", "failed", "partial", "not_verified"]
@@ -231,14 +235,25 @@ class InputRecord(_Closed):
     kind: Literal["requirement", "objectives", "case", "model", "telemetry"]
     digest: Digest = Field(description="sha256: of the validated canonical content "
                                        "(telemetry: of the bytes)")
-    content: Json = Field(description="the validated content (None for telemetry)")
+    content: Json = Field(description="the validated content, texts longer than 80 "
+                                      "characters by digest (None for telemetry)")
+
+
+class Spectrum(_Closed):
+    """A PSD cross-check's mean binned residual spectrum, shared by the cases naming it."""
+
+    id: str = Field(pattern=r"^PSD-\d{2,}$")
+    unit: str = Field(description="angle unit of the PSD (arcsec: PSD in arcsec^2/Hz)")
+    f_hz: list[float] = Field(description="bin frequencies, Hz")
+    psd_arcsec2_per_hz: list[list[float]] = Field(description="one row per frequency: "
+                                                              "x, y")
 
 
 class ResultsDocument(_Closed):
     """``results.json``: the one document every report, ``status`` and ``diff`` read."""
 
     schema_: Literal["fgs-verify/results"] = Field(alias="schema")
-    schema_version: Literal[2]
+    schema_version: Literal[3]
     generated_at: str = Field(description="UTC, ISO 8601 to the second (the only timestamp)")
     provenance: Provenance
     summary: Summary
@@ -246,6 +261,9 @@ class ResultsDocument(_Closed):
     requirements: list[Requirement]
     cases: list[Case]
     scenarios: list[Scenario]
+    spectra: list[Spectrum] | None = Field(
+        None, description="each distinct PSD cross-check spectrum once "
+                          "(cases[].cross_check[].spectrum names one)")
     matrix: list[MatrixRow]
     models: list[dict[str, Json]] = Field(description="each model's named readings, "
                                                       "assumptions and warnings")

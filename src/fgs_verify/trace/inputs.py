@@ -5,7 +5,8 @@ field-level changes between two contents.
 
     files = input_files(project)          # [InputFile(path, kind, sha256, content, digest)]
     provenance_files(files)               # {path: sha256:<hex> of the bytes} (provenance.files)
-    inputs_record(files)                  # {path: {"kind", "digest", "content"}} (inputs)
+    inputs_record(files)                  # {path: {"kind", "digest", "content"}} (inputs;
+                                          #  long texts by digest, condensed())
     field_changes(old, new)               # ["sensors.gyro.arw_deg_per_sqrt_h", ...]
 
 Two inputs are "the same" when their *validated* content is equal: a YAML comment, key
@@ -123,10 +124,39 @@ def provenance_files(files: Iterable[InputFile]) -> dict[str, str]:
     return {f.path: f.sha256 for f in files}
 
 
+#: Texts longer than this (characters) are recorded by digest in ``inputs[].content`` (a
+#: ``sha256:<hex>`` digest, 71 characters, stays as it is).
+LONG_TEXT_CHARS = 80
+
+
+def condensed(content: Any) -> Any:
+    """``content`` with every string longer than :data:`LONG_TEXT_CHARS` replaced by
+    ``<N characters, sha256 HEX16>`` (16 hex digits of the UTF-8 bytes' sha256). ``status``
+    and ``diff`` only name the field that changed, never its old text, so the record keeps
+    what tells a change (ids, numbers, short values verbatim; a changed text changes its
+    digest) at a fraction of the size: the texts themselves are in ``requirements[]`` and
+    ``cases[]``. Idempotent (a condensed text is short), so an older document's full
+    contents condense to the same record."""
+    import hashlib
+
+    if isinstance(content, str):
+        if len(content) <= LONG_TEXT_CHARS:
+            return content
+        hex16 = hashlib.sha256(content.encode("utf-8")).hexdigest()[:16]
+        return f"<{len(content)} characters, sha256 {hex16}>"
+    if isinstance(content, dict):
+        return {k: condensed(v) for k, v in content.items()}
+    if isinstance(content, list):
+        return [condensed(v) for v in content]
+    return content
+
+
 def inputs_record(files: Iterable[InputFile]) -> dict[str, dict]:
     """``{path: {"kind", "digest", "content"}}`` (the results' ``inputs``; ``status`` and
-    ``diff`` compare it field by field)."""
-    return {f.path: {"kind": f.kind, "digest": f.digest, "content": f.content} for f in files}
+    ``diff`` compare it field by field): ``digest`` of the whole validated content,
+    ``content`` :func:`condensed`."""
+    return {f.path: {"kind": f.kind, "digest": f.digest, "content": condensed(f.content)}
+            for f in files}
 
 
 def project_inputs(project: ProjectFiles) -> dict[str, dict]:

@@ -16,16 +16,17 @@ checked, in order:
 * UTF-8 (the first bad byte's line and column);
 * JSON syntax and nesting: the parser (pydantic's) refuses nesting deeper than 200 levels
   as invalid JSON, so a hostile document never reaches a Python recursion limit;
-* ``"schema": "fgs-verify/results"`` and a ``schema_version`` this code reads (1 or 2);
+* ``"schema": "fgs-verify/results"`` and a ``schema_version`` this code reads (1, 2 or 3);
 * the typed model :class:`~.document.ResultsDocument`, in strict mode: a string is never
   taken for a number (``"big"`` or ``"1.5"`` for a margin), a float never for an integer,
   numbers must be finite, closed objects take no unknown field, enumerations (verdicts,
   statuses) take only their values, digests only ``sha256:<hex>``;
 * requirement, case, scenario and objective ids unique.
 
-Schema 1 (fgs-verify before the one-digest-format change) is upgraded on read
-(:func:`upgrade_v1`: the bare hex file digests gain ``sha256:``) and the caller is told once
-through ``notes``.
+Older schemas are upgraded on read and the caller is told once through ``notes``: schema 1
+(fgs-verify before the one-digest-format change; :func:`upgrade_v1`: the bare hex file
+digests gain ``sha256:``) and schema 2 (:func:`upgrade_v2`: the PSD cross-check spectra
+move to the shared ``spectra``, the inputs' long texts are recorded by digest).
 """
 
 from __future__ import annotations
@@ -43,7 +44,10 @@ from ..spec.limits import MAX_RESULTS_BYTES, size_text
 from .document import SCHEMA, SCHEMA_VERSION, ResultsDocument
 
 #: Schema versions this code reads (older ones are upgraded to :data:`SCHEMA_VERSION`).
-READABLE_VERSIONS = (1, SCHEMA_VERSION)
+READABLE_VERSIONS = (1, 2, SCHEMA_VERSION)
+#: What each upgrade does, for the note.
+_UPGRADED = {1: "bare hex digests read as sha256:<hex>; spectra and input texts shared",
+             2: "spectra and input texts shared"}
 #: How many field errors one message lists before "and N more".
 SHOWN_ERRORS = 5
 
@@ -129,14 +133,15 @@ def _other_version(text: str, where: str, exc: ValidationError,
         raise SpecError(_field_issues(where, exc)) from None
     import pydantic_core
 
-    upgraded = upgrade_v1(pydantic_core.from_json(text))
+    raw = pydantic_core.from_json(text)
+    upgraded = upgrade_v2(upgrade_v1(raw) if version == 1 else raw)
     try:
         doc = ResultsDocument.model_validate(upgraded, strict=True)
     except ValidationError as exc1:
         raise SpecError(_field_issues(where, exc1, older=True)) from None
     if notes is not None:
-        notes.append(f"{where}: an older results.json (schema {version}) was read: its bare "
-                     f"hex digests are read as sha256:<hex> (schema {SCHEMA_VERSION})")
+        notes.append(f"{where}: an older results.json (schema {version}) was read as schema "
+                     f"{SCHEMA_VERSION} ({_UPGRADED[version]})")
     return doc
 
 
@@ -226,14 +231,14 @@ def _prefixed(record: Any, key: str) -> None:
 
 
 def upgrade_v1(doc: Any) -> Any:
-    """A schema-1 document as schema 2, in place: the bare hex file digests
+    """A schema-1 document as schema 2 (then :func:`upgrade_v2`), in place: the bare hex file digests
     (``provenance.files``, ``requirements[].sha256``, ``cases[].sha256`` and
     ``model_sha256``, a model input's ``identification_data``) gain ``sha256:``; a document
     that recorded no ``inputs`` (before fgs-verify compared contents) gets an empty one.
     Nodes of the wrong shape are left for the model to name."""
     if not isinstance(doc, dict):
         return doc
-    doc["schema_version"] = SCHEMA_VERSION
+    doc["schema_version"] = 2
     prov = doc.get("provenance")
     files = prov.get("files") if isinstance(prov, dict) else None
     if isinstance(files, dict):
@@ -256,5 +261,28 @@ def upgrade_v1(doc: Any) -> Any:
     return doc
 
 
+def upgrade_v2(doc: Any) -> Any:
+    """A schema-2 document as schema 3, in place: the cross-checks' inline spectra move to
+    the shared ``spectra`` (:func:`~.spectra.share_spectra`) and the inputs' contents are
+    :func:`~.inputs.condensed` (what a schema-3 run records). Nodes of the wrong shape are
+    left for the model to name."""
+    from .inputs import condensed
+    from .spectra import share_spectra
+
+    if not isinstance(doc, dict):
+        return doc
+    doc["schema_version"] = SCHEMA_VERSION
+    cases = doc.get("cases")
+    if isinstance(cases, list) and all(isinstance(c, dict) for c in cases):
+        cross = [c for c in cases if isinstance(c.get("cross_check"), list)
+                 and all(isinstance(e, dict) for e in c["cross_check"])]
+        doc["spectra"] = [*(doc.get("spectra") or []), *share_spectra(cross)]
+    inputs = doc.get("inputs")
+    for entry in inputs.values() if isinstance(inputs, dict) else []:
+        if isinstance(entry, dict) and "content" in entry:
+            entry["content"] = condensed(entry["content"])
+    return doc
+
+
 __all__ = ["READABLE_VERSIONS", "field_path", "load_results", "parse_results", "read_bounded",
-           "upgrade_v1"]
+           "upgrade_v1", "upgrade_v2"]

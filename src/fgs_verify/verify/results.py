@@ -23,6 +23,7 @@ from .. import units
 from ..sim.scenario import Scenario
 from ..trace.document import SCHEMA, SCHEMA_VERSION, check_results
 from ..trace.inputs import input_files, inputs_record, provenance_files, relative_path
+from ..trace.spectra import share_spectra
 from ..trace.provenance import stamp, utc_timestamp
 from .consistency import model_sections, requirement_consistency
 from .project import Project
@@ -200,6 +201,7 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
     already computed (it needs no simulation; None: computed here)."""
     sids = _scenario_ids(scenarios)
     cases = {o.case.spec.id: _case_record(o, project, sids) for o in outcomes}
+    spectra = share_spectra(cases[k] for k in sorted(cases))   # each distinct series once
     requirements = [_requirement_record(rid, project, cases) for rid in sorted(requirement_ids)]
     root = project.root
     inputs = input_files(project)   # one walk: the bytes' and the contents' digests
@@ -224,6 +226,7 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
             k.model, root), "controller": k.controller, "sensors": k.sensors,
             "disturbance": k.disturbance, "duration_s": k.duration_s, "settle_s": k.settle_s,
             "elevation_deg": k.elevation_deg, **v} for k, v in scenarios.items()],
+        "spectra": spectra,
         "matrix": _matrix(requirements, cases),
         "models": model_sections(project),
         "consistency": (requirement_consistency(project) if consistency is None
