@@ -148,7 +148,7 @@ def test_the_margin_chart_shows_the_smallest_margins_past_its_page():
     margins = sorted(c["margin_pct"] for c in doc["cases"])
     assert payload["of"] == len(doc["cases"])
     assert [r["margin_pct"] for r in payload["rows"]] == margins[:plots.MARGIN_ROWS_MAX]
-    width_in, height_in = plots.design_size_in("margins", payload)
+    _, height_in = plots.design_size_in("margins", payload)
     assert height_in < 10.0                              # fits an A4 page's text height
     small = plots.margin_payload(_project(3)["cases"])
     assert "of" not in small and [r["id"] for r in small["rows"]] == [

@@ -231,8 +231,8 @@ def _prefixed(record: Any, key: str) -> None:
 
 
 def upgrade_v1(doc: Any) -> Any:
-    """A schema-1 document as schema 2 (then :func:`upgrade_v2`), in place: the bare hex file digests
-    (``provenance.files``, ``requirements[].sha256``, ``cases[].sha256`` and
+    """A schema-1 document as schema 2 (then :func:`upgrade_v2`), in place: the bare hex
+    file digests (``provenance.files``, ``requirements[].sha256``, ``cases[].sha256`` and
     ``model_sha256``, a model input's ``identification_data``) gain ``sha256:``; a document
     that recorded no ``inputs`` (before fgs-verify compared contents) gets an empty one.
     Nodes of the wrong shape are left for the model to name."""
