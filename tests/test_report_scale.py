@@ -78,13 +78,14 @@ def test_condensed_contents_name_the_same_changed_fields(a, b):
 
 
 def test_a_long_text_is_kept_by_digest_and_a_short_one_verbatim():
+    import hashlib
+
     long = "x" * (LONG_TEXT_CHARS + 1)
-    rec = condensed({"id": "GB-FGS-010", "threshold": 0.03, "notes": long,
-                     "digest": "sha256:" + "0" * 64})
-    assert rec["id"] == "GB-FGS-010" and rec["threshold"] == 0.03
-    assert rec["digest"] == "sha256:" + "0" * 64            # a digest stays readable
-    assert rec["notes"].startswith(f"<{len(long)} characters, sha256 ")
-    assert len(rec["notes"]) < LONG_TEXT_CHARS
+    rec = condensed({"id": "GB-FGS-010-K000", "threshold": 0.03, "notes": long,
+                     "items": ["short", long]})
+    assert rec["id"] == "GB-FGS-010-K000" and rec["threshold"] == 0.03
+    assert rec["notes"] == f"<text {hashlib.sha256(long.encode()).hexdigest()[:16]}>"
+    assert rec["items"] == ["short", rec["notes"]] and len(rec["notes"]) < LONG_TEXT_CHARS
     assert condensed(long + "y") != rec["notes"]
 
 
@@ -153,3 +154,29 @@ def test_the_margin_chart_shows_the_smallest_margins_past_its_page():
     small = plots.margin_payload(_project(3)["cases"])
     assert "of" not in small and [r["id"] for r in small["rows"]] == [
         "VC-A-K000", "VC-A-K001", "VC-A-K002"]           # a small project: every case, in order
+
+
+def test_the_pdf_prints_a_shared_drawing_once_and_refers_to_it_after():
+    """Typst writes an SVG's paths into every page showing it: a drawing shown by 40 cases
+    is printed once (one caption) and the 39 later places name it and its page."""
+    import io
+    import re
+
+    import pypdf
+
+    from fgs_verify.report.figures import render_figures
+    from fgs_verify.report.pdf import render_pdf
+
+    view = build_view(_project(40))
+    svgs = {k: f.print_svg for k, f in render_figures(view.figures, ["print"]).items()}
+    reader = pypdf.PdfReader(io.BytesIO(render_pdf(view, svgs)))
+    text = " ".join(" ".join(p.extract_text().split()) for p in reader.pages)
+    captions = re.findall(r"Figure (\d+): (VC-A-K\d{3}|Margin)", text)
+    assert [int(n) for n, _ in captions] == list(range(1, len(view.figures) + 1))
+    assert {who for _, who in captions} == {"VC-A-K000", "Margin"}   # printed at first use
+    again = re.findall(r"The same drawings as shown earlier: (.*?)\.\s?Case file", text)
+    assert len(again) == 39
+    pages = {int(p) for line in again for p in re.findall(r"\(Figure \d+, page (\d+)\)", line)}
+    first_page = next(i for i, p in enumerate(reader.pages, 1)
+                      if "Figure 2:" in " ".join(p.extract_text().split()))
+    assert len(pages) == 1 and pages <= {first_page, first_page - 1}

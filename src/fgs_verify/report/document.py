@@ -10,6 +10,7 @@ A project states them in ``<project>/project.yaml`` (optional; every field has a
         - {role: Prepared, name: A. Engineer}
         - {role: Checked, name: ""}
         - {role: Approved, name: ""}
+      pdf_tags: false            # true: a tagged (accessible) PDF, about 4x the bytes
 
 :func:`load_document_settings` validates the file (a located error, exit 2, before anything
 runs); :class:`DocumentSettings` defaults describe an unconfigured project. The date on the
@@ -50,6 +51,10 @@ class DocumentSettings(StrictModel):
                           description="revision (issue) of the document")
     title: str = Field("GigaBIT FGS verification report", min_length=1, max_length=120)
     approvers: list[Approver] = Field(default_factory=_default_approvers, max_length=8)
+    pdf_tags: bool = Field(
+        False, description="tag the PDF's structure for accessibility (screen readers, "
+                           "reflow). Off by default: PDF/A-2b needs no tags, and they are "
+                           "most of a large report's bytes (9 of 12 MB at 682 cases)")
 
 
 class ProjectSettings(StrictModel):

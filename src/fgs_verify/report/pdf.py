@@ -7,7 +7,13 @@ escaping and a hostile string prints verbatim. Only the fonts Typst embeds are u
 and, for the figures' text, matplotlib's own DejaVu fonts (``ignore_system_fonts``): the
 same inputs give a byte-identical PDF on every machine, and nothing is loaded from the
 system (no Pango, HarfBuzz or fontconfig). The document is
-PDF/A-2b, its bookmarks are the headings' outline.
+PDF/A-2b, its bookmarks are the headings' outline; it is untagged unless the project asks
+for tags (``project.yaml`` ``document.pdf_tags``: PDF/A-2b needs none, and Typst's
+structure tags were three quarters of a 682-case report's bytes).
+
+A figure is printed the first time it is shown; a later place showing the same drawing
+names that figure and its page (``first`` in the data, :func:`_mark_first_uses`), because
+Typst writes an SVG's paths into every page that shows it.
 """
 
 from __future__ import annotations
@@ -52,10 +58,24 @@ def report_data(view: ReportView) -> dict:
     data = {f.name: _plain(getattr(view, f.name)) for f in dataclasses.fields(view)
             if f.name != "figures"}
     data["figure_sizes"] = {r.key: list(r.size_in) for r in view.figures}
+    _mark_first_uses(data)
     data["verdict_text"] = {str(k).lower() if k else "none": v for k, v in VERDICT_TEXT.items()}
     data["status_text"] = dict(STATUS_TEXT)
     data["date"] = view.generated_at[:10] or "undated"
     return data
+
+
+def _mark_first_uses(data: dict) -> None:
+    """Give each shown figure ``first``: True where the template prints it first (the
+    summary's margin chart, then the requirements' cases in order), False where it only
+    refers to that print (the same drawing shown again). Trade and robust figures are
+    their own drawings: always printed."""
+    printed: set[str] = set()
+    uses = [data["margin_figure"]] if data.get("margin_figure") else []
+    uses += [f for r in data["requirements"] for c in r["cases"] for f in c["figures"]]
+    for f in uses:
+        f["first"] = f["key"] not in printed
+        printed.add(f["key"])
 
 
 @lru_cache(maxsize=1)
@@ -102,7 +122,8 @@ def render_pdf(view: ReportView, svgs: Mapping[str, bytes]) -> bytes:
             pdf, notes = typst.compile_with_warnings(
                 str(path), root=str(Path(path).parent), sys_inputs=inputs,
                 ignore_system_fonts=True, font_paths=list(font_dirs()),
-                pdf_standards=list(PDF_STANDARDS), timestamp=_timestamp(view.generated_at))
+                pdf_standards=list(PDF_STANDARDS), timestamp=_timestamp(view.generated_at),
+                pdf_tags=bool(view.document.get("pdf_tags", False)))
         except typst.TypstError as exc:
             raise PdfError(f"Typst could not typeset the report: {exc}") from None
     for note in notes:   # a template defect (the view is data): an error in the tests

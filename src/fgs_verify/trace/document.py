@@ -235,7 +235,7 @@ class InputRecord(_Closed):
     kind: Literal["requirement", "objectives", "case", "model", "telemetry"]
     digest: Digest = Field(description="sha256: of the validated canonical content "
                                        "(telemetry: of the bytes)")
-    content: Json = Field(description="the validated content, texts longer than 80 "
+    content: Json = Field(description="the validated content, texts longer than 32 "
                                       "characters by digest (None for telemetry)")
 
 

@@ -124,14 +124,13 @@ def provenance_files(files: Iterable[InputFile]) -> dict[str, str]:
     return {f.path: f.sha256 for f in files}
 
 
-#: Texts longer than this (characters) are recorded by digest in ``inputs[].content`` (a
-#: ``sha256:<hex>`` digest, 71 characters, stays as it is).
-LONG_TEXT_CHARS = 80
+#: Texts longer than this (characters) are recorded by digest in ``inputs[].content``.
+LONG_TEXT_CHARS = 32
 
 
 def condensed(content: Any) -> Any:
     """``content`` with every string longer than :data:`LONG_TEXT_CHARS` replaced by
-    ``<N characters, sha256 HEX16>`` (16 hex digits of the UTF-8 bytes' sha256). ``status``
+    ``<text HEX16>`` (16 hex digits of the UTF-8 bytes' sha256; 23 characters). ``status``
     and ``diff`` only name the field that changed, never its old text, so the record keeps
     what tells a change (ids, numbers, short values verbatim; a changed text changes its
     digest) at a fraction of the size: the texts themselves are in ``requirements[]`` and
@@ -142,8 +141,7 @@ def condensed(content: Any) -> Any:
     if isinstance(content, str):
         if len(content) <= LONG_TEXT_CHARS:
             return content
-        hex16 = hashlib.sha256(content.encode("utf-8")).hexdigest()[:16]
-        return f"<{len(content)} characters, sha256 {hex16}>"
+        return f"<text {hashlib.sha256(content.encode('utf-8')).hexdigest()[:16]}>"
     if isinstance(content, dict):
         return {k: condensed(v) for k, v in content.items()}
     if isinstance(content, list):

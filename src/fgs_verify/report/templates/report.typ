@@ -54,11 +54,22 @@
 #let boxed(colour, body) = block(width: 100%, fill: colour.lighten(90%), stroke: (left: 2pt + colour),
   inset: 6pt, breakable: true, body)
 
-#let fig(ref) = {
-  let size = d.figure_sizes.at(ref.key)
-  figure(image(bytes(sys.inputs.at("fig-" + ref.key)), format: "svg",
-      width: calc.min(size.at(0), 6.8) * 1in),
-    caption: ref.caption)
+// A figure is printed where it is first shown; a later place showing the same drawing (two
+// cases with the same evidence, a scenario's time series under several cases) names it and
+// its page instead (``first`` false, set by the view in the order printed here): Typst
+// writes an SVG's paths into every page showing it, so a project whose cases share their
+// figures (issue 25: 682 cases, 26 drawings) would print them hundreds of times.
+#let fig(f) = {
+  let here = label("fig-" + f.key)
+  if not f.at("first", default: true) {
+    block(text(size: 8pt, fill: grey)[#f.caption: the same drawing as #ref(here) (page
+      #context counter(page).at(here).first()).])
+  } else {
+    let size = d.figure_sizes.at(f.key)
+    [#figure(image(bytes(sys.inputs.at("fig-" + f.key)), format: "svg",
+        width: calc.min(size.at(0), 6.8) * 1in),
+      caption: f.caption) #here]
+  }
 }
 
 // --- cover -----------------------------------------------------------------------------
@@ -224,10 +235,15 @@
     boxed(if c.cross_check_warning { vcol.fail } else { luma(150) })[*Frequency-domain
       cross-check#if c.cross_check_warning [ — WARNING]:* #list(tight: true, ..c.cross_check)]
   }
-  [*Scenario* #list(tight: true, ..c.scenario)]
+  par[*Scenario:* #c.scenario.join(" · ")]
   [*Assumptions the verdict rests on* ]
   if c.assumptions.len() > 0 { list(tight: true, ..c.assumptions) } else { note[none stated] }
-  for f in c.figures { fig(f) }
+  for f in c.figures.filter(f => f.at("first", default: true)) { fig(f) }
+  let again = c.figures.filter(f => not f.at("first", default: true))
+  if again.len() > 0 {
+    note[The same drawings as shown earlier: #again.map(f => [#f.caption.split(": ").slice(1).join(": ")
+      (#ref(label("fig-" + f.key)), page #context counter(page).at(label("fig-" + f.key)).first())]).join("; ").]
+  }
   note[Case file: #mono(c.file)]
 }
 
@@ -235,11 +251,9 @@
 #for r in d.requirements [
   #heading(level: 2)[#r.id — #r.title #sbadge(r.status)] #label("req-" + r.id)
   #emph(r.statement)
-  #table(columns: (auto, 1fr, auto, 1fr, auto, 1fr),
-    [*Method*], r.method, [*Spec status*], r.spec_status, [*Tags*], r.tags,
-    [*Parents*], table.cell(colspan: 5, r.parents.join("; ")),
-    ..if r.source != "" { ([*Source*], table.cell(colspan: 5, r.source)) },
-    [*File*], table.cell(colspan: 5, mono(r.file)))
+  // a line, not a table: a table per requirement cost Typst ~0.5 MB each (issue 25)
+  #par[*Method:* #r.method · *Spec status:* #r.spec_status · *Tags:* #r.tags · *Parents:*
+    #r.parents.join("; ")#if r.source != "" [ · *Source:* #r.source] · *File:* #mono(r.file)]
   #if r.rationale != "" [*Rationale.* #r.rationale]
   #if r.notes != "" [*Notes.* #r.notes]
   #table(columns: (auto, 1fr, auto, auto),
