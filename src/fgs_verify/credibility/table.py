@@ -26,6 +26,7 @@ people and are left "not assessed", never invented):
 
 from __future__ import annotations
 
+from functools import lru_cache
 from pathlib import Path
 
 from ..spec.pedigree import identified_sources
@@ -52,12 +53,13 @@ def _sections(case: dict, spec) -> tuple[str, ...]:
     return SIM_SECTIONS + extra
 
 
-def _tests(root: Path, kind: str) -> list[str]:
+@lru_cache(maxsize=16)
+def _tests(root: Path, kind: str) -> tuple[str, ...]:
     for folder in (root / "tests", Path(__file__).resolve().parents[3] / "tests"):
         if folder.is_dir():
-            return sorted(p.name for p in folder.glob("test_*.py")
-                          if p.name.startswith(TEST_PREFIXES[kind]))
-    return []
+            return tuple(sorted(p.name for p in folder.glob("test_*.py")
+                                if p.name.startswith(TEST_PREFIXES[kind])))
+    return ()
 
 
 def _validation_score(cases: list[dict]) -> tuple[int, str]:
@@ -97,6 +99,7 @@ def credibility_section(results: dict, project, validation_cases: list[dict], *,
 
     root = Path(project.root)
     memo: dict = {}
+    counted: dict[tuple, tuple[dict, list]] = {}
     tables: dict[str, list[dict]] = {}
 
     def sensitivity_of(path, case):
@@ -125,8 +128,11 @@ def credibility_section(results: dict, project, validation_cases: list[dict], *,
             if spec is None:
                 continue
             kinds.add("simulation" if c.get("seeds") else "optics")
-            counts = pedigree_counts(spec, _sections(c, spec))
-            srcs = identified_sources(spec)
+            sections = _sections(c, spec)
+            ckey = (str(path), sections)   # the same model and sections: the same counts
+            if ckey not in counted:   # (issue 25: recounted per requirement, 2.2 s at 248)
+                counted[ckey] = (pedigree_counts(spec, sections), identified_sources(spec))
+            counts, srcs = counted[ckey]
             sources[spec.name] = srcs
             sens = sensitivity_of(path, c)
             if sens and sens not in tables.setdefault(spec.name, []):
@@ -134,7 +140,7 @@ def credibility_section(results: dict, project, validation_cases: list[dict], *,
             vals = [v for v in validation_cases
                     if v["model"] == spec.name or Path(v["model_file"]).resolve() == path.resolve()]
             models.append({"name": spec.name, "file": c.get("model_file"), "case": c["id"],
-                           "sections": list(_sections(c, spec)), "parameters": counts,
+                           "sections": list(sections), "parameters": counts,
                            "identified_sources": srcs,
                            "validation": [{"id": v["id"], "role": v["role"],
                                            "verdict": v["verdict"],

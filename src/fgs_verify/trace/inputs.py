@@ -24,6 +24,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -55,9 +56,14 @@ class InputFile:
     digest: str
 
 
+@lru_cache(maxsize=4096)
+def _resolved(path: str) -> Path:
+    return Path(path).resolve()
+
+
 def relative_path(path: str | Path, root: str | Path) -> str:
     """``path`` relative to ``root`` when inside it (posix separators), else as given."""
-    p, r = Path(path).resolve(), Path(root).resolve()
+    p, r = _resolved(str(path)), _resolved(str(root))
     try:
         return p.relative_to(r).as_posix()
     except ValueError:

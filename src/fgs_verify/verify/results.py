@@ -122,13 +122,27 @@ def _statistic_name(o: CaseOutcome) -> str:
     return f"p{100 * stats['probability']:g}, {stats['interpretation']}"
 
 
-def _requirement_record(rid: str, project: Project, cases: dict[str, dict]) -> dict:
+def _criterion_cases(project: Project, cases: dict[str, dict]) -> dict[tuple, list[dict]]:
+    """``{(requirement id, criterion id): [case records linked to it]}``, cases in ``cases``
+    order (one pass over the links: a scan of every case per criterion took 0.4 s at 248
+    requirements and 682 cases, issue 25)."""
+    index: dict[tuple, list[dict]] = {}
+    for c in cases.values():
+        seen = set()
+        for link in project.cases[c["id"]].links:
+            key = (link.requirement_id, link.criterion_id)
+            if key not in seen:
+                seen.add(key)
+                index.setdefault(key, []).append(c)
+    return index
+
+
+def _requirement_record(rid: str, project: Project, cases: dict[str, dict],
+                        linked_cases: dict[tuple, list[dict]]) -> dict:
     r = project.requirements[rid]
     crits, statuses = [], []
     for crit in r.spec.criteria:
-        linked = [c for c in cases.values()
-                  if any(link.requirement_id == rid and link.criterion_id == crit.id
-                         for link in project.cases[c["id"]].links)]
+        linked = linked_cases.get((rid, crit.id), [])
         verdicts = [_verdict_for(c, rid, crit.id) for c in linked if c["role"] == "verdict"]
         status = criterion_status(verdicts)
         statuses.append(status)
@@ -202,7 +216,9 @@ def build_results(project: Project, outcomes: Sequence[CaseOutcome],
     sids = _scenario_ids(scenarios)
     cases = {o.case.spec.id: _case_record(o, project, sids) for o in outcomes}
     spectra = share_spectra(cases[k] for k in sorted(cases))   # each distinct series once
-    requirements = [_requirement_record(rid, project, cases) for rid in sorted(requirement_ids)]
+    linked = _criterion_cases(project, cases)
+    requirements = [_requirement_record(rid, project, cases, linked)
+                    for rid in sorted(requirement_ids)]
     root = project.root
     inputs = input_files(project)   # one walk: the bytes' and the contents' digests
     from ..campaign.fingerprint import code_identity

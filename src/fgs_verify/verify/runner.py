@@ -273,17 +273,29 @@ def _static_outcomes(project, registry, cases: Sequence[LoadedCase], plans
     a thread while the simulations run."""
     runs: dict[tuple[str, int], RunOutcome] = {}
     evidence: dict[str, dict] = {}
+    # A metric without a simulation reads only the model, the conditions and the elevation:
+    # equal ones are evaluated once (issue 25: 310 optics cases of 10 distinct configurations).
+    values: dict[tuple, tuple[float | None, str, str]] = {}
+    curves: dict[tuple, dict] = {}
     for case in cases:
         metric = registry[case.spec.metric]
+        conditions = (type(case.conditions).__name__, case.conditions.model_dump_json()
+                      if case.conditions is not None else None)
         for i, (_seed, elev, key) in enumerate(plans[case.spec.id]):
             if key is not None:
                 continue
             inp = MetricInput(project.models[case.model_path], case.conditions,
                               elevation_deg=elev)
-            value, status, why = _evaluate(metric, inp)
+            same = (metric.name, str(case.model_path), conditions, elev)
+            if same not in values:
+                values[same] = _evaluate(metric, inp)
+            value, status, why = values[same]
             runs[(case.spec.id, i)] = RunOutcome(None, elev, value, status, why)
-            if status == "ok":
-                _case_evidence(metric, inp, evidence, case.spec.id)
+            if status == "ok" and case.spec.id not in evidence:
+                if same not in curves:
+                    _case_evidence(metric, inp, curves, same)
+                if same in curves:
+                    evidence[case.spec.id] = curves[same]
     return runs, evidence
 
 
