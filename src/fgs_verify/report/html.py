@@ -28,6 +28,27 @@ def _environment():
         lstrip_blocks=True, keep_trailing_newline=True)
 
 
+def document_key(view: ReportView) -> str:
+    """sha256 of everything report.html is made from: the view's data (its figures by their
+    content keys, which carry the raster settings and the drawing libraries' versions), the
+    template, the stylesheet and the Jinja2 version. An unchanged rerun reuses the HTML
+    stored under this key (:func:`.reuse.load_html`)."""
+    import hashlib
+    import json
+    from importlib.metadata import version
+
+    from .pdf import report_data
+
+    h = hashlib.sha256()
+    template = resources.files("fgs_verify.report").joinpath("templates/report.html.j2")
+    for part in ("report.html v1", json.dumps(report_data(view), sort_keys=True,
+                                              ensure_ascii=False),
+                 template.read_text(encoding="utf-8"), stylesheet(), version("jinja2")):
+        h.update(part.encode("utf-8"))
+        h.update(b"\0")
+    return h.hexdigest()
+
+
 def stylesheet() -> str:
     """The report's CSS (shipped with the package)."""
     return resources.files("fgs_verify.report").joinpath("templates/report.css").read_text(

@@ -1,12 +1,15 @@
 """What a rerun with unchanged results reuses from the figure cache folder: the time shown in
-the report and the PDF.
+the report, the PDF and the HTML.
 
 * :func:`stable_time` — the HTML and PDF show the time these exact results (same content
   apart from ``generated_at``) were first rendered, so an unchanged rerun gives the same
   report (results.json and junit.xml keep the run's own time);
 * :func:`load_pdf` / :func:`store_pdf` — the PDF keyed by its document key (the sha256 of
   the view's data, the template and the Typst version, :func:`.pdf.document_key`; a
-  damaged entry is ignored and rendered again).
+  damaged entry is ignored and rendered again);
+* :func:`load_html` / :func:`store_html` — report.html keyed by its document key
+  (:func:`.html.document_key`), stored with the sha256 of its bytes: an entry whose bytes
+  do not match is ignored and rendered again.
 
 A folder that cannot be read or written only costs speed, never the report.
 """
@@ -73,3 +76,30 @@ def load_pdf(cache_dir: str | Path | None, key: str) -> bytes | None:
 def store_pdf(cache_dir: str | Path | None, key: str, data: bytes) -> None:
     if cache_dir is not None:
         _store(_pdf_path(cache_dir, key), data)
+
+
+def _html_paths(cache_dir: str | Path, key: str) -> tuple[Path, Path]:
+    base = Path(cache_dir) / f"report-{key[:32]}.html"
+    return base, base.with_suffix(".html.sha256")
+
+
+def load_html(cache_dir: str | Path | None, key: str) -> bytes | None:
+    """The cached report.html of document ``key`` when its bytes match their stored
+    sha256, else None."""
+    if cache_dir is None:
+        return None
+    page, seal = _html_paths(cache_dir, key)
+    try:
+        data = page.read_bytes()
+        ok = seal.read_text(encoding="ascii").strip() == _digest(data)
+    except (OSError, UnicodeDecodeError):
+        return None
+    return data if ok else None
+
+
+def store_html(cache_dir: str | Path | None, key: str, data: bytes) -> None:
+    """Keep report.html under ``key`` (the bytes, then their sha256)."""
+    if cache_dir is not None:
+        page, seal = _html_paths(cache_dir, key)
+        _store(page, data)
+        _store(seal, _digest(data).encode("ascii"))

@@ -94,7 +94,8 @@ def _documents(results: dict, formats: Sequence[str], stale, figure_cache_dir, t
                worker, document, notes: list[str], missing: dict[str, str]
                ) -> dict[str, bytes]:
     """report.html and report.pdf: one view, each figure drawn once for the media asked
-    (the PDF's SVG, the HTML's raster), the PDF reused when its inputs are unchanged."""
+    (the PDF's SVG, the HTML's raster), the PDF and the HTML reused when their inputs are
+    unchanged."""
     from .figures import render_figures
     from .html import render_html
     from .view import build_view
@@ -120,12 +121,21 @@ def _documents(results: dict, formats: Sequence[str], stale, figure_cache_dir, t
 
         key = document_key(view)
         pdf = reuse.load_pdf(figure_cache_dir, key)
-    media = [m for m, wanted in (("screen", "html" in formats),
+    html, html_key, want_html = None, "", "html" in formats
+    if want_html:
+        from .html import document_key as html_key_of
+
+        html_key = html_key_of(view)
+        html = reuse.load_html(figure_cache_dir, html_key)
+    media = [m for m, wanted in (("screen", want_html and html is None),
                                  ("print", want_pdf and pdf is None)) if wanted]
     with capture_renderer_warnings(notes):
         figs = render_figures(view.figures, media, figure_cache_dir, worker) if media else {}
-        if "html" in formats:
-            out[OUTPUTS["html"]] = render_html(view, figs).encode("utf-8")
+        if want_html and html is None:
+            html = render_html(view, figs).encode("utf-8")
+            reuse.store_html(figure_cache_dir, html_key, html)
+        if html is not None:
+            out[OUTPUTS["html"]] = html
         if want_pdf and pdf is None:
             from .pdf import render_pdf
             pdf = render_pdf(view, {k: f.print_svg for k, f in figs.items()})

@@ -16,6 +16,7 @@ missing API or model section makes it ``not_run`` with the reason.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -225,7 +226,7 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
         from concurrent.futures import ThreadPoolExecutor
 
         with ThreadPoolExecutor(1, thread_name_prefix="fgs-verify-cases") as pool:
-            static = pool.submit(_static_outcomes, project, registry, cases, plans)
+            static = pool.submit(_static_outcomes, project, registry, cases, plans, cache)
             records, more = engine_records(project, todo, executor=executor, cache=cache,
                                            progress=progress, log=log, products=products,
                                            evidence=keep_evidence, extra=extra)
@@ -236,7 +237,8 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
                                        evidence=keep_evidence, extra=extra)
     failures.update(more)
     if static_runs is None:
-        static_runs, static_evidence = _static_outcomes(project, registry, cases, plans)
+        static_runs, static_evidence = _static_outcomes(project, registry, cases, plans,
+                                                        cache)
 
     scenarios: dict[Scenario, dict] = {}
     outcomes_by_run: dict[tuple[str, int | None, float | None], RunOutcome] = {}
@@ -266,37 +268,51 @@ def run_cases(project: Project, registry: MetricRegistry, cases: Sequence[Loaded
     return outcomes, scenarios
 
 
-def _static_outcomes(project, registry, cases: Sequence[LoadedCase], plans
+def _static_outcomes(project, registry, cases: Sequence[LoadedCase], plans, cache=None
                      ) -> tuple[dict[tuple[str, int], RunOutcome], dict[str, dict]]:
     """The outcomes of every planned run without a simulation (key None), by (case id,
     index in its plan), and their cases' evidence. Reads the project only, so it may run on
-    a thread while the simulations run."""
+    a thread while the simulations run. ``cache``: the run cache, beside which the outcomes
+    are kept (:mod:`.static_cache`; None: evaluated every time)."""
+    from .static_cache import StaticOutcomeCache
+
+    store = StaticOutcomeCache(cache)
     runs: dict[tuple[str, int], RunOutcome] = {}
     evidence: dict[str, dict] = {}
     # A metric without a simulation reads only the model, the conditions and the elevation:
     # equal ones are evaluated once (issue 25: 310 optics cases of 10 distinct configurations).
-    values: dict[tuple, tuple[float | None, str, str]] = {}
-    curves: dict[tuple, dict] = {}
+    done: dict[tuple, tuple[tuple[float | None, str, str], dict | None]] = {}
     for case in cases:
         metric = registry[case.spec.metric]
-        conditions = (type(case.conditions).__name__, case.conditions.model_dump_json()
+        conditions = (type(case.conditions).__name__, case.conditions.model_dump(mode="json")
                       if case.conditions is not None else None)
+        model = project.models[case.model_path]
         for i, (_seed, elev, key) in enumerate(plans[case.spec.id]):
             if key is not None:
                 continue
-            inp = MetricInput(project.models[case.model_path], case.conditions,
-                              elevation_deg=elev)
-            same = (metric.name, str(case.model_path), conditions, elev)
-            if same not in values:
-                values[same] = _evaluate(metric, inp)
-            value, status, why = values[same]
+            same = (metric.name, str(case.model_path), json.dumps(conditions, sort_keys=True),
+                    elev)
+            if same not in done:
+                ckey = store.key(metric.name, model, case.model_path, conditions, elev)
+                done[same] = store.get(ckey) or _evaluated(metric, model, case, elev)
+                store.put(ckey, *done[same])
+            (value, status, why), curve = done[same]
             runs[(case.spec.id, i)] = RunOutcome(None, elev, value, status, why)
-            if status == "ok" and case.spec.id not in evidence:
-                if same not in curves:
-                    _case_evidence(metric, inp, curves, same)
-                if same in curves:
-                    evidence[case.spec.id] = curves[same]
+            if curve is not None:
+                evidence.setdefault(case.spec.id, curve)
     return runs, evidence
+
+
+def _evaluated(metric, model, case: LoadedCase, elev: float | None
+               ) -> tuple[tuple[float | None, str, str], dict | None]:
+    """One simulation-free run: (value, status, reason) and, when it is "ok", the metric's
+    evidence curve (None without one)."""
+    inp = MetricInput(model, case.conditions, elevation_deg=elev)
+    outcome = _evaluate(metric, inp)
+    curves: dict = {}
+    if outcome[1] == "ok":
+        _case_evidence(metric, inp, curves, "curve")
+    return outcome, curves.get("curve")
 
 
 def _psd_products(rec) -> list[dict]:
