@@ -180,3 +180,28 @@ def test_the_pdf_prints_a_shared_drawing_once_and_refers_to_it_after():
     first_page = next(i for i, p in enumerate(reader.pages, 1)
                       if "Figure 2:" in " ".join(p.extract_text().split()))
     assert len(pages) == 1 and pages <= {first_page, first_page - 1}
+
+
+def _failing(copies: int) -> dict:
+    """``copies`` failed requirements, each with one failing case that has a reason."""
+    doc = _project(copies)
+    for r, c in zip(doc["requirements"], doc["cases"], strict=True):
+        r["status"] = "failed"
+        r["criteria"] = [{"id": "main", "metric": "m", "operator": "<", "threshold": "2 mas",
+                          "conditions": {}, "status": "failed", "cases": [c["id"]]}]
+        c.update(verdict="fail", reason="REASON-TEXT", statistic="max", checks=[{
+            "requirement": r["id"], "criterion": "main", "operator": "<", "threshold": 2.0,
+            "threshold_text": "2 mas", "verdict": "fail", "margin": -1.0, "margin_pct": -50.0,
+            "margin_in_threshold_unit": None}])
+    return doc
+
+
+def test_the_summary_gives_reasons_only_while_it_stays_short():
+    from fgs_verify.report.view import WHY_LINES_WITH_REASONS
+
+    few = build_view(_failing(3)).problems
+    assert len(few) == 3 and all("REASON-TEXT" in line for _, _, ls in few for line in ls)
+    many = build_view(_failing(WHY_LINES_WITH_REASONS + 1)).problems
+    assert len(many) == WHY_LINES_WITH_REASONS + 1              # every requirement listed
+    assert all(line.endswith("margin -50 %") and "REASON-TEXT" not in line
+               for _, _, ls in many for line in ls)

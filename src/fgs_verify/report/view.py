@@ -47,8 +47,24 @@ def _signed_with_unit(value: float | None, unit: str | None) -> str:
     return f"{fmt_signed(value)} {unit or ''}".strip() if value is not None else "—"
 
 
-def _why(r: dict, cases: dict[str, dict]) -> list[str]:
-    """Why a requirement is not verified: its verdict-role cases that did not pass."""
+#: Past this many lines, the summary's "why not verified" gives each line without the case's
+#: reason (the reason stays in the case's block): at 248 requirements the reasons filled 36
+#: pages of the PDF's summary (issue 25).
+WHY_LINES_WITH_REASONS = 40
+
+
+def _problems(requirements: list[dict], cases: dict[str, dict]) -> list[tuple]:
+    """(id, status, lines) of every requirement that is not verified (see :func:`_why`)."""
+    bad = [r for r in requirements if r["status"] != "verified"]
+    rows = [(r["id"], r["status"], _why(r, cases)) for r in bad]
+    if sum(len(lines) for _, _, lines in rows) > WHY_LINES_WITH_REASONS:
+        rows = [(r["id"], r["status"], _why(r, cases, reasons=False)) for r in bad]
+    return rows
+
+
+def _why(r: dict, cases: dict[str, dict], reasons: bool = True) -> list[str]:
+    """Why a requirement is not verified: its verdict-role cases that did not pass
+    (``reasons`` False: a valued case's line without the case's reason)."""
     out = []
     for cr in r["criteria"]:
         judged = [cases[cid] for cid in cr["cases"] if cid in cases
@@ -71,7 +87,7 @@ def _why(r: dict, cases: dict[str, dict]) -> list[str]:
                            f"{c['metric']} = {_with_unit(c['value'], c['unit'])} "
                            f"({c['statistic']}), required {ch['operator']} "
                            f"{ch['threshold_text']}, margin {fmt_signed(ch['margin_pct'])} %"
-                           + (f"; {c['reason']}" if c["reason"] else ""))
+                           + (f"; {c['reason']}" if c["reason"] and reasons else ""))
             else:
                 out.append(f"{r['id']}#{cr['id']}: {c['id']} {VERDICT_TEXT[verdict]} - "
                            f"{c['reason']}")
@@ -440,8 +456,7 @@ def build_view(results: dict, stale: list[str] | None = None,
         files=[(p, sha.removeprefix("sha256:")[:12]) for p, sha in prov.get("files", {}).items()],
         objectives=[(o["id"], o["title"], o.get("statement", "")) for o in
                     results.get("objectives", [])],
-        problems=[(r["id"], r["status"], _why(r, cases)) for r in results["requirements"]
-                  if r["status"] != "verified"],
+        problems=_problems(results["requirements"], cases),
         models=_models_view(results), consistency=_consistency_view(results),
         render_notes=list(prov.get("render_notes", [])), figures=book.requests,
         trades=trades, document=doc.model_dump(mode="json"), run_id=run_id(results),

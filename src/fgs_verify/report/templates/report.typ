@@ -241,8 +241,8 @@
   for f in c.figures.filter(f => f.at("first", default: true)) { fig(f) }
   let again = c.figures.filter(f => not f.at("first", default: true))
   if again.len() > 0 {
-    note[The same drawings as shown earlier: #again.map(f => [#f.caption.split(": ").slice(1).join(": ")
-      (#ref(label("fig-" + f.key)), page #context counter(page).at(label("fig-" + f.key)).first())]).join("; ").]
+    block(note[The same drawings as shown earlier: #again.map(f => [#f.caption.split(": ").slice(1).join(": ")
+      (#ref(label("fig-" + f.key)), page #context counter(page).at(label("fig-" + f.key)).first())]).join("; ").])
   }
   note[Case file: #mono(c.file)]
 }
