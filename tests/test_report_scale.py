@@ -174,9 +174,9 @@ def test_the_pdf_prints_a_shared_drawing_once_and_refers_to_it_after():
     captions = re.findall(r"Figure (\d+): (VC-A-K\d{3}|Margin)", text)
     assert [int(n) for n, _ in captions] == list(range(1, len(view.figures) + 1))
     assert {who for _, who in captions} == {"VC-A-K000", "Margin"}   # printed at first use
-    again = re.findall(r"The same drawings as shown earlier: (.*?)\.\s?Case file", text)
-    assert len(again) == 39
-    pages = {int(p) for line in again for p in re.findall(r"\(Figure \d+, page (\d+)\)", line)}
+    # each of the 39 later cases names both drawings (a line may run across a page break)
+    assert text.count("(Figure 2, page") == text.count("(Figure 3, page") == 39
+    pages = {int(p) for p in re.findall(r"\(Figure [23], page (\d+)\)", text)}
     first_page = next(i for i, p in enumerate(reader.pages, 1)
                       if "Figure 2:" in " ".join(p.extract_text().split()))
     assert len(pages) == 1 and pages <= {first_page, first_page - 1}
