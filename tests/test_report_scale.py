@@ -197,11 +197,17 @@ def _failing(copies: int) -> dict:
 
 
 def test_the_summary_gives_reasons_only_while_it_stays_short():
-    from fgs_verify.report.view import WHY_LINES_WITH_REASONS
+    from fgs_verify.report.view import WHY_LINES_IN_FULL
 
     few = build_view(_failing(3)).problems
     assert len(few) == 3 and all("REASON-TEXT" in line for _, _, ls in few for line in ls)
-    many = build_view(_failing(WHY_LINES_WITH_REASONS + 1)).problems
-    assert len(many) == WHY_LINES_WITH_REASONS + 1              # every requirement listed
-    assert all(line.endswith("margin -50 %") and "REASON-TEXT" not in line
-               for _, _, ls in many for line in ls)
+    doc = _failing(WHY_LINES_IN_FULL + 1)
+    second = copy.deepcopy(doc["cases"][0])                # a second unmet check of K000
+    second["id"] = "VC-B-K000"
+    doc["cases"].append(second)
+    doc["requirements"][0]["criteria"][0]["cases"].append("VC-B-K000")
+    many = build_view(doc).problems
+    assert len(many) == WHY_LINES_IN_FULL + 1              # every requirement, one line each
+    assert all(len(ls) == 1 and "REASON-TEXT" not in ls[0] for _, _, ls in many)
+    assert many[0][2][0].endswith("margin -50 % (and 1 more: see the traceability matrix)")
+    assert all(ls[0].endswith("margin -50 %") for _, _, ls in many[1:])

@@ -47,19 +47,26 @@ def _signed_with_unit(value: float | None, unit: str | None) -> str:
     return f"{fmt_signed(value)} {unit or ''}".strip() if value is not None else "—"
 
 
-#: Past this many lines, the summary's "why not verified" gives each line without the case's
-#: reason (the reason stays in the case's block): at 248 requirements the reasons filled 36
-#: pages of the PDF's summary (issue 25).
-WHY_LINES_WITH_REASONS = 40
+#: Past this many lines, the summary's "why not verified" gives one line per requirement, its
+#: first unmet check without the case's reason and how many more there are (every check is in
+#: the traceability matrix, every reason in its case's block): at 248 requirements the full
+#: list filled 36 pages of the PDF's summary (issue 25).
+WHY_LINES_IN_FULL = 40
 
 
 def _problems(requirements: list[dict], cases: dict[str, dict]) -> list[tuple]:
     """(id, status, lines) of every requirement that is not verified (see :func:`_why`)."""
     bad = [r for r in requirements if r["status"] != "verified"]
     rows = [(r["id"], r["status"], _why(r, cases)) for r in bad]
-    if sum(len(lines) for _, _, lines in rows) > WHY_LINES_WITH_REASONS:
-        rows = [(r["id"], r["status"], _why(r, cases, reasons=False)) for r in bad]
-    return rows
+    if sum(len(lines) for _, _, lines in rows) <= WHY_LINES_IN_FULL:
+        return rows
+    short = []
+    for r in bad:
+        lines = _why(r, cases, reasons=False)
+        more = (f" (and {len(lines) - 1} more: see the traceability matrix)"
+                if len(lines) > 1 else "")
+        short.append((r["id"], r["status"], [lines[0] + more] if lines else []))
+    return short
 
 
 def _why(r: dict, cases: dict[str, dict], reasons: bool = True) -> list[str]:
