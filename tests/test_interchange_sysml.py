@@ -5,7 +5,6 @@ release's requirements examples (tests/fixtures/sysml/omg/, sources in their hea
 
 from __future__ import annotations
 
-import os
 import pickle
 import re
 import shutil
@@ -26,6 +25,7 @@ from fgs_verify.verify import load_project
 from fgs_verify.verify.schema import Criterion
 
 import longeron_dfa
+from session_cache import test_cache_dir
 from test_interchange_roundtrip import _expected, random_project, requirement_sets
 from verify_builders import REPO
 
@@ -41,22 +41,11 @@ OMG = FIX / "omg"
 NOT_VENDORED = {q for _, q, lib, _ in UNITS.values() if lib == "ISQSpaceTime"}
 
 
-def _test_cache() -> Path | None:
-    """``$FGS_VERIFY_TEST_CACHE`` (``0``: none), else ``$XDG_CACHE_HOME/fgs-verify/tests``
-    (``~/.cache/...``): beside the build's kernel cache, outside the checkout."""
-    env = os.environ.get("FGS_VERIFY_TEST_CACHE")
-    if env == "0":
-        return None
-    if env:
-        return Path(env)
-    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "fgs-verify" / "tests"
-
-
 @pytest.fixture(scope="module", autouse=True)
 def _warm_parser():
     """The parser starts with the prediction DFA of the last session and leaves it what this
     one added (the parses themselves are unchanged: see tests/longeron_dfa.py)."""
-    cache = _test_cache()
+    cache = test_cache_dir()
     if cache is not None:
         longeron_dfa.load(cache)
     before = longeron_dfa.state_count()

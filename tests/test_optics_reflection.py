@@ -43,9 +43,10 @@ def test_reflected_direction_is_unit_and_angles_equal(theta, phi, alpha, beta, r
     assert np.linalg.norm(out.direction) == pytest.approx(1.0, abs=1e-12)
     # angle of incidence equals angle of reflection about the normal
     assert abs(out.direction @ out.normal) == pytest.approx(abs(ri @ out.normal), abs=1e-12)
-    # incident ray, normal and reflected ray are coplanar
-    assert np.linalg.det(np.column_stack([ri, out.normal, out.direction])) == pytest.approx(
-        0.0, abs=1e-12)
+    # incident ray, normal and reflected ray are coplanar: their scalar triple product (the
+    # determinant of the three columns) is zero; written as a triple product because LAPACK's
+    # LU of det() divides by zero on the subnormal tilts hypothesis draws (a RuntimeWarning)
+    assert ri @ np.cross(out.normal, out.direction) == pytest.approx(0.0, abs=1e-12)
     # the intersection point lies on the mirror plane through the origin
     assert out.point_m @ out.normal == pytest.approx(0.0, abs=1e-12)
 

@@ -8,20 +8,33 @@ numpy & co.); fgs-verify itself comes only from the wheel.
 The wheel carries the numba kernels compiled on this machine (the build backend
 ``build_backend/fgs_verify_build.py`` runs ``fgs_verify.sim.precompile`` once, in the one
 module-scoped build): the first run of the installed tool loads them and compiles nothing.
+
+The built wheel is kept between sessions (``tests/session_cache.py``: ``wheel/<digest>``, with
+the build's log and kernel cache), keyed by every file the build reads and by the versions of
+the build tools, the compile's dependencies and the CPU (:func:`_build_key`): a session whose
+sources are those of a kept build tests that build's wheel (its contents, a fresh install, the
+installed tool), as it would test a wheel it built itself from the same inputs, and saves the
+40-70 s of the build and its numba compile. Any change to a source, a model file or the
+backend builds again; ``FGS_VERIFY_TEST_CACHE=0`` always builds. The second build of
+:func:`test_a_second_build_reuses_the_kernels_the_first_compiled` runs in every session.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import platform
+import shutil
 import subprocess
 import sys
 import sysconfig
+import tempfile
 import venv
 from pathlib import Path
 from typing import NamedTuple
 
 import pytest
+from session_cache import test_cache_dir, tree_digest
 
 REPO = Path(__file__).resolve().parents[1]
 #: The build (numba's compile included) and fresh installs take a minute or more.
@@ -43,6 +56,13 @@ class Installed(NamedTuple):
 #: What would point numba's cache away from the installed package or change its CPU key.
 _NUMBA_REDIRECTS = ("NUMBA_CACHE_DIR", "NUMBA_CACHE_LOCATOR_CLASSES", "NUMBA_CPU_NAME",
                     "NUMBA_CPU_FEATURES", "NUMBA_DISABLE_JIT", "NUMBA_DEBUG_CACHE")
+#: What the build reads from the checkout (pyproject's package data and MANIFEST.in; the
+#: example project's links point into the model, requirement, case, trade and validation
+#: folders).
+_BUILD_INPUTS = ("pyproject.toml", "MANIFEST.in", "README.md", "LICENSE", "build_backend",
+                 "src", "models", "requirements", "verification", "trades", "validation")
+#: Kept builds (the newest; one per source version and environment, ~3 MB each).
+_KEEP_BUILDS = 2
 
 
 def _clean_env() -> dict:
@@ -50,16 +70,90 @@ def _clean_env() -> dict:
             if not k.startswith("PYTHON") and k not in _NUMBA_REDIRECTS}
 
 
+def _build_key() -> str:
+    """Digest of the build's inputs: the checkout's files it reads, the build and compile
+    tools' versions, Python, and the CPU and numba settings (the backend's own kernel key)."""
+    import importlib.metadata as md
+
+    sys.path.insert(0, str(REPO / "build_backend"))
+    try:
+        import fgs_verify_build
+    finally:
+        sys.path.remove(str(REPO / "build_backend"))
+    versions = {}
+    for dist in ("pip", "setuptools", "wheel", "numba", "llvmlite", "numpy", "scipy",
+                 "pydantic", "pyyaml", "control"):
+        try:
+            versions[dist] = md.version(dist)
+        except md.PackageNotFoundError:
+            versions[dist] = None
+    extra = json.dumps({"versions": versions, "kernels": fgs_verify_build._environment(),
+                        "platform": platform.platform(), "executable": sys.executable},
+                       sort_keys=True)
+    return tree_digest(REPO, _BUILD_INPUTS, extra)
+
+
+def _kept_build(key: str) -> Path | None:
+    """The kept build of ``key`` (its folder), None when there is none or it is incomplete."""
+    cache = test_cache_dir()
+    entry = cache / "wheel" / key if cache is not None else None
+    if entry is None or not (entry / "build.log").is_file() or not (entry / "kernels").is_dir():
+        return None
+    if len(list(entry.glob("fgs_verify-*.whl"))) != 1:
+        return None
+    os.utime(entry)                       # the most recently used
+    return entry
+
+
+def _keep_build(key: str, wheel: Path, log: str, kernels: Path) -> None:
+    """Keep a build (a temporary folder renamed into place, so a concurrent session sees it
+    whole or not at all), then only the newest :data:`_KEEP_BUILDS`; failures only cost the
+    next session a build."""
+    cache = test_cache_dir()
+    if cache is None:
+        return
+    root = cache / "wheel"
+    try:
+        root.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=root))
+        shutil.copy2(wheel, tmp / wheel.name)
+        shutil.copytree(kernels, tmp / "kernels")
+        (tmp / "build.log").write_text(log, encoding="utf-8")
+        try:
+            tmp.rename(root / key)
+        except OSError:                   # another session kept the same build first
+            shutil.rmtree(tmp, ignore_errors=True)
+        entries = sorted((p for p in root.iterdir() if not p.name.startswith(".")),
+                         key=lambda p: p.stat().st_mtime, reverse=True)
+        for old in entries[_KEEP_BUILDS:]:
+            shutil.rmtree(old, ignore_errors=True)
+    except OSError:
+        pass
+
+
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory):
     base = tmp_path_factory.mktemp("wheel")
     dist = base / "dist"
-    env = {**_clean_env(), "FGS_VERIFY_PRECOMPILE": "1",
-           "FGS_VERIFY_KERNEL_CACHE": str(base / "kernels")}   # not the user's cache
-    built = _sh([sys.executable, "-m", "pip", "wheel", "--no-deps",
-                 "-v", "-w", str(dist), str(REPO)], base, env)
-    assert built.returncode == 0, built.stderr[-5000:]
-    (wheel,) = dist.glob("fgs_verify-*.whl")
+    key = _build_key()
+    kept = _kept_build(key)
+    if kept is not None:                   # the same inputs were built by an earlier session
+        dist.mkdir()
+        (kept_wheel,) = kept.glob("fgs_verify-*.whl")
+        wheel = Path(shutil.copy2(kept_wheel, dist))
+        shutil.copytree(kept / "kernels", base / "kernels")
+        log = (kept / "build.log").read_text(encoding="utf-8")
+    else:
+        env = {**_clean_env(), "FGS_VERIFY_PRECOMPILE": "1",
+               "FGS_VERIFY_KERNEL_CACHE": str(base / "kernels")}   # not the user's cache
+        built = _sh([sys.executable, "-m", "pip", "wheel", "--no-deps",
+                     "-v", "-w", str(dist), str(REPO)], base, env)
+        assert built.returncode == 0, built.stderr[-5000:]
+        (wheel,) = dist.glob("fgs_verify-*.whl")
+        log = built.stdout + built.stderr
+        if "fgs-verify build: added the numba kernels compiled for this CPU" in log:
+            _keep_build(key, wheel, log, base / "kernels")   # only a build that compiled
+    env = _clean_env()
     target = base / "venv"
     venv.EnvBuilder(with_pip=False).create(target)
     py = target / "bin" / "python"
@@ -73,7 +167,7 @@ def installed(tmp_path_factory):
     assert inst.returncode == 0, inst.stderr
     where = _sh([str(py), "-c", "import fgs_verify; print(fgs_verify.__file__)"], base, env)
     assert where.stdout.strip().startswith(str(target)), where.stdout   # the wheel's copy
-    return Installed(target, wheel, built.stdout + built.stderr, base)
+    return Installed(target, wheel, log, base)
 
 
 def test_wheel_carries_the_example_project(installed):
