@@ -12,11 +12,60 @@ whole-suite run (rename it here too).
 
 from __future__ import annotations
 
+import os
+import sys
 from pathlib import Path
 
 import pytest
+from session_cache import test_cache_dir
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
+
+
+def _bytecode_outside_the_tree() -> Path | None:
+    """With bytecode writing turned off (``PYTHONDONTWRITEBYTECODE``, ``-B``) and no
+    ``PYTHONPYCACHEPREFIX`` of the user's, the test session writes its bytecode to
+    ``<test cache>/pycache`` (``tests/session_cache.py``; ``FGS_VERIFY_TEST_CACHE=0``: not at
+    all), outside the checkout, for itself, its xdist workers and the processes the tests
+    start (the environment they inherit). Why: without bytecode every worker compiles every
+    module and rewrites every test file's asserts again, and every ``fgs-verify`` process a
+    test starts compiles the package again (~4 s of each worker's collection, ~0.5 s a
+    process: ~15 s of the fast subset's wall time); the reason to turn bytecode off, a
+    checkout without ``__pycache__`` folders, still holds. The bytecode is checked against
+    its source's modification time and size at every import, as Python's own, so a fresh
+    clone or an edited file compiles anew; the session's first run with an empty cache also
+    compiles the installed libraries once into it (~10 s a process). Returns the folder."""
+    cache = test_cache_dir()
+    if cache is None:
+        return None
+    prefix = cache / "pycache"
+    if sys.pycache_prefix == str(prefix):  # an xdist worker or a process of this session
+        return prefix
+    if not sys.dont_write_bytecode or sys.pycache_prefix:
+        return None
+    try:
+        prefix.mkdir(parents=True, exist_ok=True)
+    except OSError:                        # e.g. a read-only home: as the user asked
+        return None
+    sys.pycache_prefix = str(prefix)
+    sys.dont_write_bytecode = False
+    os.environ["PYTHONPYCACHEPREFIX"] = str(prefix)
+    os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
+    return prefix
+
+
+BYTECODE_PREFIX = _bytecode_outside_the_tree()
+
+
+def pytest_configure(config):
+    if BYTECODE_PREFIX is not None:
+        # the installed libraries are compiled again into the prefix (their own bytecode is
+        # beside them), under the suite's filterwarnings = error: a library's invalid string
+        # escape (a compile-time warning, DeprecationWarning before Python 3.12) would fail
+        # its import; ruff's W605 checks this project's own sources for it
+        for category in ("DeprecationWarning", "SyntaxWarning"):
+            config.addinivalue_line("filterwarnings",
+                                    f"ignore:invalid escape sequence:{category}")
 
 #: Slow tests: a file (every test in it) or ``file::function`` (every parametrisation).
 SLOW = (

@@ -113,6 +113,20 @@ def _shapes(theta, layout: _Layout, f, bandwidth_hz) -> np.ndarray:
     return np.array(shapes)
 
 
+def _shapes_moved(theta, j: int, sh: np.ndarray, layout: _Layout, f) -> np.ndarray:
+    """:func:`_shapes` of ``theta`` when only its shape parameter ``j`` (< ``n_shape``)
+    differs from the parameters ``sh`` was computed for: ``sh`` with the one row ``j`` drives
+    computed again (bit for bit what :func:`_shapes` gives; the other rows are not)."""
+    p = np.exp(theta[:layout.n_shape])
+    out = sh.copy()
+    if j < 2 * layout.n_lines:
+        i = j // 2
+        out[i] = unit_psd("line", f, p[2 * i], p[2 * i + 1])
+    else:
+        out[layout.n_lines] = unit_psd("drift", f, p[2 * layout.n_lines])
+    return out
+
+
 def _psd(theta, layout: _Layout, f, transfer, bandwidth_hz, sh=None) -> np.ndarray:
     """(2, F) model PSD for log-parameters ``theta``."""
     p = np.exp(theta)
@@ -196,7 +210,7 @@ def fit_whittle(path, tel: Telemetry, base: DisturbanceSpec, *, exposure_s: floa
         for j in range(lay.n_shape):
             t2 = theta.copy()
             t2[j] += 1e-7
-            ds = (_psd(t2, lay, f, transfer, bw) - s) / 1e-7
+            ds = (_psd(t2, lay, f, transfer, bw, _shapes_moved(t2, j, sh, lay, f)) - s) / 1e-7
             g[j] = float(np.sum(r * ds))
         return float(np.sum(np.log(s) + per / s)), g
 
