@@ -129,24 +129,38 @@ SLOW = (
 )
 
 
-#: The longest test files, longest first (CPU seconds of a whole-suite run, 2-CPU machine, with
-#: longeron's DFA and numba's kernels cached): xdist (``--dist loadfile
-#: --no-loadscope-reorder``, pyproject addopts) hands files to the workers in collection order, so
-#: these start first and the short files fill the end (longest-first scheduling). Otherwise xdist
-#: orders files by their number of tests and a long file of four tests (the wheel) starts last
-#: and runs alone at the end. The other files follow, most tests first.
+#: The longest test files, longest first (wall seconds of a whole-suite run on this 2-CPU machine,
+#: with longeron's DFA, the built wheel and numba's kernels kept; the first two lead because they
+#: are the longest in a machine's first session): xdist (``--dist loadfile
+#: --no-loadscope-reorder``, pyproject addopts) hands files to the workers in collection order,
+#: so these start first and the short files fill the end (longest-first scheduling). Otherwise
+#: xdist orders files by their number of tests and a long file of few tests (the wheel, the
+#: identify-to-verdict path, the killed runs) starts last and runs alone at the end. The other
+#: files follow, most tests first.
 LONG_FIRST = (
-    "test_interchange_sysml.py",           # ~180 s with a cold parser (a fresh home), ~10 s warm
-    "test_wheel.py",                       # pip wheel + numba compile, installs, a second build
-    "test_identify_coverage.py",           # interval coverage over many identifications
-    "test_sim_oracle.py",
-    "test_readme_commands.py",             # the README's runnable blocks (a whole shipped run)
-    "test_identify.py",
-    "test_report_figures.py",
-    "test_bad_inputs.py",
-    "test_executors_dask.py",
-    "test_render_worker.py",
+    "test_interchange_sysml.py",           # ~30 s; ~180 s with a cold parser (a fresh home)
+    "test_wheel.py",                       # ~50 s; ~100 s building the wheel (changed sources)
+    "test_identify_coverage.py",           # ~55 s: interval coverage over many identifications
+    "test_readme_commands.py",             # ~40 s: the README's blocks (a whole shipped run)
+    "test_kill_run.py",                    # ~35 s: real runs SIGKILLed at three moments
+    "test_report_figures.py",              # ~28 s
+    "test_identify_to_verdict.py",         # ~24 s: one test, identify -> validate -> run
+    "test_sim_oracle.py",                  # ~4 s; ~60 s compiling numba's kernels
+    "test_identify.py",                    # ~18 s
+    "test_results_reading.py",
     "test_report_pdf.py",
+    "test_no_verdict_by_construction.py",
+    "test_executors_dask.py",
+    "test_interchange_roundtrip.py",
+    "test_trade_analysis.py",
+    "test_render_worker.py",
+    "test_bad_inputs.py",
+    "test_dask_probe.py",
+    "test_scratch.py",
+    "test_init.py",
+    "test_interchange_precommit_ci.py",
+    "test_precompile.py",
+    "test_trade_run.py",
 )
 
 
