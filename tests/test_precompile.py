@@ -12,6 +12,8 @@ import sys
 import tomllib
 from pathlib import Path
 
+import yaml
+
 from fgs_verify.builtin_project import (builtin_model_names, builtin_model_path,
                                         example_project_dir)
 from fgs_verify.sim.precompile import VARIANTS
@@ -26,13 +28,18 @@ import fgs_verify_build  # noqa: E402  (the in-tree build backend)
 
 
 def _shipped_variants() -> set[tuple[str, str]]:
-    """(controller, sensors) of every simulation the shipped project's cases plan, and of
+    """(controller, sensors) of every simulation the shipped project's cases plan, of its
+    FGS-on validation cases (read from their files), and of
     ``fgs-verify simulate --model NAME`` with its defaults for each built-in model."""
     project = load_project(example_project_dir())
     assert not [i for i in project.issues if i.severity == "error"], project.issues
     _, scenarios = plan_cases(project, default_registry(), select_cases(project, None), None)
     assert scenarios, "the shipped project simulates nothing?"
     used = {(key.controller, key.sensors) for key in scenarios}
+    for path in sorted((example_project_dir() / "validation").glob("*.yaml")):
+        config = yaml.safe_load(path.read_text(encoding="utf-8")).get("configuration") or {}
+        if config.get("fgs") == "on":   # a closed loop under the record's configuration
+            used.add((config["controller"], config["sensors"]))
     for name in builtin_model_names():
         control = load_model(builtin_model_path(name)).spec.control
         used.add((control.default_controller, control.default_sensors))

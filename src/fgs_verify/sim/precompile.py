@@ -11,10 +11,12 @@ built package and ships the cache files numba writes next to the sources
 
 from __future__ import annotations
 
-#: (controller, sensors) of the shipped verification cases and of ``simulate``'s defaults
-#: (``control.default_controller`` / ``default_sensors`` of the built-in models);
-#: ``tests/test_precompile.py`` checks it against the project files.
-VARIANTS = (("lqr", "fsc+gyro"), ("lqr", "ideal"))
+#: (controller, sensors) of the shipped verification and validation cases and of
+#: ``simulate``'s defaults (``control.default_controller`` / ``default_sensors`` of the
+#: built-in models); ``tests/test_precompile.py`` checks it against the project files. The
+#: SuperBIT validation cases fly the P controller (A-VAL-03): without ("p", "fsc+gyro") the
+#: first ``run`` after ``pip install .`` compiled the P loop's kernel (~20 s).
+VARIANTS = (("lqr", "fsc+gyro"), ("lqr", "ideal"), ("p", "fsc+gyro"))
 
 
 def _variant_plans(pickled_only: bool, use_cache: bool):
