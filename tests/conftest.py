@@ -74,8 +74,20 @@ SLOW = (
     # together they put the fast subset over its 60 s)
     "test_dask_probe.py::test_a_silent_port_is_refused_within_the_timeout",
     "test_dask_probe.py::test_another_protocol_is_refused_and_a_dask_greeting_passes",
-    "test_report_pdf.py::test_the_same_inputs_give_the_same_bytes_in_another_process",
-    "test_report_pdf.py::test_the_pdf_loads_no_system_text_library",
+    # every test here typesets a PDF (Typst, 0.6-2.5 s each, ~12 s in all)
+    "test_report_pdf.py",
+    # the fast subset's 60 s (issue 26): what typesets a PDF or draws a set of figures
+    "test_report_scale.py::test_the_pdf_prints_a_shared_drawing_once_and_refers_to_it_after",
+    "test_report_figures.py::test_pdf_figures_are_vector_and_shown_at_their_design_size",
+    "test_report_figures.py::test_a_case_of_two_requirements_is_shown_once_and_referenced",
+    "test_report_figures.py::test_swapped_cached_figures_are_detected_redrawn_and_said_once",
+    "test_report_figures.py::test_screen_rasters_are_the_painted_area_on_a_palette",
+    "test_report_figures.py::test_crop_leaves_a_white_margin_and_cuts_nothing",
+    "test_report_figures.py::test_the_screen_raster_agrees_with_matplotlibs_own_rendering",
+    "test_report_figures.py::test_matplotlib_is_imported_lazily_and_pyplot_never",
+    "test_dask_probe.py::test_run_with_a_bad_scheduler_exits_2_fast_and_creates_no_out_folder",
+    "test_dask_probe.py::test_an_http_port_is_refused_naming_the_dashboard_mix_up",
+    "test_overrides.py::test_override_equals_the_file_that_says_the_same",
     "test_validation_fgs_on.py",           # 840 s closed-loop example records, validations
     "test_identify_delay.py",              # an FSM identification, the general kernel loop
     "test_identify_to_verdict.py",         # init, identify, validate, run: issue 21 end to end
