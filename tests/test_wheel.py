@@ -208,13 +208,14 @@ def test_installed_tool_works_from_an_empty_folder(installed, tmp_path):
     assert "reports/" in (empty / "proj" / ".gitignore").read_text()
     again = _sh([fgs, "init", "proj"], empty, env)
     assert again.returncode == 2 and "not empty" in again.stderr
+    # the initialised project's run: test_wheel_ships_the_kernels_and_a_first_run_compiles_
+    # nothing (one shipped run for both tests: ~20 CPU-s, issue 26)
 
-    # the shipped kernels (this CPU): the mismatch path is the simulate above; compiling
-    # every variant of the run for "generic" too would only cost a minute
-    ran = _sh([fgs, "--project", "proj", "run", "--quick", "--no-progress", "--out", "out",
-               "--format", "json", "junit"], empty, _clean_env())
-    assert ran.returncode in (0, 1), ran.stderr
-    res = json.loads((empty / "out" / "results.json").read_text())
+
+def _check_shipped_results(out: Path) -> None:
+    """The results of a run of an initialised shipped project: every shipped requirement, no
+    case in error, every case on the project's copy of the GigaBIT model."""
+    res = json.loads((out / "results.json").read_text())
     shipped = sorted(p.stem for p in (REPO / "requirements").glob("GB-*.yaml"))
     assert sorted(r["id"] for r in res["requirements"]) == shipped
     assert not any(c["verdict"] == "error" for c in res["cases"]), \
@@ -268,6 +269,7 @@ def test_wheel_ships_the_kernels_and_a_first_run_compiles_nothing(installed, tmp
     assert ran.returncode in (0, 1), ran.stderr
     assert _cache_log(ran.stdout, "loaded"), ran.stdout[-3000:]
     assert not _cache_log(ran.stdout, "saved"), _cache_log(ran.stdout, "saved")
+    _check_shipped_results(work / "out")
 
 
 def test_a_second_build_reuses_the_kernels_the_first_compiled(installed, tmp_path):
