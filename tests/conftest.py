@@ -12,7 +12,6 @@ whole-suite run (rename it here too).
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
@@ -23,34 +22,35 @@ REPO_ROOT = Path(__file__).resolve().parents[1]
 
 
 def _bytecode_outside_the_tree() -> Path | None:
-    """With bytecode writing turned off (``PYTHONDONTWRITEBYTECODE``, ``-B``) and no
-    ``PYTHONPYCACHEPREFIX`` of the user's, the test session writes its bytecode to
-    ``<test cache>/pycache`` (``tests/session_cache.py``; ``FGS_VERIFY_TEST_CACHE=0``: not at
-    all), outside the checkout, for itself, its xdist workers and the processes the tests
-    start (the environment they inherit). Why: without bytecode every worker compiles every
-    module and rewrites every test file's asserts again, and every ``fgs-verify`` process a
-    test starts compiles the package again (~4 s of each worker's collection, ~0.5 s a
-    process: ~15 s of the fast subset's wall time); the reason to turn bytecode off, a
-    checkout without ``__pycache__`` folders, still holds. The bytecode is checked against
-    its source's modification time and size at every import, as Python's own, so a fresh
-    clone or an edited file compiles anew; the session's first run with an empty cache also
-    compiles the installed libraries once into it (~10 s a process). Returns the folder."""
+    """With bytecode writing turned off (``PYTHONDONTWRITEBYTECODE``, ``-B``), no
+    ``PYTHONPYCACHEPREFIX`` of the user's and the package imported from this checkout's
+    ``src/`` (an editable install: a regular install has the bytecode pip wrote), this
+    process — the session and each xdist worker, each deciding for itself — writes its
+    bytecode to ``<test cache>/pycache`` (``tests/session_cache.py``; ``FGS_VERIFY_TEST_CACHE=0``:
+    not at all), outside the checkout. Why: without bytecode every worker compiles every
+    module and rewrites every test file's asserts again (~4 s of each worker's collection);
+    the reason to turn bytecode off, a checkout without ``__pycache__`` folders, still holds.
+    The bytecode is checked against its source's modification time and size at every import,
+    as Python's own, so an edited file compiles anew. The processes the tests start keep the
+    user's environment (no prefix: the temporary folders they run from would fill the cache,
+    and a library compiled there could warn where the suite turns warnings into errors).
+    Returns the folder."""
+    import importlib.util
+
     cache = test_cache_dir()
-    if cache is None:
+    if cache is None or not sys.dont_write_bytecode or sys.pycache_prefix:
+        return None
+    spec = importlib.util.find_spec("fgs_verify")
+    origin = Path(spec.origin).resolve() if spec is not None and spec.origin else None
+    if origin is None or not origin.is_relative_to(REPO_ROOT / "src"):
         return None
     prefix = cache / "pycache"
-    if sys.pycache_prefix == str(prefix):  # an xdist worker or a process of this session
-        return prefix
-    if not sys.dont_write_bytecode or sys.pycache_prefix:
-        return None
     try:
         prefix.mkdir(parents=True, exist_ok=True)
     except OSError:                        # e.g. a read-only home: as the user asked
         return None
     sys.pycache_prefix = str(prefix)
     sys.dont_write_bytecode = False
-    os.environ["PYTHONPYCACHEPREFIX"] = str(prefix)
-    os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
     return prefix
 
 
