@@ -204,7 +204,6 @@ def _make_variant(fixed: tuple[bool | None, ...]):
         False if f is None else f for f in fixed)
     (r_every, r_csel, r_eout, r_zdiag, r_n4, r_xout, r_xstate) = (f is None for f in fixed)
 
-    @njit(cache=True, error_model="numpy")
     def run(ad, bd, cm, gm, aw, n_ctrl, u_limit, d, mode, g_tick, g_time, g_rate, g_dt,
             f_start, f_end, f_deliv, f_noise, quantum, kf, weighting, delay_mode, dt,
             est_rec, store, k0, rt, dbp, dnd, dline, delayed):
@@ -489,7 +488,15 @@ def _make_variant(fixed: tuple[bool | None, ...]):
         win[8, 1] = ref[3]
         return residual, command, estimate, frames_z, stats, win
 
-    return run
+    # Each variant under its own name: numba names a compiled function's environment (its
+    # constants, e.g. the dtypes of the arrays it returns) after the function, and variants
+    # loaded from the on-disk cache under one name could be handed one another's
+    # environment in one process ("NRT_adapt_ndarray_to_python: 'descr' is NULL" after a
+    # P loop loaded from the cache, then the general loop).
+    tag = "".join("x" if f is None else "1" if f else "0" for f in fixed)
+    run.__name__ = f"run_{tag}"
+    run.__qualname__ = f"_make_variant.<locals>.run_{tag}"
+    return njit(cache=True, error_model="numpy")(run)
 
 
 #: The compiled variants, made on first use (compiled on their first call).
