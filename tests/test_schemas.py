@@ -24,7 +24,7 @@ from fgs_verify.verify.scaffold import PROJECT_SCHEMA_DIR
 from verify_builders import REPO
 
 
-@functools.lru_cache(maxsize=None)   # one metaschema check per kind and worker, not per use
+@functools.cache   # one metaschema check per kind and worker, not per use
 def validator(kind: str):
     """The shipped schema under the validator its ``$schema`` names (2020-12), checked
     against that dialect's metaschema."""
@@ -35,7 +35,7 @@ def validator(kind: str):
     return cls(schema)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def ls_validator(kind: str):
     """The schema as yaml-language-server reads it: JSON Schema draft-07 and below ("Supports
     JSON Schema 7 and below", its README), ``$ref`` resolved as a JSON pointer into the file
